@@ -1,0 +1,14 @@
+//! The manoeuvring model of Thune (KTH 2015) as restated in MODEL.md: no file I/O, no threads, no
+//! notion of campaigns.
+//!
+//! - [`vessel`]: a validated data set and its derived quantities;
+//! - [`state`]: the 18 states and their flat-vector mapping;
+//! - [`coefficients`]: the prime coefficients, one field per data-set key;
+//! - [`roots`]: Brent's method;
+//! - [`sample`]: the 26 output channels.
+
+pub mod coefficients;
+pub mod roots;
+pub mod sample;
+pub mod state;
+pub mod vessel;

@@ -1,0 +1,45 @@
+//! The 26 post-processed output channels of MODEL.md Sec. 12 (thesis Sec. 5.7), computed from the
+//! state alone.
+
+/// One output sample, SI units (angles in rad, rates in rad/s, n in rpm). Output writers convert
+/// to the units of the CSV header (deg, deg/s) at the edge.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct Sample {
+    /// Time t [s].
+    pub t: f64,
+    /// Earth position [m].
+    pub x0: f64,
+    pub y0: f64,
+    pub z0: f64,
+    /// Euler angles [rad].
+    pub phi: f64,
+    pub theta: f64,
+    pub psi: f64,
+    /// Body velocities [m/s].
+    pub u: f64,
+    pub v: f64,
+    pub w: f64,
+    /// Body rates [rad/s].
+    pub p: f64,
+    pub q: f64,
+    pub r: f64,
+    /// Stern-plane deflections delta1..delta4 [rad].
+    pub delta: [f64; 4],
+    /// Bow-plane deflection [rad].
+    pub delta_b: f64,
+    /// Propeller speed [rpm].
+    pub n: f64,
+    /// Total speed V = sqrt(u^2 + v^2 + w^2) [m/s].
+    pub speed: f64,
+    /// Mixed rudder and stern-plane angles delta_r, delta_s [rad] (Eq 5.6-5.9).
+    pub dr: f64,
+    pub ds: f64,
+    /// Drift angle beta = -atan2(v, max(u, 1e-9)) [rad].
+    pub beta: f64,
+    /// Advance ratio J [-].
+    pub j: f64,
+    /// Thrust T [N].
+    pub thrust: f64,
+    /// Torque Q [N m].
+    pub torque: f64,
+}
