@@ -94,7 +94,9 @@ impl State {
         y[9] = self.x0;
         y[10] = self.y0;
         y[11] = self.z0;
-        y[12..16].copy_from_slice(&self.delta);
+        for (i, d) in self.delta.iter().enumerate() {
+            y[idx::DELTA1 + i] = *d;
+        }
         y[16] = self.delta_b;
         y[17] = self.n;
         y
