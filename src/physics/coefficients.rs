@@ -191,8 +191,24 @@ for_each_coefficient!(define_coefficients);
 
 /// Keys that are read and validated but do not enter the model (MODEL.md Sec. 4.7).
 pub const UNUSED_KEYS: &[&str] = &[
-    "X_rrxi", "X_vvxi", "Y_rxi", "Y_vxi", "Z_rrxi", "Z_vvxi", "Z_xi", "Z_xiabstheta", "M_rrxi",
-    "M_vvxi", "M_xi", "M_xiabseta", "M_xieta", "N_rxi", "N_vxi", "K_4S", "K_8S", "N_vw",
+    "X_rrxi",
+    "X_vvxi",
+    "Y_rxi",
+    "Y_vxi",
+    "Z_rrxi",
+    "Z_vvxi",
+    "Z_xi",
+    "Z_xiabstheta",
+    "M_rrxi",
+    "M_vvxi",
+    "M_xi",
+    "M_xiabseta",
+    "M_xieta",
+    "N_rxi",
+    "N_vxi",
+    "K_4S",
+    "K_8S",
+    "N_vw",
 ];
 
 #[cfg(test)]

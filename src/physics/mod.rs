@@ -8,7 +8,10 @@
 //! - [`sample`]: the 26 output channels.
 
 pub mod coefficients;
+pub mod dynamics;
+pub mod forces;
 pub mod roots;
 pub mod sample;
 pub mod state;
+mod testing;
 pub mod vessel;

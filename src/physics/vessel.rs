@@ -345,7 +345,10 @@ fn inertia_matrix(
 pub fn self_propulsion_constant(d: &VesselData, p2: f64) -> f64 {
     let p = &d.propeller;
     -p2 * d.hydro.x_uu
-        / (d.rho * p.diameter.powi(2) * (1.0 - p.thrust_deduction) * (1.0 - p.wake_fraction).powi(2))
+        / (d.rho
+            * p.diameter.powi(2)
+            * (1.0 - p.thrust_deduction)
+            * (1.0 - p.wake_fraction).powi(2))
 }
 
 /// J_ss: the root of KT(J) - c_sp J^2 in [0.001, 2] (MODEL.md Sec. 8.2), or `None` when it is not
