@@ -1,6 +1,18 @@
-//! subsim: a declarative test-campaign runner over a 6-DOF submarine manoeuvring simulator.
+//! subsim: a declarative test-campaign runner over a 6-DOF submarine manoeuvring simulator
+//! (S. Thune, *Simulation of Submarine Manoeuvring*, KTH 2015, as restated in MODEL.md).
 //!
-//! Data flows one way: vessel data -> model (forces) -> integrator -> manoeuvres -> metrics ->
-//! campaign -> comparison -> output -> report.
+//! Data flows one way:
+//!
+//! | stage | module |
+//! |---|---|
+//! | vessel data file -> validated vessel | [`dataset`] |
+//! | model (forces), integrator, simulation loop | [`physics`] |
+//! | manoeuvres (command logic, start conditions) | [`manoeuvre`] |
+//! | output (CSV, MCAP, JSON; atomic writes) | [`output`] |
+//! | subcommands of the binary | [`commands`] |
 
+pub mod commands;
+pub mod dataset;
+pub mod manoeuvre;
+pub mod output;
 pub mod physics;

@@ -1,1 +1,158 @@
-fn main() {}
+//! The `subsim` command line: parses arguments, calls the library, prints the error chain once and
+//! exits with the documented code (see `subsim::commands`).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+use subsim::commands::CommandError;
+use subsim::commands::simulate::{SimulateOptions, run_simulate};
+use subsim::physics::simulate::Outcome;
+
+#[derive(Parser)]
+#[command(name = "subsim", version, about = "Submarine manoeuvring simulator and requirement-campaign runner")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one open-loop manoeuvre from straight and level flight and write trace.csv,
+    /// trace.mcap and run.json.
+    Simulate(SimulateArgs),
+    /// Time the 400 s turning circle (5 kn, rudder -20 deg) in memory and print the median.
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// Vessel data file (YAML, see docs/vessel-format.md).
+    #[arg(long)]
+    vessel: PathBuf,
+    /// Start speed [kn]; the start rpm is the self-propulsion rpm of this speed.
+    #[arg(long = "speed-kn")]
+    speed_kn: f64,
+    /// Duration [s].
+    #[arg(long = "duration-s")]
+    duration_s: f64,
+    /// Start depth [m].
+    #[arg(long = "depth-m", default_value_t = 200.0)]
+    depth_m: f64,
+    /// Rudder command from t = 0 [deg] (negative turns to starboard).
+    #[arg(long = "rudder-deg", allow_hyphen_values = true)]
+    rudder_deg: Option<f64>,
+    /// Stern-plane command from t = 0 [deg] (positive dives).
+    #[arg(long = "stern-deg", allow_hyphen_values = true)]
+    stern_deg: Option<f64>,
+    /// Bow-plane command from t = 0 [deg] (positive rises).
+    #[arg(long = "bow-deg", allow_hyphen_values = true)]
+    bow_deg: Option<f64>,
+    /// Shaft-speed command from t = 0 [rpm].
+    #[arg(long, allow_hyphen_values = true)]
+    rpm: Option<f64>,
+    /// YAML list of timed command steps, e.g. `- {t_s: 100, bow_deg: 5}`.
+    #[arg(long)]
+    schedule: Option<PathBuf>,
+    /// Torque limit [kN m] (default: the data set's Q_max).
+    #[arg(long = "max-torque-knm")]
+    max_torque_knm: Option<f64>,
+    /// rpm-rate limit [rpm/s] (default: the data set's ndot_max_rpm_s).
+    #[arg(long = "max-rpm-rate")]
+    max_rpm_rate: Option<f64>,
+    /// Switch the non-linear cross-flow drag off.
+    #[arg(long = "no-cross-flow")]
+    no_cross_flow: bool,
+    /// Switch the sail horse-shoe vortex off.
+    #[arg(long = "no-vortex")]
+    no_vortex: bool,
+    /// Output sample interval [s].
+    #[arg(long = "sample-s", default_value_t = 0.5)]
+    sample_s: f64,
+    /// Relative tolerance of the adaptive integrator.
+    #[arg(long, default_value_t = subsim::physics::solver::RTOL)]
+    rtol: f64,
+    /// Integrate with this fixed step [s] instead of the adaptive step.
+    #[arg(long = "fixed-step-s")]
+    fixed_step_s: Option<f64>,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Vessel data file.
+    #[arg(long, default_value = "coefficients/flipper_topolino.yaml")]
+    vessel: PathBuf,
+    /// Timed iterations.
+    #[arg(long, default_value_t = 200)]
+    iterations: usize,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(a) => simulate(a),
+        Command::Bench(a) => bench(a),
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+fn simulate(a: SimulateArgs) -> Result<u8, CommandError> {
+    let opts = SimulateOptions {
+        vessel: a.vessel,
+        speed_kn: a.speed_kn,
+        duration_s: a.duration_s,
+        depth_m: a.depth_m,
+        rudder_deg: a.rudder_deg,
+        stern_deg: a.stern_deg,
+        bow_deg: a.bow_deg,
+        rpm: a.rpm,
+        schedule: a.schedule,
+        max_torque_knm: a.max_torque_knm,
+        max_rpm_rate: a.max_rpm_rate,
+        no_cross_flow: a.no_cross_flow,
+        no_vortex: a.no_vortex,
+        sample_s: a.sample_s,
+        rtol: a.rtol,
+        fixed_step_s: a.fixed_step_s,
+        out: a.out,
+    };
+    let report = run_simulate(&opts)?;
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    let c = report.counters;
+    eprintln!(
+        "{}: {} samples, {} steps ({} rejected), {} rhs evaluations -> {}",
+        report.outcome,
+        report.samples,
+        c.steps,
+        c.rejected,
+        c.rhs_evals,
+        opts.out.display()
+    );
+    Ok(match report.outcome {
+        Outcome::Diverged { .. } => 3,
+        _ => 0,
+    })
+}
+
+fn bench(a: BenchArgs) -> Result<u8, CommandError> {
+    let loaded = subsim::dataset::load_vessel(&a.vessel).map_err(|e| CommandError::Input(e.to_string()))?;
+    let r = subsim::commands::bench::bench_turning_circle(&loaded.vessel, a.iterations);
+    println!(
+        "turning circle 400 s, 5 kn, rudder -20 deg, default tolerances: {} iterations, min {:.4} ms, max {:.4} ms, {} samples, {} steps ({} rejected)",
+        r.iterations, r.min_ms, r.max_ms, r.samples, r.counters.steps, r.counters.rejected
+    );
+    println!("turning_circle_400s median_ms={:.4} rhs_evals={}", r.median_ms, r.counters.rhs_evals);
+    Ok(0)
+}

@@ -15,3 +15,6 @@ pub mod sample;
 pub mod state;
 mod testing;
 pub mod vessel;
+pub mod integrator;
+pub mod simulate;
+pub mod solver;

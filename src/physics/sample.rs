@@ -43,3 +43,42 @@ pub struct Sample {
     /// Torque Q [N m].
     pub torque: f64,
 }
+
+use super::forces::planes::mix;
+use super::forces::propulsion::propeller_load;
+use super::state::{State, StateVector};
+use super::vessel::Vessel;
+
+impl Sample {
+    /// The output channels at time `t` for state `y` (MODEL.md Sec. 12; commands do not appear).
+    pub fn from_state(vessel: &Vessel, t: f64, y: &StateVector) -> Sample {
+        let s = State::from_vector(y);
+        let (dr, ds) = mix(vessel.data.control_surfaces.stern_configuration, &s.delta);
+        let load = propeller_load(vessel, s.u, s.n);
+        Sample {
+            t,
+            x0: s.x0,
+            y0: s.y0,
+            z0: s.z0,
+            phi: s.phi,
+            theta: s.theta,
+            psi: s.psi,
+            u: s.u,
+            v: s.v,
+            w: s.w,
+            p: s.p,
+            q: s.q,
+            r: s.r,
+            delta: s.delta,
+            delta_b: s.delta_b,
+            n: s.n,
+            speed: (s.u * s.u + s.v * s.v + s.w * s.w).sqrt(),
+            dr,
+            ds,
+            beta: -s.v.atan2(s.u.max(1e-9)),
+            j: load.j,
+            thrust: load.thrust,
+            torque: load.torque,
+        }
+    }
+}

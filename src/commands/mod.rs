@@ -1,0 +1,32 @@
+//! The subcommands of the `subsim` binary, as library functions (the binary only parses the
+//! command line, calls these, prints and exits).
+//!
+//! Exit codes (documented in the README): 0 success (a run completed or ended at a validity
+//! limit; every required criterion passed), 1 a required criterion failed, 2 invalid input or
+//! usage, 3 a run diverged or failed (including output that could not be written).
+
+pub mod bench;
+pub mod simulate;
+
+use crate::output::OutputError;
+
+/// A failure of a subcommand, mapped to the exit code.
+#[derive(Debug, thiserror::Error)]
+pub enum CommandError {
+    /// Bad input (files, options): exit 2.
+    #[error("{0}")]
+    Input(String),
+    /// Outputs could not be written: exit 3.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+impl CommandError {
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CommandError::Input(_) => 2,
+            CommandError::Output(_) => 3,
+        }
+    }
+}

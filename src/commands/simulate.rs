@@ -1,0 +1,319 @@
+//! `subsim simulate`: one open-loop run (commanded plane angles and rpm as step functions of
+//! time) from straight and level flight, written to `trace.csv`, `trace.mcap` and `run.json`.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::CommandError;
+use crate::dataset::{LoadedVessel, load_vessel};
+use crate::manoeuvre::schedule::{CommandChange, Schedule};
+use crate::manoeuvre::start::{KNOT, straight_and_level};
+use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError, write_json_atomic};
+use crate::physics::dynamics::{Commands, ModelOptions};
+use crate::physics::integrator::Counters;
+use crate::physics::simulate::{Outcome, RunSetup, SwitchRecord, ValidityLimits, simulate};
+use crate::physics::solver;
+
+/// Everything `subsim simulate` takes, in user units.
+#[derive(Debug, Clone, Serialize)]
+pub struct SimulateOptions {
+    /// Vessel data file.
+    pub vessel: PathBuf,
+    /// Start speed [kn].
+    pub speed_kn: f64,
+    /// Duration [s].
+    pub duration_s: f64,
+    /// Start depth [m].
+    pub depth_m: f64,
+    /// Rudder command from t = 0 [deg].
+    pub rudder_deg: Option<f64>,
+    /// Stern-plane command from t = 0 [deg].
+    pub stern_deg: Option<f64>,
+    /// Bow-plane command from t = 0 [deg].
+    pub bow_deg: Option<f64>,
+    /// Shaft-speed command from t = 0 [rpm] (default: the self-propulsion rpm of the start speed).
+    pub rpm: Option<f64>,
+    /// Timed command steps (YAML list).
+    pub schedule: Option<PathBuf>,
+    /// Torque limit [kN m] (default: the data set's).
+    pub max_torque_knm: Option<f64>,
+    /// rpm-rate limit [rpm/s] (default: the data set's).
+    pub max_rpm_rate: Option<f64>,
+    /// Switch the cross-flow drag off.
+    pub no_cross_flow: bool,
+    /// Switch the sail vortex off.
+    pub no_vortex: bool,
+    /// Output sample interval [s].
+    pub sample_s: f64,
+    /// Relative tolerance of the adaptive integrator.
+    pub rtol: f64,
+    /// Fixed integration step [s] instead of the adaptive one.
+    pub fixed_step_s: Option<f64>,
+    /// Output folder.
+    pub out: PathBuf,
+}
+
+/// One line of a `--schedule` file: `- {t_s: 100, bow_deg: 5}`.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduleStepSpec {
+    /// Time from the start of the run [s].
+    pub t_s: f64,
+    pub rudder_deg: Option<f64>,
+    pub stern_deg: Option<f64>,
+    pub bow_deg: Option<f64>,
+    pub plane1_deg: Option<f64>,
+    pub plane2_deg: Option<f64>,
+    pub plane3_deg: Option<f64>,
+    pub plane4_deg: Option<f64>,
+    pub rpm: Option<f64>,
+}
+
+impl ScheduleStepSpec {
+    fn change(&self) -> CommandChange {
+        let r = |d: Option<f64>| d.map(f64::to_radians);
+        CommandChange {
+            rudder: r(self.rudder_deg),
+            stern: r(self.stern_deg),
+            bow: r(self.bow_deg),
+            planes: [
+                r(self.plane1_deg),
+                r(self.plane2_deg),
+                r(self.plane3_deg),
+                r(self.plane4_deg),
+            ],
+            rpm: self.rpm,
+        }
+    }
+
+    fn values(&self) -> [(&'static str, Option<f64>); 9] {
+        [
+            ("t_s", Some(self.t_s)),
+            ("rudder_deg", self.rudder_deg),
+            ("stern_deg", self.stern_deg),
+            ("bow_deg", self.bow_deg),
+            ("plane1_deg", self.plane1_deg),
+            ("plane2_deg", self.plane2_deg),
+            ("plane3_deg", self.plane3_deg),
+            ("plane4_deg", self.plane4_deg),
+            ("rpm", self.rpm),
+        ]
+    }
+}
+
+/// Reads a schedule file, reporting every problem with file, line and key.
+pub fn read_schedule(path: &Path) -> Result<Vec<ScheduleStepSpec>, CommandError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CommandError::Input(format!("{name}: cannot read the schedule: {e}")))?;
+    let steps: Vec<serde_saphyr::Spanned<ScheduleStepSpec>> = serde_saphyr::from_str(&text)
+        .map_err(|e| CommandError::Input(format!("{name}: {e}")))?;
+    let mut problems = Vec::new();
+    for (i, s) in steps.iter().enumerate() {
+        let at = &s.referenced;
+        for (key, v) in s.value.values() {
+            if let Some(v) = v {
+                if !v.is_finite() {
+                    problems.push(format!(
+                        "{name}:{}:{}: [{i}].{key}: expected a finite number, found {v}",
+                        at.line(),
+                        at.column()
+                    ));
+                }
+            }
+        }
+        if s.value.t_s < 0.0 {
+            problems.push(format!(
+                "{name}:{}:{}: [{i}].t_s: expected a time >= 0 s, found {}",
+                at.line(),
+                at.column(),
+                s.value.t_s
+            ));
+        }
+    }
+    if problems.is_empty() {
+        Ok(steps.into_iter().map(|s| s.value).collect())
+    } else {
+        Err(CommandError::Input(problems.join("\n")))
+    }
+}
+
+/// The record written to `run.json`.
+#[derive(Debug, Serialize)]
+pub struct RunRecord<'a> {
+    pub subsim_version: &'static str,
+    pub vessel_name: &'a str,
+    pub vessel_file: String,
+    pub vessel_sha256: &'a str,
+    pub inputs: &'a SimulateOptions,
+    pub schedule: &'a [ScheduleStepSpec],
+    pub model: ModelOptions,
+    pub solver: SolverRecord,
+    pub ndot_max_rpm_s: f64,
+    pub q_max_nm: f64,
+    pub initial_rpm: f64,
+    pub outcome: Outcome,
+    pub t_end_s: f64,
+    pub counters: Counters,
+    pub switches: Vec<SwitchRecord>,
+    pub samples: u64,
+}
+
+/// Solver settings as written to `run.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SolverRecord {
+    pub method: &'static str,
+    pub rtol: Option<f64>,
+    pub atol: Option<Vec<f64>>,
+    pub h_max_s: Option<f64>,
+    pub fixed_step_s: Option<f64>,
+    pub max_steps: usize,
+}
+
+/// What a finished `simulate` reports to the caller.
+#[derive(Debug)]
+pub struct SimulateReport {
+    pub outcome: Outcome,
+    pub counters: Counters,
+    pub samples: u64,
+    pub warnings: Vec<String>,
+}
+
+fn input(msg: String) -> CommandError {
+    CommandError::Input(msg)
+}
+
+/// Runs `subsim simulate`.
+pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandError> {
+    for (key, v, ok) in [
+        ("--speed-kn", opts.speed_kn, opts.speed_kn >= 0.0),
+        ("--duration-s", opts.duration_s, opts.duration_s > 0.0),
+        ("--depth-m", opts.depth_m, true),
+        ("--sample-s", opts.sample_s, opts.sample_s > 0.0),
+        ("--rtol", opts.rtol, opts.rtol > 0.0),
+    ] {
+        if !v.is_finite() || !ok {
+            return Err(input(format!("{key}: invalid value {v}")));
+        }
+    }
+    let LoadedVessel { vessel, warnings, sha256, .. } =
+        load_vessel(&opts.vessel).map_err(|e| input(e.to_string()))?;
+    let schedule = match &opts.schedule {
+        Some(p) => read_schedule(p)?,
+        None => Vec::new(),
+    };
+
+    let u0 = opts.speed_kn * KNOT;
+    let initial = straight_and_level(&vessel, u0, opts.depth_m, None);
+    let n0 = initial[17];
+    let initial_commands = Commands { n: n0, ..Commands::default() };
+    let from_start = CommandChange {
+        rudder: opts.rudder_deg.map(f64::to_radians),
+        stern: opts.stern_deg.map(f64::to_radians),
+        bow: opts.bow_deg.map(f64::to_radians),
+        planes: [None; 4],
+        rpm: opts.rpm,
+    };
+    let mut steps = vec![(0.0, from_start)];
+    steps.extend(schedule.iter().map(|s| (s.t_s, s.change())));
+    let config = vessel.data.control_surfaces.stern_configuration;
+    let mut control = Schedule::new(config, initial_commands, steps);
+
+    let solver_options = match opts.fixed_step_s {
+        Some(h) if h > 0.0 && h.is_finite() => crate::physics::integrator::SolverOptions {
+            method: crate::physics::integrator::Method::Fixed { h },
+            max_steps: solver::MAX_STEPS,
+        },
+        Some(h) => return Err(input(format!("--fixed-step-s: invalid value {h}"))),
+        None => solver::adaptive(opts.rtol, solver::ATOL_SCALE, solver::H_MAX),
+    };
+    let q_max = opts.max_torque_knm.map(|q| q * 1000.0);
+    for (key, v) in [("--max-torque-knm", opts.max_torque_knm), ("--max-rpm-rate", opts.max_rpm_rate)] {
+        if let Some(v) = v {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(input(format!("{key}: expected a positive number, found {v}")));
+            }
+        }
+    }
+    let setup = RunSetup {
+        initial,
+        duration: opts.duration_s,
+        sample_interval: opts.sample_s,
+        options: ModelOptions {
+            cross_flow: !opts.no_cross_flow,
+            vortex: !opts.no_vortex,
+            ..ModelOptions::default()
+        },
+        solver: solver_options,
+        ndot_max: opts.max_rpm_rate,
+        q_max,
+        limits: ValidityLimits::default(),
+    };
+
+    std::fs::create_dir_all(&opts.out).map_err(|e| {
+        CommandError::Output(OutputError::Io { path: opts.out.clone(), source: e })
+    })?;
+    let mut csv = CsvTraceWriter::create(opts.out.join("trace.csv"))?;
+    let mut mcap = McapTraceWriter::create(opts.out.join("trace.mcap"))?;
+    let mut write_error: Option<OutputError> = None;
+    let mut samples = 0u64;
+    let summary = simulate(&vessel, &setup, &mut control, &mut |s| {
+        if write_error.is_none() {
+            let r = csv.write_sample(s).and_then(|_| mcap.write_sample(s));
+            if let Err(e) = r {
+                write_error = Some(e);
+            }
+        }
+        samples += 1;
+    });
+    if let Some(e) = write_error {
+        return Err(e.into());
+    }
+    csv.commit()?;
+    mcap.commit()?;
+
+    let solver_record = match setup.solver.method {
+        crate::physics::integrator::Method::Adaptive { rtol, atol, h_max, .. } => SolverRecord {
+            method: "dormand_prince_5_4",
+            rtol: Some(rtol),
+            atol: Some(atol.iter().copied().collect()),
+            h_max_s: Some(h_max),
+            fixed_step_s: None,
+            max_steps: setup.solver.max_steps,
+        },
+        crate::physics::integrator::Method::Fixed { h } => SolverRecord {
+            method: "dormand_prince_5_fixed",
+            rtol: None,
+            atol: None,
+            h_max_s: None,
+            fixed_step_s: Some(h),
+            max_steps: setup.solver.max_steps,
+        },
+    };
+    let record = RunRecord {
+        subsim_version: env!("CARGO_PKG_VERSION"),
+        vessel_name: &vessel.data.name,
+        vessel_file: opts.vessel.display().to_string(),
+        vessel_sha256: &sha256,
+        inputs: opts,
+        schedule: &schedule,
+        model: setup.options,
+        solver: solver_record,
+        ndot_max_rpm_s: setup.ndot_max.unwrap_or(vessel.data.propeller.ndot_max_rpm_s),
+        q_max_nm: setup.q_max.unwrap_or(vessel.data.propeller.q_max),
+        initial_rpm: n0,
+        outcome: summary.outcome.clone(),
+        t_end_s: summary.t_end,
+        counters: summary.counters,
+        switches: summary.switches.clone(),
+        samples,
+    };
+    write_json_atomic(opts.out.join("run.json"), &record)?;
+    Ok(SimulateReport {
+        outcome: summary.outcome,
+        counters: summary.counters,
+        samples,
+        warnings: warnings.iter().map(|w| w.to_string()).collect(),
+    })
+}

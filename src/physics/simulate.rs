@@ -1,0 +1,257 @@
+//! The simulation loop (MODEL.md Sec. 13): segments between scheduled command switches with
+//! integrator restarts, state events located on the dense output, the sail-velocity history
+//! appended at accepted steps, events and segment ends, output samples on a fixed grid from the
+//! dense output, validity limits, and the run's outcome and work counters.
+//!
+//! What the commands are is decided by a [`Control`] (the manoeuvre); this loop only asks it for
+//! the next scheduled time and its state-event function, and tells it when either fires.
+
+use super::dynamics::{Commands, Model, ModelOptions};
+use super::integrator::{Counters, IntegrationError, OdeSystem, SolverOptions, Stepper};
+use super::sample::Sample;
+use super::state::{N_STATES, State, StateVector, idx};
+use super::vessel::Vessel;
+
+impl OdeSystem<N_STATES> for Model<'_> {
+    #[inline]
+    fn rhs(&self, t: f64, y: &StateVector) -> StateVector {
+        self.derivative(t, y)
+    }
+}
+
+/// The command logic of a manoeuvre: piecewise-constant commands changed at scheduled times and
+/// at zero crossings of a state-event function.
+pub trait Control {
+    /// The commands in force now.
+    fn commands(&self) -> Commands;
+    /// The first scheduled switch time strictly after `t`, if any.
+    fn next_switch(&self, t: f64) -> Option<f64>;
+    /// Called when the scheduled time `t` is reached.
+    fn on_switch(&mut self, t: f64, state: &State);
+    /// The state-event function g(t, y) whose zero crossing switches the commands, if any.
+    fn event(&self, _t: f64, _state: &State) -> Option<f64> {
+        None
+    }
+    /// Called at a located zero crossing of [`Control::event`].
+    fn on_event(&mut self, _t: f64, _state: &State) {}
+}
+
+/// Commands that never change.
+#[derive(Debug, Clone, Copy)]
+pub struct Constant(pub Commands);
+
+impl Control for Constant {
+    fn commands(&self) -> Commands {
+        self.0
+    }
+    fn next_switch(&self, _t: f64) -> Option<f64> {
+        None
+    }
+    fn on_switch(&mut self, _t: f64, _state: &State) {}
+}
+
+/// Depth limits beyond which the model is not valid or the run is of no further interest.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct ValidityLimits {
+    /// The run ends with [`Outcome::Surfaced`] when z0 rises above this depth [m].
+    pub surface_m: Option<f64>,
+    /// The run ends with [`Outcome::DepthLimit`] when z0 goes below this depth [m].
+    pub depth_m: Option<f64>,
+}
+
+/// One run's inputs besides the vessel and the control.
+#[derive(Debug, Clone)]
+pub struct RunSetup {
+    /// Initial state at t = 0.
+    pub initial: StateVector,
+    /// End time [s].
+    pub duration: f64,
+    /// Output sample interval [s] (samples at 0, dt, 2 dt, ..., and at the end time).
+    pub sample_interval: f64,
+    /// Model switches.
+    pub options: ModelOptions,
+    /// Integrator settings.
+    pub solver: SolverOptions<N_STATES>,
+    /// Largest rpm rate [rpm/s]; the data set's default when `None`.
+    pub ndot_max: Option<f64>,
+    /// Largest shaft torque [N m]; the data set's default when `None`.
+    pub q_max: Option<f64>,
+    /// Depth limits.
+    pub limits: ValidityLimits,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Outcome {
+    /// Reached the end time.
+    Completed,
+    /// z0 rose above the surface limit at `t`.
+    Surfaced { t: f64 },
+    /// z0 went below the depth limit at `t`.
+    DepthLimit { t: f64 },
+    /// The integration failed (non-finite state, step budget, step-size underflow).
+    Diverged { t: f64, reason: String },
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Completed => write!(f, "completed"),
+            Outcome::Surfaced { t } => write!(f, "surfaced at t = {t:.2} s"),
+            Outcome::DepthLimit { t } => write!(f, "depth limit at t = {t:.2} s"),
+            Outcome::Diverged { t, reason } => write!(f, "diverged at t = {t:.2} s: {reason}"),
+        }
+    }
+}
+
+/// A switch of the commands that happened during the run.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SwitchRecord {
+    /// Time [s].
+    pub t: f64,
+    /// `true` for a located state event, `false` for a scheduled switch.
+    pub event: bool,
+}
+
+/// What a run returns besides its samples.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RunSummary {
+    pub outcome: Outcome,
+    pub counters: Counters,
+    /// Every command switch, in time order.
+    pub switches: Vec<SwitchRecord>,
+    /// The time the run ended [s].
+    pub t_end: f64,
+}
+
+/// Event-location tolerance [s] (MODEL.md Sec. 13.4).
+const EVENT_TOL: f64 = 1e-7;
+
+/// Which located crossing ends or switches the run, earliest first.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Crossing {
+    Control,
+    Surface,
+    Depth,
+}
+
+/// Runs one manoeuvre, handing every output sample to `sink` in time order.
+///
+/// The run never panics on numerics: a failed integration ends as [`Outcome::Diverged`] with the
+/// samples up to that point delivered.
+pub fn simulate(
+    vessel: &Vessel,
+    setup: &RunSetup,
+    control: &mut dyn Control,
+    sink: &mut dyn FnMut(&Sample),
+) -> RunSummary {
+    let mut model = Model::new(vessel, setup.options, control.commands(), &setup.initial);
+    if let Some(n) = setup.ndot_max {
+        model.shaft.ndot_max = n;
+    }
+    if let Some(q) = setup.q_max {
+        model.shaft.q_max = q;
+    }
+    let mut stepper = Stepper::new(setup.solver.clone());
+    let t_end = setup.duration;
+    let dt = setup.sample_interval;
+    let mut switches = Vec::new();
+
+    let mut t = 0.0;
+    let mut y = setup.initial;
+    sink(&Sample::from_state(vessel, 0.0, &y));
+    // Samples at k dt for k = 0 .. n_samples - 1, the last one clipped to the end time.
+    let n_samples = (t_end / dt - 1e-9).ceil().max(0.0) as usize + 1;
+    let sample_time = |k: usize| (k as f64 * dt).min(t_end);
+    let mut next_sample = 1usize;
+
+    stepper.start(&model, t, y);
+    let outcome = loop {
+        if t >= t_end {
+            break Outcome::Completed;
+        }
+        let t_switch = control.next_switch(t).filter(|&ts| ts < t_end);
+        let t_stop = t_switch.unwrap_or(t_end);
+        if let Err(e) = stepper.step(&model, t_stop) {
+            let t_fail = match e {
+                IntegrationError::NonFinite { t }
+                | IntegrationError::StepBudget { t, .. }
+                | IntegrationError::StepSizeUnderflow { t } => t,
+            };
+            break Outcome::Diverged { t: t_fail, reason: e.to_string() };
+        }
+        let (t_old, t_new) = (stepper.t_prev(), stepper.t());
+
+        // Earliest located crossing of the control event and the validity limits on this step.
+        let mut first: Option<(f64, Crossing)> = None;
+        let mut consider = |tc: Option<f64>, kind: Crossing| {
+            if let Some(tc) = tc {
+                if first.is_none_or(|(t0, _)| tc < t0) {
+                    first = Some((tc, kind));
+                }
+            }
+        };
+        if control.event(t_old, &State::from_vector(stepper.y_prev())).is_some() {
+            let ctl: &dyn Control = control;
+            consider(
+                stepper.locate(
+                    |tt, yy| ctl.event(tt, &State::from_vector(yy)).unwrap_or(1.0),
+                    EVENT_TOL,
+                ),
+                Crossing::Control,
+            );
+        }
+        if let Some(zs) = setup.limits.surface_m {
+            consider(stepper.locate(|_, yy| yy[idx::Z0] - zs, EVENT_TOL), Crossing::Surface);
+        }
+        if let Some(zd) = setup.limits.depth_m {
+            consider(stepper.locate(|_, yy| zd - yy[idx::Z0], EVENT_TOL), Crossing::Depth);
+        }
+
+        let t_reached = first.map_or(t_new, |(tc, _)| tc);
+        while next_sample < n_samples && sample_time(next_sample) <= t_reached {
+            let ts = sample_time(next_sample);
+            let ys = if ts == t_new { *stepper.y() } else { stepper.dense(ts) };
+            sink(&Sample::from_state(vessel, ts, &ys));
+            next_sample += 1;
+        }
+
+        match first {
+            Some((tc, kind)) => {
+                let yc = stepper.dense(tc);
+                model.record(tc, &yc);
+                t = tc;
+                y = yc;
+                match kind {
+                    Crossing::Surface => break Outcome::Surfaced { t: tc },
+                    Crossing::Depth => break Outcome::DepthLimit { t: tc },
+                    Crossing::Control => {
+                        control.on_event(tc, &State::from_vector(&y));
+                        switches.push(SwitchRecord { t: tc, event: true });
+                        model.commands = control.commands();
+                        stepper.start(&model, t, y);
+                    }
+                }
+            }
+            None => {
+                t = t_new;
+                y = *stepper.y();
+                model.record(t, &y);
+                if Some(t) == t_switch {
+                    control.on_switch(t, &State::from_vector(&y));
+                    switches.push(SwitchRecord { t, event: false });
+                    model.commands = control.commands();
+                    stepper.start(&model, t, y);
+                }
+            }
+        }
+    };
+    // A run ended early delivers its last state as a final sample.
+    if !matches!(outcome, Outcome::Completed | Outcome::Diverged { .. })
+        && sample_time(next_sample - 1) < t
+    {
+        sink(&Sample::from_state(vessel, t, &y));
+    }
+    RunSummary { outcome, counters: stepper.counters(), switches, t_end: t }
+}
