@@ -18,11 +18,13 @@
 
 mod atomic;
 pub mod channels;
+mod csv_trace;
 
 use std::path::{Path, PathBuf};
 
 pub use atomic::{AtomicFile, write_atomic, write_json_atomic};
 pub use channels::{CHANNELS, CSV_HEADER, Channel};
+pub use csv_trace::{CsvTraceWriter, parse_trace_csv, read_trace_csv};
 
 use crate::physics::sample::Sample;
 

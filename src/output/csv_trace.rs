@@ -1,0 +1,500 @@
+//! `trace.csv`: one header line ([`CSV_HEADER`]) and one row per sample, columns as in
+//! [`CHANNELS`], in file units (deg, deg/s), numbers in shortest round-trip form ([`Num`]).
+//!
+//! The reader accepts the same layout at any precision (the reference series use 6 significant
+//! digits), `\n` or `\r\n` line ends, a UTF-8 byte-order mark, surrounding blanks in fields and
+//! blank lines; anything else is an error naming file, line and column.
+
+use std::fs::File;
+use std::io::{BufRead, BufReader, Write};
+use std::path::Path;
+
+use super::atomic::AtomicFile;
+use super::channels::{CHANNELS, CSV_HEADER, Num};
+use super::{OutputError, TraceSink};
+use crate::physics::sample::Sample;
+
+/// Streams samples to a trace CSV; the file appears under its name on [`finish`](TraceSink::finish)
+/// (or [`commit`](Self::commit)).
+#[derive(Debug)]
+pub struct CsvTraceWriter {
+    file: AtomicFile,
+    rows: u64,
+}
+
+impl CsvTraceWriter {
+    /// Start writing `path` (no fsync on commit).
+    pub fn create(path: impl AsRef<Path>) -> Result<Self, OutputError> {
+        Self::from_file(AtomicFile::create(path)?)
+    }
+
+    /// Write into an already opened atomic file (e.g. one with `sync_on_commit(true)`).
+    pub fn from_file(mut file: AtomicFile) -> Result<Self, OutputError> {
+        writeln!(file, "{CSV_HEADER}").map_err(|e| OutputError::io(file.path(), "write", e))?;
+        Ok(CsvTraceWriter { file, rows: 0 })
+    }
+
+    /// The final path.
+    pub fn path(&self) -> &Path {
+        self.file.path()
+    }
+
+    /// Rows written so far.
+    pub fn rows(&self) -> u64 {
+        self.rows
+    }
+
+    /// Append one row.
+    pub fn write_sample(&mut self, s: &Sample) -> Result<(), OutputError> {
+        self.write_row(s).map_err(|e| {
+            OutputError::io(self.file.path(), format!("write row {}", self.rows + 1), e)
+        })?;
+        self.rows += 1;
+        Ok(())
+    }
+
+    fn write_row(&mut self, s: &Sample) -> std::io::Result<()> {
+        for (i, c) in CHANNELS.iter().enumerate() {
+            if i > 0 {
+                self.file.write_all(b",")?;
+            }
+            write!(self.file, "{}", Num(c.value(s)))?;
+        }
+        self.file.write_all(b"\n")
+    }
+
+    /// Flush and move the file into place.
+    pub fn commit(self) -> Result<(), OutputError> {
+        self.file.commit()
+    }
+}
+
+impl TraceSink for CsvTraceWriter {
+    fn write(&mut self, s: &Sample) -> Result<(), OutputError> {
+        self.write_sample(s)
+    }
+
+    fn finish(self: Box<Self>) -> Result<(), OutputError> {
+        (*self).commit()
+    }
+}
+
+/// Read a trace CSV (the layout [`CsvTraceWriter`] writes) into SI samples.
+pub fn read_trace_csv(path: impl AsRef<Path>) -> Result<Vec<Sample>, OutputError> {
+    let path = path.as_ref();
+    let file = File::open(path).map_err(|e| OutputError::io(path, "open", e))?;
+    parse_trace_csv(BufReader::new(file), path)
+}
+
+/// Parse a trace CSV from `reader`; `origin` is the file name used in error messages.
+pub fn parse_trace_csv<R: BufRead>(
+    mut reader: R,
+    origin: &Path,
+) -> Result<Vec<Sample>, OutputError> {
+    let mut samples = Vec::new();
+    let mut line = String::new();
+    let mut line_no = 0usize;
+    let mut header_seen = false;
+    loop {
+        line.clear();
+        line_no += 1;
+        let n = reader
+            .read_line(&mut line)
+            .map_err(|e| OutputError::io(origin, format!("read line {line_no}"), e))?;
+        if n == 0 {
+            break;
+        }
+        let mut text = line.trim_end_matches(['\n', '\r']);
+        if line_no == 1 {
+            text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        }
+        if text.trim().is_empty() {
+            continue;
+        }
+        if header_seen {
+            samples.push(parse_row(text, origin, line_no)?);
+        } else {
+            check_header(text, origin, line_no)?;
+            header_seen = true;
+        }
+    }
+    if header_seen {
+        Ok(samples)
+    } else {
+        Err(OutputError::EmptyCsv {
+            path: origin.to_path_buf(),
+        })
+    }
+}
+
+fn csv_error(origin: &Path, line: usize, column: &str, message: String) -> OutputError {
+    OutputError::Csv {
+        path: origin.to_path_buf(),
+        line,
+        column: column.to_string(),
+        message,
+    }
+}
+
+fn check_header(text: &str, origin: &Path, line: usize) -> Result<(), OutputError> {
+    let mut found = text.split(',').map(str::trim);
+    for (i, expected) in CHANNELS.iter().map(|c| c.name).enumerate() {
+        match found.next() {
+            Some(name) if name == expected => {}
+            Some(name) => {
+                return Err(csv_error(
+                    origin,
+                    line,
+                    expected,
+                    format!(
+                        "header column {} is `{name}`, expected `{expected}` (the header must be `{CSV_HEADER}`)",
+                        i + 1
+                    ),
+                ));
+            }
+            None => {
+                return Err(csv_error(
+                    origin,
+                    line,
+                    expected,
+                    format!(
+                        "header ends after {i} columns, expected `{expected}` next (the header must be `{CSV_HEADER}`)"
+                    ),
+                ));
+            }
+        }
+    }
+    if let Some(extra) = found.next() {
+        return Err(csv_error(
+            origin,
+            line,
+            extra,
+            format!(
+                "unexpected header column {} after `Q_Nm` (the header must be `{CSV_HEADER}`)",
+                CHANNELS.len() + 1
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn parse_row(text: &str, origin: &Path, line: usize) -> Result<Sample, OutputError> {
+    let mut s = Sample::default();
+    let mut fields = text.split(',');
+    for (i, channel) in CHANNELS.iter().enumerate() {
+        let Some(raw) = fields.next() else {
+            return Err(csv_error(
+                origin,
+                line,
+                channel.name,
+                format!(
+                    "missing: the row has {i} fields, expected {}",
+                    CHANNELS.len()
+                ),
+            ));
+        };
+        let field = raw.trim();
+        if field.is_empty() {
+            return Err(csv_error(
+                origin,
+                line,
+                channel.name,
+                "empty field".to_string(),
+            ));
+        }
+        let v: f64 = field.parse().map_err(|_| {
+            csv_error(
+                origin,
+                line,
+                channel.name,
+                format!("`{field}` is not a number"),
+            )
+        })?;
+        channel.set_value(&mut s, v);
+    }
+    let extra = fields.count();
+    if extra > 0 {
+        return Err(csv_error(
+            origin,
+            line,
+            "Q_Nm",
+            format!(
+                "the row has {} fields, expected {} (extra fields after this last column)",
+                CHANNELS.len() + extra,
+                CHANNELS.len()
+            ),
+        ));
+    }
+    Ok(s)
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::output::atomic::tests::scratch_dir;
+
+    /// xorshift64*: a deterministic, dependency-free source of test values.
+    pub(crate) struct Rng(u64);
+
+    impl Rng {
+        pub(crate) fn next_f64(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
+            (bits >> 11) as f64 / (1u64 << 53) as f64
+        }
+        /// A value of random sign with magnitude spread over 10^-8 .. 10^6.
+        fn wide(&mut self) -> f64 {
+            let sign = if self.next_f64() < 0.5 { -1.0 } else { 1.0 };
+            sign * 10f64.powf(self.next_f64() * 14.0 - 8.0)
+        }
+    }
+
+    pub(crate) fn random_samples(seed: u64, n: usize) -> Vec<Sample> {
+        let mut rng = Rng(seed);
+        (0..n)
+            .map(|k| {
+                let mut s = Sample::default();
+                for c in CHANNELS.iter().skip(1) {
+                    c.set_value(&mut s, rng.wide());
+                }
+                s.t = k as f64 * 0.5;
+                s
+            })
+            .collect()
+    }
+
+    fn write_csv(path: &Path, samples: &[Sample]) {
+        let mut w = CsvTraceWriter::create(path).expect("create");
+        for s in samples {
+            w.write_sample(s).expect("write");
+        }
+        assert_eq!(w.rows(), samples.len() as u64);
+        w.commit().expect("commit");
+    }
+
+    fn assert_close(a: f64, b: f64, rel: f64, what: &str) {
+        let scale = a.abs().max(b.abs());
+        assert!(
+            (a - b).abs() <= rel * scale || a.to_bits() == b.to_bits(),
+            "{what}: {a:e} vs {b:e}"
+        );
+    }
+
+    #[test]
+    fn header_line_is_exact() {
+        let dir = scratch_dir("csv_header");
+        let path = dir.join("trace.csv");
+        write_csv(&path, &[]);
+        let text = std::fs::read_to_string(&path).expect("read");
+        assert_eq!(
+            text,
+            "t_s,x0_m,y0_m,z0_m,phi_deg,theta_deg,psi_deg,u_mps,v_mps,w_mps,p_degps,q_degps,\
+             r_degps,delta1_deg,delta2_deg,delta3_deg,delta4_deg,deltab_deg,n_rpm,V_mps,dr_deg,\
+             ds_deg,beta_deg,J,T_N,Q_Nm\n"
+        );
+        assert!(read_trace_csv(&path).expect("read back").is_empty());
+    }
+
+    #[test]
+    fn rows_are_in_file_units() {
+        let dir = scratch_dir("csv_units");
+        let path = dir.join("trace.csv");
+        let s = Sample {
+            t: 0.5,
+            z0: 200.0,
+            psi: std::f64::consts::PI,
+            q: -std::f64::consts::FRAC_PI_2,
+            n: 49.875,
+            ..Sample::default()
+        };
+        write_csv(&path, &[s]);
+        let text = std::fs::read_to_string(&path).expect("read");
+        let row = text.lines().nth(1).expect("one row");
+        assert_eq!(
+            row,
+            "0.5,0,0,200,0,0,180,0,0,0,0,-90,0,0,0,0,0,0,49.875,0,0,0,0,0,0,0"
+        );
+    }
+
+    #[test]
+    fn round_trip_within_1e_12_relative() {
+        let dir = scratch_dir("csv_round_trip");
+        let path = dir.join("trace.csv");
+        let mut samples = random_samples(0x5eed, 500);
+        samples.push(Sample {
+            t: 1e6,
+            phi: -0.0,
+            n: f64::NAN,
+            thrust: f64::INFINITY,
+            ..Sample::default()
+        });
+        write_csv(&path, &samples);
+        let back = read_trace_csv(&path).expect("read back");
+        assert_eq!(back.len(), samples.len());
+        for (k, (a, b)) in samples.iter().zip(&back).enumerate() {
+            for c in &CHANNELS {
+                let (x, y) = (c.si(a), c.si(b));
+                if x.is_nan() {
+                    assert!(y.is_nan(), "row {k} {}", c.name);
+                } else {
+                    assert_close(x, y, 1e-12, &format!("row {k} {}", c.name));
+                }
+            }
+        }
+        // Non-angle channels are bit-exact; angles only pass through one deg<->rad rounding.
+        assert_eq!(back[3].x0.to_bits(), samples[3].x0.to_bits());
+    }
+
+    #[test]
+    fn two_writes_are_byte_identical() {
+        let dir = scratch_dir("csv_determinism");
+        let samples = random_samples(42, 200);
+        let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+        write_csv(&a, &samples);
+        write_csv(&b, &samples);
+        let (a, b) = (std::fs::read(a).expect("a"), std::fs::read(b).expect("b"));
+        assert!(!a.is_empty());
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn unfinished_writer_leaves_nothing() {
+        let dir = scratch_dir("csv_unfinished");
+        let path = dir.join("trace.csv");
+        {
+            let mut w: Box<dyn TraceSink> = Box::new(CsvTraceWriter::create(&path).expect("c"));
+            for s in random_samples(1, 50) {
+                w.write(&s).expect("write");
+            }
+        }
+        assert!(!path.exists());
+        assert_eq!(std::fs::read_dir(&dir).expect("dir").count(), 0);
+    }
+
+    fn parse(text: &str) -> Result<Vec<Sample>, OutputError> {
+        parse_trace_csv(text.as_bytes(), Path::new("ref/case.csv"))
+    }
+
+    fn row_of(values: &[&str]) -> String {
+        values.join(",")
+    }
+
+    fn zeros(n: usize) -> Vec<&'static str> {
+        vec!["0"; n]
+    }
+
+    #[test]
+    fn reads_reference_style_text() {
+        let mut row = zeros(26);
+        row[0] = "0.5";
+        row[6] = "6.13028e-05";
+        row[18] = "49.8756";
+        let text = format!("\u{feff}{CSV_HEADER}\r\n{}\r\n\r\n", row_of(&row));
+        let samples = parse(&text).expect("parse");
+        assert_eq!(samples.len(), 1);
+        assert_eq!(samples[0].t, 0.5);
+        assert_eq!(samples[0].n, 49.8756);
+        assert_close(samples[0].psi, 6.13028e-05f64.to_radians(), 1e-15, "psi");
+        // no trailing newline, blanks around fields
+        let text = format!("{CSV_HEADER}\n {} ", row_of(&zeros(26)));
+        assert_eq!(parse(&text).expect("parse").len(), 1);
+    }
+
+    fn message(r: Result<Vec<Sample>, OutputError>) -> String {
+        match r {
+            Ok(v) => panic!("expected an error, parsed {} samples", v.len()),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn reader_errors_name_file_line_and_column() {
+        let good = row_of(&zeros(26));
+
+        let mut bad = zeros(26);
+        bad[6] = "abc";
+        let text = format!("{CSV_HEADER}\n{good}\n{}\n", row_of(&bad));
+        assert_eq!(
+            message(parse(&text)),
+            "ref/case.csv:3: column `psi_deg`: `abc` is not a number"
+        );
+
+        let mut empty = zeros(26);
+        empty[25] = "";
+        let text = format!("{CSV_HEADER}\n{}\n", row_of(&empty));
+        assert_eq!(
+            message(parse(&text)),
+            "ref/case.csv:2: column `Q_Nm`: empty field"
+        );
+
+        let text = format!("{CSV_HEADER}\n{}\n", row_of(&zeros(24)));
+        assert_eq!(
+            message(parse(&text)),
+            "ref/case.csv:2: column `T_N`: missing: the row has 24 fields, expected 26"
+        );
+
+        let text = format!("{CSV_HEADER}\n{}\n", row_of(&zeros(28)));
+        assert_eq!(
+            message(parse(&text)),
+            "ref/case.csv:2: column `Q_Nm`: the row has 28 fields, expected 26 (extra fields \
+             after this last column)"
+        );
+    }
+
+    #[test]
+    fn header_errors_say_what_was_expected() {
+        let renamed = CSV_HEADER.replace("psi_deg", "psi");
+        let m = message(parse(&format!("{renamed}\n")));
+        assert!(
+            m.starts_with(
+                "ref/case.csv:1: column `psi_deg`: header column 7 is `psi`, expected `psi_deg`"
+            ),
+            "{m}"
+        );
+
+        let short = CSV_HEADER.trim_end_matches(",Q_Nm");
+        let m = message(parse(&format!("{short}\n")));
+        assert!(
+            m.starts_with("ref/case.csv:1: column `Q_Nm`: header ends after 25 columns"),
+            "{m}"
+        );
+
+        let long = format!("{CSV_HEADER},extra");
+        let m = message(parse(&format!("{long}\n")));
+        assert!(
+            m.starts_with("ref/case.csv:1: column `extra`: unexpected header column 27"),
+            "{m}"
+        );
+
+        // The legacy layout is not a trace CSV.
+        let m = message(parse("# t[s] x0[m] y0[m]\n"));
+        assert!(m.starts_with("ref/case.csv:1: column `t_s`:"), "{m}");
+
+        assert_eq!(
+            message(parse("\n\n")),
+            format!("ref/case.csv: empty file, expected the header line `{CSV_HEADER}`")
+        );
+    }
+
+    #[test]
+    fn missing_file_is_an_error_naming_it() {
+        let dir = scratch_dir("csv_missing");
+        let path = dir.join("nope.csv");
+        let err = read_trace_csv(&path).expect_err("missing");
+        assert_eq!(err.path(), path);
+        assert!(err.to_string().contains("nope.csv: cannot open"), "{err}");
+    }
+
+    #[test]
+    fn invalid_utf8_is_an_error_naming_the_line() {
+        let mut bytes = format!("{CSV_HEADER}\n").into_bytes();
+        bytes.extend_from_slice(b"0,\xff\n");
+        let err = parse_trace_csv(bytes.as_slice(), Path::new("x.csv")).expect_err("utf8");
+        assert!(
+            err.to_string().starts_with("x.csv: cannot read line 2"),
+            "{err}"
+        );
+    }
+}
