@@ -19,12 +19,14 @@
 mod atomic;
 pub mod channels;
 mod csv_trace;
+mod mcap_trace;
 
 use std::path::{Path, PathBuf};
 
 pub use atomic::{AtomicFile, write_atomic, write_json_atomic};
 pub use channels::{CHANNELS, CSV_HEADER, Channel};
 pub use csv_trace::{CsvTraceWriter, parse_trace_csv, read_trace_csv};
+pub use mcap_trace::{McapTraceWriter, TOPICS};
 
 use crate::physics::sample::Sample;
 
