@@ -3,4 +3,5 @@
 //! Data flows one way: vessel data -> model (forces) -> integrator -> manoeuvres -> metrics ->
 //! campaign -> comparison -> output -> report.
 
+pub mod dataset;
 pub mod physics;

@@ -315,8 +315,11 @@ impl Vessel {
     }
 }
 
-/// The matrix A of MODEL.md Sec. 3.1 (Eq 5.19 with decision 9).
-fn inertia_matrix(
+/// The matrix A of MODEL.md Sec. 3.1 (Eq 5.19 with decision 9). `m`, `i_diag` (Ixx, Iyy, Izz),
+/// `i_prod` (Ixy, Izx, Iyz) and `p3..p5` are those of [`Vessel`]; of `d` only `cg` and the
+/// acceleration derivatives in `hydro` are read (the loader uses it to check DATASET.md Sec. 5
+/// rule 5 before the rest of the data set is known to be valid).
+pub fn inertia_matrix(
     d: &VesselData,
     m: f64,
     i_diag: [f64; 3],
