@@ -252,7 +252,11 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
     };
 
     std::fs::create_dir_all(&opts.out).map_err(|e| {
-        CommandError::Output(OutputError::Io { path: opts.out.clone(), source: e })
+        CommandError::Output(OutputError::Io {
+            path: opts.out.clone(),
+            action: "cannot create the output folder".into(),
+            source: e,
+        })
     })?;
     let mut csv = CsvTraceWriter::create(opts.out.join("trace.csv"))?;
     let mut mcap = McapTraceWriter::create(opts.out.join("trace.mcap"))?;

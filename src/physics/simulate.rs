@@ -177,7 +177,8 @@ pub fn simulate(
             let t_fail = match e {
                 IntegrationError::NonFinite { t }
                 | IntegrationError::StepBudget { t, .. }
-                | IntegrationError::StepSizeUnderflow { t } => t,
+                | IntegrationError::StepSizeUnderflow { t }
+                | IntegrationError::InvalidRequest { t, .. } => t,
             };
             break Outcome::Diverged { t: t_fail, reason: e.to_string() };
         }
