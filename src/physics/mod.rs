@@ -8,6 +8,7 @@
 //! - [`sample`]: the 26 output channels.
 
 pub mod coefficients;
+pub mod integrator;
 pub mod roots;
 pub mod sample;
 pub mod state;
