@@ -159,3 +159,6 @@ pub enum IntegrationError {
     #[error("invalid integrator request at t = {t} s: {reason}")]
     InvalidRequest { t: f64, reason: &'static str },
 }
+
+#[cfg(test)]
+mod tests;
