@@ -17,8 +17,8 @@ const SAFETY: f64 = 0.9;
 const FACTOR_MIN: f64 = 0.2;
 const FACTOR_MAX: f64 = 10.0;
 const BETA: f64 = 0.04;
-/// 1 / (embedded order + 1) = 1/5 for the 5(4) pair.
-const EXPONENT: f64 = 0.2;
+/// 1 / (embedded order + 1): the error estimate is O(h^5) for the 5(4) pair.
+const EXPONENT: f64 = 1.0 / (TABLEAU.embedded_order as f64 + 1.0);
 const ALPHA: f64 = EXPONENT - 0.75 * BETA;
 /// err_prev after a restart and lower bound for it (as in DOPRI5).
 const ERR_PREV_FLOOR: f64 = 1e-4;

@@ -125,8 +125,9 @@ fn fixed_steps_converge_with_order_5() {
         .iter()
         .map(|&h| solve(&LOGISTIC, SolverOptions::fixed(h)).1.steps)
         .collect();
+    let expected = f64::from(DORMAND_PRINCE_54.order);
     for order in log2_ratios(&osc).into_iter().chain(log2_ratios(&logistic)) {
-        assert_abs_diff_eq!(order, 5.0, epsilon = 0.15);
+        assert_abs_diff_eq!(order, expected, epsilon = 0.15);
     }
 }
 
