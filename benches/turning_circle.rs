@@ -5,7 +5,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use subsim::commands::bench::run_turning_circle;
 
 fn turning_circle(c: &mut Criterion) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/coefficients/flipper_topolino.yaml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/coefficients/flipper_topolino.yaml"
+    );
     let vessel = subsim::dataset::load_vessel(std::path::Path::new(path))
         .expect("shipped vessel loads")
         .vessel;

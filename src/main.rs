@@ -11,7 +11,11 @@ use subsim::commands::simulate::{SimulateOptions, run_simulate};
 use subsim::physics::simulate::Outcome;
 
 #[derive(Parser)]
-#[command(name = "subsim", version, about = "Submarine manoeuvring simulator and requirement-campaign runner")]
+#[command(
+    name = "subsim",
+    version,
+    about = "Submarine manoeuvring simulator and requirement-campaign runner"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -147,12 +151,16 @@ fn simulate(a: SimulateArgs) -> Result<u8, CommandError> {
 }
 
 fn bench(a: BenchArgs) -> Result<u8, CommandError> {
-    let loaded = subsim::dataset::load_vessel(&a.vessel).map_err(|e| CommandError::Input(e.to_string()))?;
+    let loaded =
+        subsim::dataset::load_vessel(&a.vessel).map_err(|e| CommandError::Input(e.to_string()))?;
     let r = subsim::commands::bench::bench_turning_circle(&loaded.vessel, a.iterations);
     println!(
         "turning circle 400 s, 5 kn, rudder -20 deg, default tolerances: {} iterations, min {:.4} ms, max {:.4} ms, {} samples, {} steps ({} rejected)",
         r.iterations, r.min_ms, r.max_ms, r.samples, r.counters.steps, r.counters.rejected
     );
-    println!("turning_circle_400s median_ms={:.4} rhs_evals={}", r.median_ms, r.counters.rhs_evals);
+    println!(
+        "turning_circle_400s median_ms={:.4} rhs_evals={}",
+        r.median_ms, r.counters.rhs_evals
+    );
     Ok(0)
 }

@@ -14,7 +14,9 @@ fn root() -> PathBuf {
 
 /// A reference CSV as rows of the 26 channels (trace.csv units: deg, deg/s).
 fn read_reference(name: &str) -> Vec<[f64; 26]> {
-    let path = root().join("reference/flipper_topolino").join(format!("{name}.csv"));
+    let path = root()
+        .join("reference/flipper_topolino")
+        .join(format!("{name}.csv"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
     let header = lines.next().unwrap();
@@ -40,14 +42,19 @@ struct Errors {
 
 fn compare(run: &[Sample], reference: &[[f64; 26]]) -> Errors {
     assert_eq!(run.len(), reference.len(), "sample count");
-    let mut e = Errors { position_excess_m: f64::NEG_INFINITY, ..Errors::default() };
+    let mut e = Errors {
+        position_excess_m: f64::NEG_INFINITY,
+        ..Errors::default()
+    };
     let mut distance = 0.0;
     let mut prev: Option<[f64; 3]> = None;
     for (s, r) in run.iter().zip(reference) {
         assert!((s.t - r[0]).abs() < 1e-9, "time grid {} vs {}", s.t, r[0]);
         let pos = [r[1], r[2], r[3]];
         if let Some(p) = prev {
-            distance += ((pos[0] - p[0]).powi(2) + (pos[1] - p[1]).powi(2) + (pos[2] - p[2]).powi(2)).sqrt();
+            distance +=
+                ((pos[0] - p[0]).powi(2) + (pos[1] - p[1]).powi(2) + (pos[2] - p[2]).powi(2))
+                    .sqrt();
         }
         prev = Some(pos);
         let dp = ((s.x0 - r[1]).powi(2) + (s.y0 - r[2]).powi(2) + (s.z0 - r[3]).powi(2)).sqrt();
@@ -85,15 +92,27 @@ fn check(run: ThesisRun, linear: bool) {
         .vessel;
     let mut samples = Vec::new();
     let summary = thesis_run(&vessel, run, linear, &mut |s| samples.push(*s));
-    assert_eq!(summary.outcome, subsim::physics::simulate::Outcome::Completed);
+    assert_eq!(
+        summary.outcome,
+        subsim::physics::simulate::Outcome::Completed
+    );
     let name = format!("{}{}", run.id(), if linear { "_linear" } else { "" });
     let e = compare(&samples, &read_reference(&name));
     eprintln!(
         "{name}: max position error {:.4} m, angle {:.5} deg ({}), u {:.2e} m/s, rpm {:.2e}; {:?}",
         e.position_m, e.angle_deg, e.worst, e.u_mps, e.rpm, summary.counters
     );
-    assert!(e.position_excess_m <= 0.0, "{name}: position beyond max(1 m, 0.5 %) by {} m", e.position_excess_m);
-    assert!(e.angle_deg <= 0.25, "{name}: angle error {} deg ({})", e.angle_deg, e.worst);
+    assert!(
+        e.position_excess_m <= 0.0,
+        "{name}: position beyond max(1 m, 0.5 %) by {} m",
+        e.position_excess_m
+    );
+    assert!(
+        e.angle_deg <= 0.25,
+        "{name}: angle error {} deg ({})",
+        e.angle_deg,
+        e.worst
+    );
     assert!(e.u_mps <= 0.01, "{name}: u error {} m/s", e.u_mps);
     assert!(e.rpm <= 0.2, "{name}: rpm error {}", e.rpm);
 }

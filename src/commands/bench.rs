@@ -16,8 +16,14 @@ use crate::physics::vessel::Vessel;
 /// Setup and schedule of the benchmark case.
 pub fn turning_circle_400s(vessel: &Vessel) -> (RunSetup, Schedule) {
     let initial = straight_and_level(vessel, 5.0 * KNOT, 200.0, None);
-    let commands = Commands { n: initial[17], ..Commands::default() };
-    let rudder = CommandChange { rudder: Some((-20.0f64).to_radians()), ..Default::default() };
+    let commands = Commands {
+        n: initial[17],
+        ..Commands::default()
+    };
+    let rudder = CommandChange {
+        rudder: Some((-20.0f64).to_radians()),
+        ..Default::default()
+    };
     let config = vessel.data.control_surfaces.stern_configuration;
     let setup = RunSetup {
         initial,
@@ -65,7 +71,11 @@ pub fn bench_turning_circle(vessel: &Vessel, iterations: usize) -> BenchResult {
         .collect();
     times.sort_by(f64::total_cmp);
     let n = times.len();
-    let median = if n % 2 == 1 { times[n / 2] } else { 0.5 * (times[n / 2 - 1] + times[n / 2]) };
+    let median = if n % 2 == 1 {
+        times[n / 2]
+    } else {
+        0.5 * (times[n / 2 - 1] + times[n / 2])
+    };
     BenchResult {
         iterations: n,
         median_ms: median,

@@ -107,20 +107,20 @@ pub fn read_schedule(path: &Path) -> Result<Vec<ScheduleStepSpec>, CommandError>
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CommandError::Input(format!("{name}: cannot read the schedule: {e}")))?;
-    let steps: Vec<serde_saphyr::Spanned<ScheduleStepSpec>> = serde_saphyr::from_str(&text)
-        .map_err(|e| CommandError::Input(format!("{name}: {e}")))?;
+    let steps: Vec<serde_saphyr::Spanned<ScheduleStepSpec>> =
+        serde_saphyr::from_str(&text).map_err(|e| CommandError::Input(format!("{name}: {e}")))?;
     let mut problems = Vec::new();
     for (i, s) in steps.iter().enumerate() {
         let at = &s.referenced;
         for (key, v) in s.value.values() {
-            if let Some(v) = v {
-                if !v.is_finite() {
-                    problems.push(format!(
-                        "{name}:{}:{}: [{i}].{key}: expected a finite number, found {v}",
-                        at.line(),
-                        at.column()
-                    ));
-                }
+            if let Some(v) = v
+                && !v.is_finite()
+            {
+                problems.push(format!(
+                    "{name}:{}:{}: [{i}].{key}: expected a finite number, found {v}",
+                    at.line(),
+                    at.column()
+                ));
             }
         }
         if s.value.t_s < 0.0 {
@@ -197,8 +197,12 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
             return Err(input(format!("{key}: invalid value {v}")));
         }
     }
-    let LoadedVessel { vessel, warnings, sha256, .. } =
-        load_vessel(&opts.vessel).map_err(|e| input(e.to_string()))?;
+    let LoadedVessel {
+        vessel,
+        warnings,
+        sha256,
+        ..
+    } = load_vessel(&opts.vessel).map_err(|e| input(e.to_string()))?;
     let schedule = match &opts.schedule {
         Some(p) => read_schedule(p)?,
         None => Vec::new(),
@@ -207,7 +211,10 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
     let u0 = opts.speed_kn * KNOT;
     let initial = straight_and_level(&vessel, u0, opts.depth_m, None);
     let n0 = initial[17];
-    let initial_commands = Commands { n: n0, ..Commands::default() };
+    let initial_commands = Commands {
+        n: n0,
+        ..Commands::default()
+    };
     let from_start = CommandChange {
         rudder: opts.rudder_deg.map(f64::to_radians),
         stern: opts.stern_deg.map(f64::to_radians),
@@ -229,11 +236,16 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
         None => solver::adaptive(opts.rtol, solver::ATOL_SCALE, solver::H_MAX),
     };
     let q_max = opts.max_torque_knm.map(|q| q * 1000.0);
-    for (key, v) in [("--max-torque-knm", opts.max_torque_knm), ("--max-rpm-rate", opts.max_rpm_rate)] {
-        if let Some(v) = v {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(input(format!("{key}: expected a positive number, found {v}")));
-            }
+    for (key, v) in [
+        ("--max-torque-knm", opts.max_torque_knm),
+        ("--max-rpm-rate", opts.max_rpm_rate),
+    ] {
+        if let Some(v) = v
+            && !(v > 0.0 && v.is_finite())
+        {
+            return Err(input(format!(
+                "{key}: expected a positive number, found {v}"
+            )));
         }
     }
     let setup = RunSetup {
@@ -278,7 +290,9 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
     mcap.commit()?;
 
     let solver_record = match setup.solver.method {
-        crate::physics::integrator::Method::Adaptive { rtol, atol, h_max, .. } => SolverRecord {
+        crate::physics::integrator::Method::Adaptive {
+            rtol, atol, h_max, ..
+        } => SolverRecord {
             method: "dormand_prince_5_4",
             rtol: Some(rtol),
             atol: Some(atol.iter().copied().collect()),
@@ -304,7 +318,9 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
         schedule: &schedule,
         model: setup.options,
         solver: solver_record,
-        ndot_max_rpm_s: setup.ndot_max.unwrap_or(vessel.data.propeller.ndot_max_rpm_s),
+        ndot_max_rpm_s: setup
+            .ndot_max
+            .unwrap_or(vessel.data.propeller.ndot_max_rpm_s),
         q_max_nm: setup.q_max.unwrap_or(vessel.data.propeller.q_max),
         initial_rpm: n0,
         outcome: summary.outcome.clone(),

@@ -68,7 +68,12 @@ impl Schedule {
         for (_, ch) in &steps[..first_later] {
             ch.apply(config, &mut current);
         }
-        Schedule { config, current, steps, next: first_later }
+        Schedule {
+            config,
+            current,
+            steps,
+            next: first_later,
+        }
     }
 }
 
@@ -78,12 +83,17 @@ impl Control for Schedule {
     }
 
     fn next_switch(&self, t: f64) -> Option<f64> {
-        self.steps[self.next..].iter().map(|(ts, _)| *ts).find(|&ts| ts > t)
+        self.steps[self.next..]
+            .iter()
+            .map(|(ts, _)| *ts)
+            .find(|&ts| ts > t)
     }
 
     fn on_switch(&mut self, t: f64, _state: &State) {
         while self.next < self.steps.len() && self.steps[self.next].0 <= t {
-            self.steps[self.next].1.apply(self.config, &mut self.current);
+            self.steps[self.next]
+                .1
+                .apply(self.config, &mut self.current);
             self.next += 1;
         }
     }
@@ -98,19 +108,33 @@ mod tests {
     #[test]
     fn rudder_keeps_the_stern_angle_and_single_planes_override() {
         let mut c = Commands::default();
-        CommandChange { stern: Some(0.1), ..Default::default() }.apply(X, &mut c);
-        CommandChange { rudder: Some(0.2), ..Default::default() }.apply(X, &mut c);
+        CommandChange {
+            stern: Some(0.1),
+            ..Default::default()
+        }
+        .apply(X, &mut c);
+        CommandChange {
+            rudder: Some(0.2),
+            ..Default::default()
+        }
+        .apply(X, &mut c);
         let (dr, ds) = mix(X, &c.delta);
         assert!((dr - 0.2).abs() < 1e-15 && (ds - 0.1).abs() < 1e-15);
-        CommandChange { planes: [None, None, Some(0.6), None], ..Default::default() }
-            .apply(X, &mut c);
+        CommandChange {
+            planes: [None, None, Some(0.6), None],
+            ..Default::default()
+        }
+        .apply(X, &mut c);
         assert_eq!(c.delta[2], 0.6);
         assert!((c.delta[0] - 0.1).abs() < 1e-15);
     }
 
     #[test]
     fn schedule_switches_in_time_order() {
-        let ch = |b: f64| CommandChange { bow: Some(b), ..Default::default() };
+        let ch = |b: f64| CommandChange {
+            bow: Some(b),
+            ..Default::default()
+        };
         let mut s = Schedule::new(
             X,
             Commands::default(),

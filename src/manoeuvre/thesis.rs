@@ -58,10 +58,22 @@ impl ThesisRun {
 /// The run setup and command schedule of a thesis run (`linear`: cross-flow and vortex off).
 pub fn thesis_setup(vessel: &Vessel, run: ThesisRun, linear: bool) -> (RunSetup, Schedule) {
     let config = vessel.data.control_surfaces.stern_configuration;
-    let u0 = if run == ThesisRun::Acceleration { 0.0 } else { 5.0 * KNOT };
-    let n0 = if run == ThesisRun::Acceleration { Some(0.0) } else { None };
+    let u0 = if run == ThesisRun::Acceleration {
+        0.0
+    } else {
+        5.0 * KNOT
+    };
+    let n0 = if run == ThesisRun::Acceleration {
+        Some(0.0)
+    } else {
+        None
+    };
     let initial = straight_and_level(vessel, u0, 200.0, n0);
-    let n_c = if run == ThesisRun::Acceleration { 100.0 } else { initial[17] };
+    let n_c = if run == ThesisRun::Acceleration {
+        100.0
+    } else {
+        initial[17]
+    };
     let deg = std::f64::consts::PI / 180.0;
     let at = |t: f64, ch: CommandChange| (t, ch);
     let steps = match run {
@@ -69,24 +81,55 @@ pub fn thesis_setup(vessel: &Vessel, run: ThesisRun, linear: bool) -> (RunSetup,
         ThesisRun::BowplaneStep => [10.0, 5.0, -5.0, -10.0]
             .iter()
             .enumerate()
-            .map(|(i, b)| at(100.0 * i as f64, CommandChange { bow: Some(b * deg), ..Default::default() }))
+            .map(|(i, b)| {
+                at(
+                    100.0 * i as f64,
+                    CommandChange {
+                        bow: Some(b * deg),
+                        ..Default::default()
+                    },
+                )
+            })
             .collect(),
         ThesisRun::TurningCircle => {
-            vec![at(0.0, CommandChange { rudder: Some(-20.0 * deg), ..Default::default() })]
+            vec![at(
+                0.0,
+                CommandChange {
+                    rudder: Some(-20.0 * deg),
+                    ..Default::default()
+                },
+            )]
         }
         ThesisRun::Sternplane => {
-            vec![at(0.0, CommandChange { stern: Some(10.0 * deg), ..Default::default() })]
+            vec![at(
+                0.0,
+                CommandChange {
+                    stern: Some(10.0 * deg),
+                    ..Default::default()
+                },
+            )]
         }
     };
-    let initial_commands = Commands { n: n_c, ..Commands::default() };
+    let initial_commands = Commands {
+        n: n_c,
+        ..Commands::default()
+    };
     let setup = RunSetup {
         initial,
         duration: run.duration(),
         sample_interval: 0.5,
-        options: ModelOptions { cross_flow: !linear, vortex: !linear, ..ModelOptions::default() },
+        options: ModelOptions {
+            cross_flow: !linear,
+            vortex: !linear,
+            ..ModelOptions::default()
+        },
         solver: default_solver(),
         ndot_max: None,
-        q_max: if run == ThesisRun::Acceleration { Some(50_000.0) } else { None },
+        q_max: if run == ThesisRun::Acceleration {
+            Some(50_000.0)
+        } else {
+            None
+        },
         limits: ValidityLimits::default(),
     };
     (setup, Schedule::new(config, initial_commands, steps))

@@ -10,11 +10,11 @@
 pub mod coefficients;
 pub mod dynamics;
 pub mod forces;
+pub mod integrator;
 pub mod roots;
 pub mod sample;
+pub mod simulate;
+pub mod solver;
 pub mod state;
 mod testing;
 pub mod vessel;
-pub mod integrator;
-pub mod simulate;
-pub mod solver;

@@ -153,7 +153,7 @@ pub fn simulate(
     if let Some(q) = setup.q_max {
         model.shaft.q_max = q;
     }
-    let mut stepper = Stepper::new(setup.solver.clone());
+    let mut stepper = Stepper::new(setup.solver);
     let t_end = setup.duration;
     let dt = setup.sample_interval;
     let mut switches = Vec::new();
@@ -180,20 +180,26 @@ pub fn simulate(
                 | IntegrationError::StepSizeUnderflow { t }
                 | IntegrationError::InvalidRequest { t, .. } => t,
             };
-            break Outcome::Diverged { t: t_fail, reason: e.to_string() };
+            break Outcome::Diverged {
+                t: t_fail,
+                reason: e.to_string(),
+            };
         }
         let (t_old, t_new) = (stepper.t_prev(), stepper.t());
 
         // Earliest located crossing of the control event and the validity limits on this step.
         let mut first: Option<(f64, Crossing)> = None;
         let mut consider = |tc: Option<f64>, kind: Crossing| {
-            if let Some(tc) = tc {
-                if first.is_none_or(|(t0, _)| tc < t0) {
-                    first = Some((tc, kind));
-                }
+            if let Some(tc) = tc
+                && first.is_none_or(|(t0, _)| tc < t0)
+            {
+                first = Some((tc, kind));
             }
         };
-        if control.event(t_old, &State::from_vector(stepper.y_prev())).is_some() {
+        if control
+            .event(t_old, &State::from_vector(stepper.y_prev()))
+            .is_some()
+        {
             let ctl: &dyn Control = control;
             consider(
                 stepper.locate(
@@ -204,16 +210,26 @@ pub fn simulate(
             );
         }
         if let Some(zs) = setup.limits.surface_m {
-            consider(stepper.locate(|_, yy| yy[idx::Z0] - zs, EVENT_TOL), Crossing::Surface);
+            consider(
+                stepper.locate(|_, yy| yy[idx::Z0] - zs, EVENT_TOL),
+                Crossing::Surface,
+            );
         }
         if let Some(zd) = setup.limits.depth_m {
-            consider(stepper.locate(|_, yy| zd - yy[idx::Z0], EVENT_TOL), Crossing::Depth);
+            consider(
+                stepper.locate(|_, yy| zd - yy[idx::Z0], EVENT_TOL),
+                Crossing::Depth,
+            );
         }
 
         let t_reached = first.map_or(t_new, |(tc, _)| tc);
         while next_sample < n_samples && sample_time(next_sample) <= t_reached {
             let ts = sample_time(next_sample);
-            let ys = if ts == t_new { *stepper.y() } else { stepper.dense(ts) };
+            let ys = if ts == t_new {
+                *stepper.y()
+            } else {
+                stepper.dense(ts)
+            };
             sink(&Sample::from_state(vessel, ts, &ys));
             next_sample += 1;
         }
@@ -254,5 +270,10 @@ pub fn simulate(
     {
         sink(&Sample::from_state(vessel, t, &y));
     }
-    RunSummary { outcome, counters: stepper.counters(), switches, t_end: t }
+    RunSummary {
+        outcome,
+        counters: stepper.counters(),
+        switches,
+        t_end: t,
+    }
 }
