@@ -335,9 +335,15 @@ impl Reader<'_> {
         let n_path = map.key_path("n_points");
         let n_points = match map.require("n_points", self.out) {
             Some(node) => match integer(node, &n_path, self.out) {
-                Some(n) => {
+                // Negative counts are left to rule 3 (n_points >= 2).
+                Some(n) if n < 0 || usize::try_from(n).is_ok() => {
                     self.record(n_path, pos(node), Some(n as f64));
                     usize::try_from(n).unwrap_or(0)
+                }
+                Some(n) => {
+                    self.out
+                        .push(pos(node), &n_path, format!("is too large, found {n}"));
+                    0
                 }
                 None => 0,
             },

@@ -7,7 +7,9 @@
 use nalgebra::{Matrix3, Matrix6, SymmetricEigen};
 
 use crate::physics::coefficients::UNUSED_KEYS;
-use crate::physics::vessel::{inertia_matrix, polynomial, self_propulsion_constant};
+use crate::physics::vessel::{
+    SternConfiguration, inertia_matrix, polynomial, self_propulsion_constant,
+};
 
 use super::read::Read;
 use super::walk::Diagnostics;
@@ -149,7 +151,7 @@ impl Checker<'_, '_> {
                     &x_path,
                     |x| x > before,
                     &format!(
-                        "greater than hull_sections[{j}].x_from_aft ({before}): sections must be in strictly increasing x_from_aft"
+                        "greater than hull_sections[{j}].x_from_aft ({before}; sections are in strictly increasing x_from_aft)"
                     ),
                 );
             }
@@ -342,11 +344,15 @@ impl Checker<'_, '_> {
             );
         }
         if r.pos("control_surfaces.stern_configuration").is_some() {
-            let sigma = r.data.control_surfaces.stern_configuration.sigma();
+            let stern = r.data.control_surfaces.stern_configuration;
+            let name = match stern {
+                SternConfiguration::Cross => "cross",
+                SternConfiguration::Cruciform => "cruciform",
+            };
             self.same(
                 "control_surfaces.stern_multiplier",
-                sigma,
-                "the factor sigma of stern_configuration (4 for cross, 2 sqrt 2 for cruciform)",
+                stern.sigma(),
+                &format!("sigma of stern_configuration `{name}`"),
                 true,
             );
         }
