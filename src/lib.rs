@@ -16,3 +16,4 @@ pub mod dataset;
 pub mod manoeuvre;
 pub mod output;
 pub mod physics;
+pub mod yaml;

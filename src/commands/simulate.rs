@@ -107,8 +107,8 @@ pub fn read_schedule(path: &Path) -> Result<Vec<ScheduleStepSpec>, CommandError>
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CommandError::Input(format!("{name}: cannot read the schedule: {e}")))?;
-    let steps: Vec<serde_saphyr::Spanned<ScheduleStepSpec>> =
-        serde_saphyr::from_str(&text).map_err(|e| CommandError::Input(format!("{name}: {e}")))?;
+    let steps: Vec<serde_saphyr::Spanned<ScheduleStepSpec>> = serde_saphyr::from_str(&text)
+        .map_err(|e| CommandError::Input(crate::yaml::describe(&name, &e)))?;
     let mut problems = Vec::new();
     for (i, s) in steps.iter().enumerate() {
         let at = &s.referenced;

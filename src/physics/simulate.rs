@@ -174,16 +174,15 @@ pub fn simulate(
         let t_switch = control.next_switch(t).filter(|&ts| ts < t_end);
         let t_stop = t_switch.unwrap_or(t_end);
         if let Err(e) = stepper.step(&model, t_stop) {
-            let t_fail = match e {
-                IntegrationError::NonFinite { t }
-                | IntegrationError::StepBudget { t, .. }
-                | IntegrationError::StepSizeUnderflow { t }
-                | IntegrationError::InvalidRequest { t, .. } => t,
+            let (t_fail, reason) = match e {
+                IntegrationError::NonFinite { t } => (t, "non-finite state".to_string()),
+                IntegrationError::StepBudget { t, steps } => {
+                    (t, format!("step budget exhausted after {steps} steps"))
+                }
+                IntegrationError::StepSizeUnderflow { t } => (t, "step size underflow".to_string()),
+                IntegrationError::InvalidRequest { t, reason } => (t, reason.to_string()),
             };
-            break Outcome::Diverged {
-                t: t_fail,
-                reason: e.to_string(),
-            };
+            break Outcome::Diverged { t: t_fail, reason };
         }
         let (t_old, t_new) = (stepper.t_prev(), stepper.t());
 

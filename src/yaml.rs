@@ -1,0 +1,117 @@
+//! YAML error messages in one shape: `file:line:column: message`, with the source snippet that
+//! serde-saphyr draws and, for a misspelt key, the nearest valid name.
+
+/// Describes a serde-saphyr error for a user: `file:line:column: message` followed by the
+/// snippet, with "did you mean" added to unknown-field errors.
+pub fn describe(file: &str, e: &serde_saphyr::Error) -> String {
+    let text = e.to_string();
+    let mut lines = text.lines();
+    let first = lines.next().unwrap_or_default();
+    let message = first
+        .strip_prefix("error: ")
+        .unwrap_or(first)
+        .split_once(": ")
+        .filter(|(head, _)| head.starts_with("line "))
+        .map_or(first, |(_, m)| m);
+    let message = with_suggestion(message);
+    let position = e
+        .location()
+        .map(|l| format!("{}:{}", l.line(), l.column()))
+        .map_or_else(String::new, |p| format!("{p}:"));
+    let snippet: Vec<String> = lines.map(|l| l.replace("<input>", file)).collect();
+    if snippet.is_empty() {
+        format!("{file}:{position} {message}")
+    } else {
+        format!("{file}:{position} {message}\n{}", snippet.join("\n"))
+    }
+}
+
+/// Adds "did you mean `x`?" to serde's "unknown field `a`, expected one of `b`, `c`" messages.
+pub fn with_suggestion(message: &str) -> String {
+    let Some(rest) = message.strip_prefix("unknown field `") else {
+        return message.to_string();
+    };
+    let Some((bad, expected)) = rest.split_once('`') else {
+        return message.to_string();
+    };
+    let candidates: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+    match nearest(bad, &candidates) {
+        Some(best) => format!("{message}; did you mean `{best}`?"),
+        None => message.to_string(),
+    }
+}
+
+/// The candidate closest to `word` by edit distance, if it is close enough to be a likely typo.
+pub fn nearest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    let limit = (word.chars().count() / 3).max(2);
+    candidates
+        .iter()
+        .map(|c| (edit_distance(&word.to_lowercase(), &c.to_lowercase()), *c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// Levenshtein distance with adjacent transpositions counted as one edit.
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut v = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                v = v.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = v;
+        }
+    }
+    d[a.len()][b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggests_the_nearest_field() {
+        let m = with_suggestion("unknown field `bow_dge`, expected one of `t_s`, `bow_deg`, `rpm`");
+        assert!(m.ends_with("did you mean `bow_deg`?"), "{m}");
+        assert_eq!(
+            with_suggestion("unknown field `zzzzzz`, expected `t_s`"),
+            "unknown field `zzzzzz`, expected `t_s`"
+        );
+    }
+
+    #[test]
+    fn error_names_file_line_and_column() {
+        #[derive(Debug, serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        #[allow(dead_code)]
+        struct S {
+            t_s: f64,
+        }
+        let e = serde_saphyr::from_str::<Vec<S>>("- {t_s: 1}\n- {t_z: 2}\n").unwrap_err();
+        let d = describe("s.yaml", &e);
+        assert!(d.starts_with("s.yaml:2:"), "{d}");
+        assert!(
+            d.contains("unknown field `t_z`") && d.contains("did you mean `t_s`?"),
+            "{d}"
+        );
+    }
+
+    #[test]
+    fn edit_distance_counts_transpositions_once() {
+        assert_eq!(edit_distance("abc", "acb"), 1);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+}

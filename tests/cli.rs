@@ -1,0 +1,260 @@
+//! The `subsim` binary as a user runs it: outputs, exit codes and error messages.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn vessel() -> String {
+    root()
+        .join("coefficients/flipper_topolino.yaml")
+        .display()
+        .to_string()
+}
+
+fn subsim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_subsim"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("the subsim binary runs")
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("subsim-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn read_csv(path: &Path) -> (String, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().to_string();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+const HEADER: &str = "t_s,x0_m,y0_m,z0_m,phi_deg,theta_deg,psi_deg,u_mps,v_mps,w_mps,p_degps,q_degps,r_degps,delta1_deg,delta2_deg,delta3_deg,delta4_deg,deltab_deg,n_rpm,V_mps,dr_deg,ds_deg,beta_deg,J,T_N,Q_Nm";
+
+#[test]
+fn simulate_writes_trace_mcap_and_run_record() {
+    let out = tempdir("turn");
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        &vessel(),
+        "--speed-kn",
+        "5",
+        "--duration-s",
+        "300",
+        "--rudder-deg",
+        "-20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = read_csv(&out.join("trace.csv"));
+    assert_eq!(header, HEADER);
+    assert_eq!(rows.len(), 601);
+    assert!(rows.iter().all(|r| r.len() == 26));
+    assert_eq!(rows[600][0], 300.0);
+    // The starboard turn of the thesis: y0 grows positive, rudder -20 deg on all planes.
+    assert!(rows[200][2] > 50.0);
+    assert!((rows[600][20] + 20.0).abs() < 1e-4, "{}", rows[600][20]);
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(run["outcome"]["kind"], "completed");
+    assert!(run["counters"]["rhs_evals"].as_u64().unwrap() > 100);
+    assert_eq!(run["vessel_sha256"].as_str().unwrap().len(), 64);
+    assert!((run["initial_rpm"].as_f64().unwrap() - 49.8755731).abs() < 1e-6);
+    let mcap = std::fs::read(out.join("trace.mcap")).unwrap();
+    assert!(mcap.starts_with(b"\x89MCAP0\r\n"));
+    // No temporary files are left behind.
+    let names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.len(), 3, "{names:?}");
+}
+
+#[test]
+fn simulate_matches_the_reference_turning_circle() {
+    let out = tempdir("ref");
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        &vessel(),
+        "--speed-kn",
+        "5",
+        "--duration-s",
+        "300",
+        "--rudder-deg",
+        "-20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rows) = read_csv(&out.join("trace.csv"));
+    let (_, reference) = read_csv(&root().join("reference/flipper_topolino/turning_circle.csv"));
+    for (a, b) in rows.iter().zip(&reference) {
+        let d = ((a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2) + (a[3] - b[3]).powi(2)).sqrt();
+        assert!(d < 0.05, "t = {}: {d} m", a[0]);
+    }
+}
+
+#[test]
+fn schedule_file_steps_change_only_what_they_name() {
+    let out = tempdir("schedule");
+    let schedule = out.join("steps.yaml");
+    std::fs::write(&schedule, "- {t_s: 0, bow_deg: 10}\n- {t_s: 100, bow_deg: 5}\n- {t_s: 200, bow_deg: -5}\n- {t_s: 300, bow_deg: -10}\n").unwrap();
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        &vessel(),
+        "--speed-kn",
+        "5",
+        "--duration-s",
+        "400",
+        "--schedule",
+        schedule.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rows) = read_csv(&out.join("trace.csv"));
+    let (_, reference) = read_csv(&root().join("reference/flipper_topolino/bowplane_step.csv"));
+    let last = (&rows[800], &reference[800]);
+    assert!(
+        (last.0[3] - last.1[3]).abs() < 0.05,
+        "depth {} vs {}",
+        last.0[3],
+        last.1[3]
+    );
+    assert!((rows[700][17] + 10.0).abs() < 1e-4, "{}", rows[700][17]);
+}
+
+#[test]
+fn bad_schedule_names_file_line_and_key() {
+    let out = tempdir("badschedule");
+    let schedule = out.join("steps.yaml");
+    std::fs::write(
+        &schedule,
+        "- {t_s: 100, bow_deg: 5}\n- {t_s: 150, bow_dge: 5}\n",
+    )
+    .unwrap();
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        &vessel(),
+        "--speed-kn",
+        "5",
+        "--duration-s",
+        "300",
+        "--schedule",
+        schedule.to_str().unwrap(),
+        "--out",
+        out.join("o").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("steps.yaml:2:14:"), "{e}");
+    assert!(
+        e.contains("bow_dge") && e.contains("did you mean `bow_deg`?"),
+        "{e}"
+    );
+    assert!(!out.join("o/trace.csv").exists());
+}
+
+#[test]
+fn bad_vessel_file_is_rejected_with_its_position() {
+    let dir = tempdir("badvessel");
+    let text = std::fs::read_to_string(vessel())
+        .unwrap()
+        .replace("  X_qabsq: 0.0", "  X_qabq: 0.0");
+    let bad = dir.join("bad.yaml");
+    std::fs::write(&bad, text).unwrap();
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        bad.to_str().unwrap(),
+        "--speed-kn",
+        "5",
+        "--duration-s",
+        "10",
+        "--out",
+        dir.join("o").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("bad.yaml:") && e.contains("hydrodynamics.X_qabq"),
+        "{e}"
+    );
+    assert!(e.contains("X_qabsq"), "{e}");
+}
+
+#[test]
+fn a_diverging_run_exits_3_and_keeps_what_it_computed() {
+    let out = tempdir("diverge");
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        &vessel(),
+        "--speed-kn",
+        "20",
+        "--duration-s",
+        "300",
+        "--rudder-deg",
+        "-35",
+        "--fixed-step-s",
+        "10",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stderr(&o).contains("diverged at t = "), "{}", stderr(&o));
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(run["outcome"]["kind"], "diverged");
+    let (_, rows) = read_csv(&out.join("trace.csv"));
+    assert!(!rows.is_empty() && rows.len() < 601);
+}
+
+#[test]
+fn invalid_options_exit_2() {
+    let out = tempdir("opts");
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        &vessel(),
+        "--speed-kn",
+        "5",
+        "--duration-s",
+        "-3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--duration-s"), "{}", stderr(&o));
+    let o = subsim(&["simulate", "--speed-kn", "5"]);
+    assert_eq!(o.status.code(), Some(2), "usage errors exit 2");
+}
+
+#[test]
+fn bench_prints_its_closing_line() {
+    let o = subsim(&["bench", "--iterations", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let last = stdout.lines().last().unwrap();
+    assert!(last.starts_with("turning_circle_400s median_ms="), "{last}");
+    assert!(last.contains(" rhs_evals="), "{last}");
+}
