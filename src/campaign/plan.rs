@@ -1,0 +1,450 @@
+//! Passes 2 and 3: validate a campaign file against the manoeuvre kinds, the metrics and the
+//! vessel, collecting every problem with file, line, column and YAML path, then resolve it into
+//! the ordered list of fully specified cases.
+
+use std::collections::BTreeSet;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use serde_json::{Map, Value};
+use sha2::{Digest, Sha256};
+
+use super::requirement::{Requirement, RequirementError};
+use super::spec::{CampaignSpec, DefaultsSpec, ManoeuvreEntrySpec, RUN_KEYS};
+use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
+use crate::manoeuvre::{Manoeuvre, ManoeuvreError, RunSettings};
+use crate::metrics::metric_names;
+use crate::physics::dynamics::ModelOptions;
+use crate::physics::solver;
+use crate::yaml::{describe, nearest};
+
+/// One problem in a campaign or the files it names.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Problem {
+    pub file: String,
+    pub line: usize,
+    pub column: usize,
+    /// YAML path, e.g. `manoeuvres[2].with.rudder_deg`.
+    pub path: String,
+    pub message: String,
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.path.is_empty() {
+            write!(f, "{}:{}:{}: {}", self.file, self.line, self.column, self.message)
+        } else {
+            write!(f, "{}:{}:{}: {}: {}", self.file, self.line, self.column, self.path, self.message)
+        }
+    }
+}
+
+/// Why a campaign cannot run (nothing runs: exit code 2).
+#[derive(Debug, thiserror::Error)]
+pub enum CampaignError {
+    #[error("{file}: cannot read the campaign: {source}")]
+    Io { file: String, source: std::io::Error },
+    /// A YAML syntax or shape error (serde stops at the first one).
+    #[error("{0}")]
+    Syntax(String),
+    /// Every problem found, sorted by file and position.
+    #[error("{}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n"))]
+    Invalid(Vec<Problem>),
+}
+
+/// A manoeuvre of the campaign, with its validated requirements.
+#[derive(Debug, Clone, Serialize)]
+pub struct ManoeuvrePlan {
+    pub name: String,
+    pub kind: String,
+    pub requirements: Vec<Requirement>,
+}
+
+/// One fully resolved case.
+#[derive(Debug, Clone, Serialize)]
+pub struct Case {
+    /// Position in the campaign (results are ordered by it).
+    pub index: usize,
+    /// Stable, readable, unique id, e.g. `turning-circle-speed_kn=8-rudder_deg=-35`.
+    pub id: String,
+    /// Index into [`Campaign::manoeuvres`].
+    pub manoeuvre: usize,
+    /// The manoeuvre keys of this case, as resolved (defaults, `with`, sweep, case).
+    pub params: Map<String, Value>,
+    /// Duration [s].
+    pub duration_s: f64,
+    /// Output sample interval [s].
+    pub sample_s: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Cross-flow drag on.
+    pub cross_flow: bool,
+    /// Sail vortex on.
+    pub vortex: bool,
+    /// The typed manoeuvre.
+    #[serde(skip)]
+    pub spec: Manoeuvre,
+}
+
+impl Case {
+    /// The run settings of this case.
+    pub fn run_settings(&self) -> RunSettings {
+        RunSettings {
+            duration_s: self.duration_s,
+            sample_s: self.sample_s,
+            solver: solver::adaptive(self.rtol, solver::ATOL_SCALE, solver::H_MAX),
+            options: ModelOptions {
+                cross_flow: self.cross_flow,
+                vortex: self.vortex,
+                ..ModelOptions::default()
+            },
+        }
+    }
+}
+
+/// A validated, planned campaign.
+#[derive(Debug)]
+pub struct Campaign {
+    pub name: String,
+    pub description: Option<String>,
+    pub file: PathBuf,
+    pub sha256: String,
+    pub vessel_file: PathBuf,
+    pub vessel: LoadedVessel,
+    pub manoeuvres: Vec<ManoeuvrePlan>,
+    pub cases: Vec<Case>,
+}
+
+/// Default duration when neither the campaign nor the manoeuvre gives one [s].
+pub const DEFAULT_DURATION_S: f64 = 300.0;
+
+/// Reads, validates and plans a campaign file.
+pub fn load_campaign(path: &Path) -> Result<Campaign, CampaignError> {
+    let file = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| CampaignError::Io { file: file.clone(), source })?;
+    let text = String::from_utf8(bytes.clone())
+        .map_err(|e| CampaignError::Syntax(format!("{file}: not UTF-8 text: {e}")))?;
+    let spec: CampaignSpec =
+        serde_saphyr::from_str(&text).map_err(|e| CampaignError::Syntax(describe(&file, &e)))?;
+    let sha256 = hex(&Sha256::digest(&bytes));
+    plan(path, &file, spec, sha256)
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Collects problems of one file.
+struct Problems<'a> {
+    file: &'a str,
+    list: Vec<Problem>,
+}
+
+impl Problems<'_> {
+    fn at(&mut self, loc: &serde_saphyr::Location, path: String, message: String) {
+        self.list.push(Problem {
+            file: self.file.to_string(),
+            line: loc.line() as usize,
+            column: loc.column() as usize,
+            path,
+            message,
+        });
+    }
+}
+
+fn plan(path: &Path, file: &str, spec: CampaignSpec, sha256: String) -> Result<Campaign, CampaignError> {
+    let mut p = Problems { file, list: Vec::new() };
+    let base_dir = path.parent().unwrap_or(Path::new("."));
+    let vessel_file = base_dir.join(&spec.vessel.value);
+    let vessel = match load_vessel(&vessel_file) {
+        Ok(v) => Some(v),
+        Err(DatasetError::Io { source, .. }) => {
+            p.at(
+                &spec.vessel.referenced,
+                "vessel".into(),
+                format!("cannot read the vessel file {}: {source}", vessel_file.display()),
+            );
+            None
+        }
+        Err(DatasetError::Invalid { diagnostics, .. }) => {
+            for d in diagnostics {
+                p.list.push(Problem {
+                    file: d.file.clone(),
+                    line: d.line,
+                    column: d.column,
+                    path: d.path.clone(),
+                    message: d.message.clone(),
+                });
+            }
+            None
+        }
+    };
+    let defaults = spec.defaults.as_ref().map(|d| d.value.clone()).unwrap_or_default();
+
+    let mut manoeuvres = Vec::new();
+    let mut cases: Vec<Case> = Vec::new();
+    let mut names = BTreeSet::new();
+    let mut requirement_ids = BTreeSet::new();
+    for (mi, entry) in spec.manoeuvres.iter().enumerate() {
+        let e = &entry.value;
+        let at = format!("manoeuvres[{mi}]");
+        if !names.insert(e.name.value.clone()) {
+            p.at(&e.name.referenced, format!("{at}.name"), format!("duplicate manoeuvre name `{}`", e.name.value));
+        }
+        if !is_id(&e.name.value) {
+            p.at(&e.name.referenced, format!("{at}.name"), "expected a name of letters, digits, `-`, `_` and `.`".into());
+        }
+        let Some(kind) = Manoeuvre::KINDS.iter().find(|k| **k == e.kind.value) else {
+            let hint = nearest(&e.kind.value, Manoeuvre::KINDS)
+                .map(|s| format!("; did you mean `{s}`?"))
+                .unwrap_or_default();
+            p.at(
+                &e.kind.referenced,
+                format!("{at}.kind"),
+                format!("unknown manoeuvre kind `{}`{hint} (kinds: {})", e.kind.value, Manoeuvre::KINDS.join(", ")),
+            );
+            continue;
+        };
+        let requirements = check_requirements(&mut p, &at, e, kind, &mut requirement_ids);
+        manoeuvres.push(ManoeuvrePlan { name: e.name.value.clone(), kind: kind.to_string(), requirements });
+        for resolved in expand(&mut p, &at, e, &defaults) {
+            let index = cases.len();
+            let Some(case) = resolve_case(&mut p, &at, e, kind, resolved, index, manoeuvres.len() - 1) else {
+                continue;
+            };
+            if let Some(v) = &vessel
+                && let Err(err) = case.spec.prepare(&v.vessel, &case.run_settings())
+            {
+                p.at(&entry.referenced, format!("{at} case `{}`", case.id), err.to_string());
+            }
+            cases.push(case);
+        }
+    }
+    let mut seen = BTreeSet::new();
+    for (c, entry) in cases.iter().map(|c| (c, &spec.manoeuvres[0])) {
+        if !seen.insert(c.id.clone()) {
+            p.at(&entry.referenced, "manoeuvres".into(), format!("two cases have the id `{}`: give the manoeuvres different names", c.id));
+        }
+    }
+    let mut list = p.list;
+    list.sort();
+    list.dedup();
+    match (vessel, list.is_empty()) {
+        (Some(vessel), true) => Ok(Campaign {
+            name: spec.name.clone().unwrap_or_else(|| {
+                path.file_stem().map_or("campaign".into(), |s| s.to_string_lossy().into_owned())
+            }),
+            description: spec.description.clone(),
+            file: path.to_path_buf(),
+            sha256,
+            vessel_file,
+            vessel,
+            manoeuvres,
+            cases,
+        }),
+        _ => Err(CampaignError::Invalid(list)),
+    }
+}
+
+fn is_id(s: &str) -> bool {
+    !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+}
+
+fn check_requirements(
+    p: &mut Problems,
+    at: &str,
+    e: &ManoeuvreEntrySpec,
+    kind: &str,
+    ids: &mut BTreeSet<String>,
+) -> Vec<Requirement> {
+    let known = metric_names(kind);
+    let mut out = Vec::new();
+    for (ri, r) in e.requirements.iter().enumerate() {
+        let rat = format!("{at}.requirements[{ri}]");
+        if !ids.insert(r.value.id.clone()) {
+            p.at(&r.referenced, format!("{rat}.id"), format!("duplicate requirement id `{}`", r.value.id));
+        }
+        if !known.contains(&r.value.metric.as_str()) {
+            let hint = nearest(&r.value.metric, known).map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+            p.at(
+                &r.referenced,
+                format!("{rat}.metric"),
+                format!("unknown metric `{}` for a {kind}{hint} (metrics: {})", r.value.metric, known.join(", ")),
+            );
+            continue;
+        }
+        match Requirement::from_spec(&r.value) {
+            Ok(req) => out.push(req),
+            Err(errors) => {
+                for RequirementError { field, column, message } in errors {
+                    let col = column.map(|c| format!(" (column {c} of the limit)")).unwrap_or_default();
+                    p.at(&r.referenced, format!("{rat}.{field}"), format!("{message}{col}"));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// A case before typing: keys with the position of the value that set each (for errors).
+struct Resolved {
+    keys: Vec<(String, Value, serde_saphyr::Location, String)>,
+    /// The keys that distinguish this case (sweep and explicit-case keys), for the id.
+    id_keys: Vec<(String, Value)>,
+    explicit_index: Option<usize>,
+}
+
+fn set(keys: &mut Vec<(String, Value, serde_saphyr::Location, String)>, k: &str, v: Value, loc: serde_saphyr::Location, path: String) {
+    if let Some(slot) = keys.iter_mut().find(|(key, ..)| key == k) {
+        *slot = (k.to_string(), v, loc, path);
+    } else {
+        keys.push((k.to_string(), v, loc, path));
+    }
+}
+
+fn expand(p: &mut Problems, at: &str, e: &ManoeuvreEntrySpec, defaults: &DefaultsSpec) -> Vec<Resolved> {
+    let entry_loc = e.name.referenced;
+    let mut base = Vec::new();
+    for (k, v) in defaults.start_keys() {
+        set(&mut base, k, v, entry_loc, format!("defaults.{k}"));
+    }
+    for (k, v) in &e.with.0 {
+        set(&mut base, k, v.value.clone(), v.referenced, format!("{at}.with.{k}"));
+    }
+    // Sweep: cartesian product, first key slowest.
+    let mut combos: Vec<Vec<(String, Value, serde_saphyr::Location, String)>> = vec![vec![]];
+    for (k, list) in &e.sweep.0 {
+        if list.value.is_empty() {
+            p.at(&list.referenced, format!("{at}.sweep.{k}"), "expected a non-empty list of values".into());
+            continue;
+        }
+        combos = combos
+            .into_iter()
+            .flat_map(|c| {
+                list.value.iter().map(move |v| {
+                    let mut c = c.clone();
+                    c.push((k.clone(), v.clone(), list.referenced, format!("{at}.sweep.{k}")));
+                    c
+                })
+            })
+            .collect();
+    }
+    let explicit: Vec<Option<usize>> = if e.cases.is_empty() { vec![None] } else { (0..e.cases.len()).map(Some).collect() };
+    let mut out = Vec::new();
+    for ci in explicit {
+        for combo in &combos {
+            let mut keys = base.clone();
+            let mut id_keys = Vec::new();
+            if let Some(ci) = ci {
+                for (k, v) in &e.cases[ci].value.0 {
+                    set(&mut keys, k, v.value.clone(), v.referenced, format!("{at}.cases[{ci}].{k}"));
+                    id_keys.push((k.clone(), v.value.clone()));
+                }
+            }
+            for (k, v, loc, path) in combo {
+                set(&mut keys, k, v.clone(), *loc, path.clone());
+                id_keys.push((k.clone(), v.clone()));
+            }
+            out.push(Resolved { keys, id_keys, explicit_index: ci });
+        }
+    }
+    out
+}
+
+fn resolve_case(
+    p: &mut Problems,
+    at: &str,
+    e: &ManoeuvreEntrySpec,
+    kind: &str,
+    r: Resolved,
+    index: usize,
+    manoeuvre: usize,
+) -> Option<Case> {
+    let mut settings = DefaultsSpec::default();
+    let mut params = Map::new();
+    let mut ok = true;
+    for (k, v, loc, path) in &r.keys {
+        if RUN_KEYS.contains(&k.as_str()) {
+            let bad = |p: &mut Problems, what: &str| p.at(loc, path.clone(), format!("expected {what}, found {v}"));
+            match k.as_str() {
+                "cross_flow" | "vortex" => match v.as_bool() {
+                    Some(b) if k == "cross_flow" => settings.cross_flow = Some(b),
+                    Some(b) => settings.vortex = Some(b),
+                    None => {
+                        bad(p, "true or false");
+                        ok = false;
+                    }
+                },
+                _ => match v.as_f64().filter(|x| *x > 0.0 && x.is_finite()) {
+                    Some(x) if k == "duration_s" => settings.duration_s = Some(x),
+                    Some(x) if k == "sample_s" => settings.sample_s = Some(x),
+                    Some(x) => settings.rtol = Some(x),
+                    None => {
+                        bad(p, "a positive number");
+                        ok = false;
+                    }
+                },
+            }
+        } else {
+            params.insert(k.clone(), v.clone());
+        }
+    }
+    let spec = match Manoeuvre::from_kind_value(kind, &Value::Object(params.clone())) {
+        Ok(m) => m,
+        Err(err) => {
+            let key = error_key(&err);
+            let (loc, path) = key
+                .and_then(|k| r.keys.iter().find(|(key, ..)| key == k))
+                .map_or((e.name.referenced, format!("{at}.with")), |(_, _, loc, path)| (*loc, path.clone()));
+            p.at(&loc, path, err.to_string());
+            return None;
+        }
+    };
+    if !ok {
+        return None;
+    }
+    Some(Case {
+        index,
+        id: case_id(&e.name.value, &r.id_keys, r.explicit_index),
+        manoeuvre,
+        params,
+        duration_s: settings.duration_s.unwrap_or(DEFAULT_DURATION_S),
+        sample_s: settings.sample_s.unwrap_or(0.5),
+        rtol: settings.rtol.unwrap_or(solver::RTOL),
+        cross_flow: settings.cross_flow.unwrap_or(true),
+        vortex: settings.vortex.unwrap_or(true),
+        spec,
+    })
+}
+
+/// The key a manoeuvre error is about, if it names one.
+fn error_key(e: &ManoeuvreError) -> Option<&str> {
+    match e {
+        ManoeuvreError::UnknownKey { key, .. } | ManoeuvreError::MissingKey { key, .. } | ManoeuvreError::BadValue { key, .. } => Some(key),
+        ManoeuvreError::Parse { message, .. } => message.split('`').nth(1),
+        _ => None,
+    }
+}
+
+/// `name-key=value-key=value`, with characters unsafe in file names replaced by `_`.
+pub fn case_id(name: &str, keys: &[(String, Value)], explicit: Option<usize>) -> String {
+    let mut id = name.to_string();
+    let mut scalar = true;
+    for (k, v) in keys {
+        match v {
+            Value::Number(n) => id.push_str(&format!("-{k}={}", n.as_f64().map_or(n.to_string(), fmt_num))),
+            Value::String(s) => id.push_str(&format!("-{k}={s}")),
+            Value::Bool(b) => id.push_str(&format!("-{k}={b}")),
+            _ => scalar = false,
+        }
+    }
+    if !scalar && let Some(i) = explicit {
+        id.push_str(&format!("-case{i}"));
+    }
+    id.chars().map(|c| if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.' | '=') { c } else { '_' }).collect()
+}
+
+fn fmt_num(x: f64) -> String {
+    if x == x.trunc() && x.abs() < 1e15 { format!("{}", x as i64) } else { format!("{x}") }
+}

@@ -1,0 +1,175 @@
+//! The campaign's machine-readable outputs: `results.json` (the canonical record, byte-identical
+//! from run to run: no wall times), `timings.json` (wall times) and `junit.xml` (one testsuite per
+//! manoeuvre, one testcase per case x requirement). Shard outputs merge into exactly what a single
+//! run writes.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::plan::Campaign;
+use super::runner::{CaseResult, Totals, totals};
+use crate::output::junit::{JunitCase, JunitOutcome, JunitSuite, write_junit};
+use crate::output::{OutputError, write_atomic, write_json_atomic};
+
+/// `results.json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Results {
+    pub subsim_version: String,
+    pub campaign: String,
+    pub campaign_file: String,
+    pub campaign_sha256: String,
+    pub vessel: String,
+    pub vessel_file: String,
+    pub vessel_sha256: String,
+    /// Cases in the whole campaign (a shard holds fewer in `cases`).
+    pub total_cases: usize,
+    /// `K/N` for a shard, `None` for a full run or a merge.
+    pub shard: Option<String>,
+    pub totals: serde_json::Value,
+    /// Manoeuvre names in campaign order (JUnit suites and report sections follow it).
+    pub manoeuvres: Vec<String>,
+    pub cases: Vec<serde_json::Value>,
+}
+
+/// `timings.json`: wall times, which differ between runs.
+#[derive(Debug, Clone, Serialize, Deserialize, Default)]
+pub struct Timings {
+    pub wall_s: f64,
+    pub jobs: usize,
+    pub cases: Vec<CaseTiming>,
+}
+
+/// One case's wall time.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CaseTiming {
+    pub id: String,
+    pub wall_s: f64,
+}
+
+impl Results {
+    /// The record of `results` (sorted by case index) of `campaign`.
+    pub fn new(campaign: &Campaign, results: &[CaseResult], shard: Option<String>) -> Results {
+        let cases = results.iter().map(|r| serde_json::to_value(r).unwrap_or_default()).collect();
+        Results {
+            subsim_version: env!("CARGO_PKG_VERSION").to_string(),
+            campaign: campaign.name.clone(),
+            campaign_file: campaign.file.display().to_string(),
+            campaign_sha256: campaign.sha256.clone(),
+            vessel: campaign.vessel.vessel.data.name.clone(),
+            vessel_file: campaign.vessel_file.display().to_string(),
+            vessel_sha256: campaign.vessel.sha256.clone(),
+            total_cases: campaign.cases.len(),
+            shard,
+            totals: serde_json::to_value(totals(results)).unwrap_or_default(),
+            manoeuvres: campaign.manoeuvres.iter().map(|m| m.name.clone()).collect(),
+            cases,
+        }
+    }
+
+    /// Recomputes `totals` from the cases (after a merge).
+    pub fn retotal(&mut self) {
+        let mut t = Totals { cases: self.cases.len(), ..Totals::default() };
+        for c in &self.cases {
+            match case_status(c) {
+                "error" => t.errors += 1,
+                "fail" => t.fail += 1,
+                _ => t.pass += 1,
+            }
+            for v in c["verdicts"].as_array().into_iter().flatten() {
+                match v["status"].as_str() {
+                    Some("fail") => t.verdicts_failed += 1,
+                    Some("not_reached") => t.verdicts_not_reached += 1,
+                    _ => {}
+                }
+            }
+        }
+        self.totals = serde_json::to_value(t).unwrap_or_default();
+    }
+
+    /// Reads a `results.json`.
+    pub fn read(path: &Path) -> Result<Results, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        serde_json::from_str(&text).map_err(|e| format!("{}: not a subsim results.json: {e}", path.display()))
+    }
+}
+
+/// pass / fail / error of a case record in results.json.
+pub fn case_status(c: &serde_json::Value) -> &'static str {
+    if matches!(c["outcome"]["kind"].as_str(), Some("error") | Some("diverged")) {
+        return "error";
+    }
+    let failed = c["verdicts"].as_array().into_iter().flatten().any(|v| {
+        v["severity"] == "required"
+            && matches!(v["status"].as_str(), Some("fail") | Some("not_reached"))
+    });
+    if failed { "fail" } else { "pass" }
+}
+
+/// The JUnit suites of a results record.
+pub fn junit_suites(results: &Results) -> Vec<JunitSuite> {
+    results
+        .manoeuvres
+        .iter()
+        .map(|m| {
+            let mut cases = Vec::new();
+            for c in results.cases.iter().filter(|c| c["manoeuvre"] == m.as_str()) {
+                let id = c["id"].as_str().unwrap_or("");
+                let status = case_status(c);
+                let verdicts = c["verdicts"].as_array().cloned().unwrap_or_default();
+                if status == "error" || verdicts.is_empty() {
+                    let outcome = if status == "error" {
+                        JunitOutcome::Error { message: outcome_text(c) }
+                    } else {
+                        JunitOutcome::Passed
+                    };
+                    cases.push(JunitCase { name: format!("{id}: run"), classname: m.clone(), time_s: 0.0, outcome });
+                    if status == "error" {
+                        continue;
+                    }
+                }
+                for v in &verdicts {
+                    let req = v["id"].as_str().unwrap_or("");
+                    let summary = v["summary"].as_str().map(str::to_string).unwrap_or_else(|| v.to_string());
+                    let failed = matches!(v["status"].as_str(), Some("fail") | Some("not_reached"));
+                    let outcome = match (failed, v["severity"].as_str()) {
+                        (false, _) => JunitOutcome::Passed,
+                        (true, Some("advisory")) => JunitOutcome::Skipped { message: format!("advisory: {summary}") },
+                        (true, _) => JunitOutcome::Failed { message: summary.clone(), text: format!("{summary}\noutcome: {}", outcome_text(c)) },
+                    };
+                    cases.push(JunitCase { name: format!("{id}: {req}"), classname: m.clone(), time_s: 0.0, outcome });
+                }
+            }
+            JunitSuite { name: m.clone(), cases }
+        })
+        .collect()
+}
+
+fn outcome_text(c: &serde_json::Value) -> String {
+    let o = &c["outcome"];
+    match o["kind"].as_str() {
+        Some("error") => format!("error: {}", o["message"].as_str().unwrap_or("")),
+        Some("diverged") => format!(
+            "diverged at t = {} s: {}",
+            o["t"].as_f64().unwrap_or(f64::NAN),
+            o["reason"].as_str().unwrap_or("")
+        ),
+        Some(k) => k.replace('_', " "),
+        None => String::new(),
+    }
+}
+
+/// Writes results.json, timings.json and junit.xml into `out`.
+pub fn write_all(out: &Path, results: &Results, timings: &Timings) -> Result<(), OutputError> {
+    write_json_atomic(out.join("results.json"), results)?;
+    write_json_atomic(out.join("timings.json"), timings)?;
+    write_atomic(out.join("junit.xml"), write_junit(&junit_suites(results)).as_bytes())?;
+    Ok(())
+}
+
+/// Whether any case of `results` errored, and whether any required verdict failed.
+pub fn exit_flags(results: &Results) -> (bool, bool) {
+    let statuses: Vec<&str> = results.cases.iter().map(case_status).collect();
+    (statuses.contains(&"error"), statuses.contains(&"fail"))
+}
+

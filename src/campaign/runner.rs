@@ -1,0 +1,249 @@
+//! Runs the planned cases in parallel (rayon) and returns their results in case order, whatever
+//! the number of threads: every case is computed by one thread from its own inputs only, so the
+//! results are bit-identical for any `--jobs`.
+//!
+//! Each case streams its trace to `cases/<id>/trace.csv` and `trace.mcap` (atomic files) and keeps
+//! only its samples in memory while it runs; what outlives the case is its [`CaseResult`].
+
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::Serialize;
+use serde_json::{Map, Value};
+
+use super::evaluate::case_metrics;
+use super::limit::Context;
+use super::plan::{Campaign, Case};
+use super::requirement::{Status, Verdict, evaluate};
+use crate::metrics::Metrics;
+use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError};
+use crate::physics::integrator::Counters;
+use crate::physics::sample::Sample;
+use crate::physics::simulate::{Outcome, simulate};
+
+/// What a case produced.
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseResult {
+    pub index: usize,
+    pub id: String,
+    pub manoeuvre: String,
+    pub kind: String,
+    pub params: Map<String, Value>,
+    /// `completed`, `surfaced`, `depth_limit`, `diverged`, or `error` (could not run).
+    pub outcome: CaseOutcome,
+    pub metrics: Metrics,
+    pub verdicts: Vec<Verdict>,
+    pub counters: Counters,
+    /// Neutral trim the case started from, when it did.
+    pub trim: Option<Value>,
+    /// Wall time [s] (written to timings.json, not results.json).
+    #[serde(skip)]
+    pub wall_s: f64,
+}
+
+/// How a case ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum CaseOutcome {
+    /// Reached the end time.
+    Completed,
+    /// Rose above the surface limit at `t`.
+    Surfaced { t: f64 },
+    /// Went below the depth limit at `t`.
+    DepthLimit { t: f64 },
+    /// The integration failed at `t`.
+    Diverged { t: f64, reason: String },
+    /// The case could not be run (preparation or output failure).
+    Error { message: String },
+}
+
+impl From<Outcome> for CaseOutcome {
+    fn from(o: Outcome) -> Self {
+        match o {
+            Outcome::Completed => CaseOutcome::Completed,
+            Outcome::Surfaced { t } => CaseOutcome::Surfaced { t },
+            Outcome::DepthLimit { t } => CaseOutcome::DepthLimit { t },
+            Outcome::Diverged { t, reason } => CaseOutcome::Diverged { t, reason },
+        }
+    }
+}
+
+impl CaseOutcome {
+    /// Whether this case counts as errored for the exit code (3).
+    pub fn is_error(&self) -> bool {
+        matches!(self, CaseOutcome::Error { .. } | CaseOutcome::Diverged { .. })
+    }
+
+    /// One-line description.
+    pub fn describe(&self) -> String {
+        match self {
+            CaseOutcome::Completed => "completed".into(),
+            CaseOutcome::Surfaced { t } => format!("surfaced at t = {t:.2} s"),
+            CaseOutcome::DepthLimit { t } => format!("depth limit at t = {t:.2} s"),
+            CaseOutcome::Diverged { t, reason } => format!("diverged at t = {t:.2} s: {reason}"),
+            CaseOutcome::Error { message } => format!("error: {message}"),
+        }
+    }
+}
+
+impl CaseResult {
+    /// Whether a required verdict failed (or was not reached).
+    pub fn fails_required(&self) -> bool {
+        self.verdicts.iter().any(Verdict::fails_campaign)
+    }
+
+    /// pass / fail / error, as the summary prints it.
+    pub fn status(&self) -> &'static str {
+        if self.outcome.is_error() {
+            "error"
+        } else if self.fails_required() {
+            "fail"
+        } else {
+            "pass"
+        }
+    }
+}
+
+/// Runs `cases` (a subset of `campaign.cases`, e.g. one shard) on `jobs` threads, writing case
+/// folders under `out/cases/`; `progress` is called once per finished case (any order).
+pub fn run_cases(
+    campaign: &Campaign,
+    cases: &[&Case],
+    out: &Path,
+    jobs: usize,
+    progress: &(dyn Fn(usize, usize, &CaseResult) + Sync),
+) -> Vec<CaseResult> {
+    let done = AtomicUsize::new(0);
+    let total = cases.len();
+    let work = || {
+        cases
+            .par_iter()
+            .map(|case| {
+                let r = run_case(campaign, case, out);
+                let k = done.fetch_add(1, Ordering::SeqCst) + 1;
+                progress(k, total, &r);
+                r
+            })
+            .collect::<Vec<_>>()
+    };
+    match rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build() {
+        Ok(pool) => pool.install(work),
+        Err(_) => work(),
+    }
+}
+
+/// Runs one case; never panics on numerics or I/O: failures are outcomes.
+pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
+    let t0 = Instant::now();
+    let plan = &campaign.manoeuvres[case.manoeuvre];
+    let vessel = &campaign.vessel.vessel;
+    let mut result = CaseResult {
+        index: case.index,
+        id: case.id.clone(),
+        manoeuvre: plan.name.clone(),
+        kind: plan.kind.clone(),
+        params: case.params.clone(),
+        outcome: CaseOutcome::Error { message: String::new() },
+        metrics: Metrics::default(),
+        verdicts: Vec::new(),
+        counters: Counters::default(),
+        trim: None,
+        wall_s: 0.0,
+    };
+    let prepared = match case.spec.prepare(vessel, &case.run_settings()) {
+        Ok(p) => p,
+        Err(e) => {
+            result.outcome = CaseOutcome::Error { message: e.to_string() };
+            result.verdicts = judge(campaign, case, &result.metrics, true);
+            return result;
+        }
+    };
+    result.trim = prepared.trim.as_ref().and_then(|t| serde_json::to_value(t).ok());
+    let dir = out.join("cases").join(&case.id);
+    let mut samples: Vec<Sample> = Vec::with_capacity((case.duration_s / case.sample_s) as usize + 2);
+    let run = (|| -> Result<_, OutputError> {
+        std::fs::create_dir_all(&dir).map_err(|source| OutputError::Io {
+            path: dir.clone(),
+            action: "cannot create the case folder".into(),
+            source,
+        })?;
+        let mut csv = CsvTraceWriter::create(dir.join("trace.csv"))?;
+        let mut mcap = McapTraceWriter::create(dir.join("trace.mcap"))?;
+        let mut write_error = None;
+        let mut control = prepared.control;
+        let summary = simulate(vessel, &prepared.setup, control.as_mut(), &mut |s| {
+            if write_error.is_none()
+                && let Err(e) = csv.write_sample(s).and_then(|_| mcap.write_sample(s))
+            {
+                write_error = Some(e);
+            }
+            samples.push(*s);
+        });
+        if let Some(e) = write_error {
+            return Err(e);
+        }
+        csv.commit()?;
+        mcap.commit()?;
+        Ok(summary)
+    })();
+    match run {
+        Ok(summary) => {
+            result.counters = summary.counters;
+            result.metrics = case_metrics(vessel, &prepared.metric_hints, &samples, &summary);
+            let errored = matches!(summary.outcome, Outcome::Diverged { .. });
+            result.outcome = summary.outcome.into();
+            result.verdicts = judge(campaign, case, &result.metrics, errored);
+        }
+        Err(e) => {
+            result.outcome = CaseOutcome::Error { message: e.to_string() };
+            result.verdicts = judge(campaign, case, &result.metrics, true);
+        }
+    }
+    result.wall_s = t0.elapsed().as_secs_f64();
+    result
+}
+
+/// The verdicts of every requirement of the case's manoeuvre. A metric that was not reached
+/// (the run surfaced or reached the depth limit first, or errored) is `not_reached`, which fails
+/// a required criterion.
+fn judge(campaign: &Campaign, case: &Case, metrics: &Metrics, errored: bool) -> Vec<Verdict> {
+    let approach = case.params.get("speed_kn").and_then(Value::as_f64).unwrap_or(0.0)
+        * crate::manoeuvre::start::KNOT;
+    let ctx = Context { length_m: campaign.vessel.vessel.length(), approach_speed_mps: approach };
+    campaign.manoeuvres[case.manoeuvre]
+        .requirements
+        .iter()
+        .map(|r| {
+            let value = if errored { None } else { metrics.value(&r.metric) };
+            evaluate(r, value, &ctx)
+        })
+        .collect()
+}
+
+/// Counts of a set of results.
+#[derive(Debug, Clone, Copy, Default, Serialize, PartialEq, Eq)]
+pub struct Totals {
+    pub cases: usize,
+    pub pass: usize,
+    pub fail: usize,
+    pub errors: usize,
+    pub verdicts_failed: usize,
+    pub verdicts_not_reached: usize,
+}
+
+/// Totals over `results`.
+pub fn totals(results: &[CaseResult]) -> Totals {
+    let mut t = Totals { cases: results.len(), ..Totals::default() };
+    for r in results {
+        match r.status() {
+            "error" => t.errors += 1,
+            "fail" => t.fail += 1,
+            _ => t.pass += 1,
+        }
+        t.verdicts_failed += r.verdicts.iter().filter(|v| v.status == Status::Fail).count();
+        t.verdicts_not_reached += r.verdicts.iter().filter(|v| v.status == Status::NotReached).count();
+    }
+    t
+}

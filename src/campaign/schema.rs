@@ -1,0 +1,158 @@
+//! The JSON Schema of the campaign format (`subsim schema`), for editors (a
+//! `# yaml-language-server: $schema=...` line in a campaign picks it up).
+//!
+//! The keys of each manoeuvre kind are read from the kind's own serde struct (a deserializer that
+//! records the field names serde asks for), so the schema cannot drift from what the runner
+//! accepts.
+
+use serde::de::{self, Deserializer, Visitor};
+use serde_json::{Value, json};
+
+use super::spec::RUN_KEYS;
+use crate::manoeuvre::Manoeuvre;
+use crate::metrics::metric_names;
+
+/// Records the field names of the struct serde deserializes.
+struct FieldNames<'a>(&'a mut Vec<&'static str>);
+
+#[derive(Debug)]
+struct Stop;
+
+impl std::fmt::Display for Stop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("field names recorded")
+    }
+}
+
+impl std::error::Error for Stop {}
+
+impl de::Error for Stop {
+    fn custom<T: std::fmt::Display>(_: T) -> Self {
+        Stop
+    }
+}
+
+impl<'de> Deserializer<'de> for FieldNames<'_> {
+    type Error = Stop;
+
+    fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Stop> {
+        Err(Stop)
+    }
+
+    fn deserialize_struct<V: Visitor<'de>>(
+        self,
+        _name: &'static str,
+        fields: &'static [&'static str],
+        _visitor: V,
+    ) -> Result<V::Value, Stop> {
+        self.0.extend_from_slice(fields);
+        Err(Stop)
+    }
+
+    serde::forward_to_deserialize_any! {
+        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
+        option unit unit_struct newtype_struct seq tuple tuple_struct map enum identifier
+        ignored_any
+    }
+}
+
+/// The keys of manoeuvre kind `kind`, in declaration order.
+pub fn kind_keys(kind: &str) -> Vec<&'static str> {
+    let mut fields = Vec::new();
+    let _ = Manoeuvre::deserialize_kind(kind, FieldNames(&mut fields));
+    fields
+}
+
+/// The JSON schema of one manoeuvre key, from its name.
+fn key_schema(key: &str) -> Value {
+    match key {
+        "plane" => json!({"type": "string", "enum": ["rudder", "stern", "bow", "horizontal", "vertical"]}),
+        "switch_on" => json!({"type": "string", "enum": ["pitch", "depth"]}),
+        "start_trim" => json!({"type": "string", "enum": ["zero", "neutral"]}),
+        "steps" => json!({
+            "type": "array", "description": "[t_s, deg] pairs",
+            "items": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}
+        }),
+        "executes" | "jammed_plane" => json!({"type": "integer", "minimum": 1}),
+        "cross_flow" | "vortex" => json!({"type": "boolean"}),
+        _ => json!({"type": "number"}),
+    }
+}
+
+fn with_schema(kind: &str) -> Value {
+    let mut props = serde_json::Map::new();
+    for k in kind_keys(kind).into_iter().chain(RUN_KEYS.iter().copied()) {
+        props.insert(k.to_string(), key_schema(k));
+    }
+    json!({"type": "object", "properties": props, "additionalProperties": false})
+}
+
+fn sweep_schema(kind: &str) -> Value {
+    let mut props = serde_json::Map::new();
+    for k in kind_keys(kind).into_iter().chain(RUN_KEYS.iter().copied()) {
+        props.insert(k.to_string(), json!({"type": "array", "items": key_schema(k), "minItems": 1}));
+    }
+    json!({"type": "object", "properties": props, "additionalProperties": false})
+}
+
+/// The campaign schema (draft 2020-12).
+pub fn campaign_schema() -> Value {
+    let variants: Vec<Value> = Manoeuvre::KINDS
+        .iter()
+        .map(|kind| {
+            json!({
+                "if": {"properties": {"kind": {"const": kind}}},
+                "then": {"properties": {
+                    "with": with_schema(kind),
+                    "sweep": sweep_schema(kind),
+                    "cases": {"type": "array", "items": with_schema(kind)},
+                    "requirements": {"type": "array", "items": {"$ref": "#/$defs/requirement",
+                        "properties": {"metric": {"enum": metric_names(kind)}}}}
+                }}
+            })
+        })
+        .collect();
+    let number = json!({"type": "number"});
+    json!({
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": "subsim campaign",
+        "type": "object",
+        "required": ["vessel", "manoeuvres"],
+        "additionalProperties": false,
+        "properties": {
+            "name": {"type": "string"},
+            "description": {"type": "string"},
+            "vessel": {"type": "string", "description": "vessel data file, relative to the campaign file"},
+            "defaults": {
+                "type": "object", "additionalProperties": false,
+                "properties": {
+                    "duration_s": number, "sample_s": number, "rtol": number,
+                    "cross_flow": {"type": "boolean"}, "vortex": {"type": "boolean"},
+                    "depth_m": number, "heading_deg": number,
+                    "start_trim": {"enum": ["zero", "neutral"]},
+                    "surface_limit_m": number, "depth_limit_m": number
+                }
+            },
+            "manoeuvres": {"type": "array", "items": {
+                "type": "object", "required": ["name", "kind"], "additionalProperties": false,
+                "properties": {
+                    "name": {"type": "string", "pattern": "^[A-Za-z0-9._-]+$"},
+                    "kind": {"enum": Manoeuvre::KINDS},
+                    "with": {"type": "object"}, "sweep": {"type": "object"},
+                    "cases": {"type": "array"}, "requirements": {"type": "array"}
+                },
+                "allOf": variants
+            }}
+        },
+        "$defs": {"requirement": {
+            "type": "object", "required": ["id", "metric", "limit"], "additionalProperties": false,
+            "properties": {
+                "id": {"type": "string", "pattern": "^[A-Za-z0-9._-]+$"},
+                "metric": {"type": "string"},
+                "limit": {"type": "string", "description": "e.g. \"<= 5 L\", \"<= clamp(5 + 0.5*L/V, 10, 20) deg\""},
+                "source": {"type": "string"},
+                "severity": {"enum": ["required", "advisory"]}
+            }
+        }}
+    })
+}

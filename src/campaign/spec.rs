@@ -1,0 +1,164 @@
+//! The campaign file exactly as written (pass 1 of parse -> validate -> plan): serde types that
+//! mirror the YAML, with the source position of every value a later error may point at.
+//!
+//! ```yaml
+//! vessel: ../coefficients/flipper_topolino.yaml      # relative to the campaign file
+//! defaults: {depth_m: 200, duration_s: 600, start_trim: neutral}
+//! manoeuvres:
+//!   - name: turning-circle
+//!     kind: turning_circle
+//!     sweep: {speed_kn: [4, 8, 12, 16], rudder_deg: [-35, -20, 20, 35]}
+//!     requirements:
+//!       - {id: REQ-TURN-01, metric: tactical_diameter_m, limit: "<= 5 L", source: "IMO MSC.137(76) 5.3.1"}
+//! ```
+
+use std::fmt;
+
+use serde::de::{Deserializer, MapAccess, Visitor};
+use serde::{Deserialize, Serialize};
+use serde_saphyr::Spanned;
+
+use super::requirement::RequirementSpec;
+
+/// Keys of a case that are run settings, not manoeuvre keys.
+pub const RUN_KEYS: &[&str] = &["duration_s", "sample_s", "rtol", "cross_flow", "vortex"];
+
+/// A YAML value with its position.
+pub type SpannedValue = Spanned<serde_json::Value>;
+
+/// A mapping that keeps the keys in file order (sweep keys name the cases in that order).
+#[derive(Debug, Clone, Default)]
+pub struct OrderedMap<V>(pub Vec<(String, V)>);
+
+impl<V> OrderedMap<V> {
+    /// The value of `key`, if present.
+    pub fn get(&self, key: &str) -> Option<&V> {
+        self.0.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+}
+
+impl<'de, V: Deserialize<'de>> Deserialize<'de> for OrderedMap<V> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V_<V>(std::marker::PhantomData<V>);
+        impl<'de, V: Deserialize<'de>> Visitor<'de> for V_<V> {
+            type Value = OrderedMap<V>;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a mapping of keys to values")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = map.next_entry::<String, V>()? {
+                    out.push((k, v));
+                }
+                Ok(OrderedMap(out))
+            }
+        }
+        d.deserialize_map(V_(std::marker::PhantomData))
+    }
+}
+
+/// The whole campaign file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignSpec {
+    /// Campaign name (default: the file stem).
+    pub name: Option<String>,
+    /// Free text for the report.
+    pub description: Option<String>,
+    /// Vessel data file, relative to the campaign file.
+    pub vessel: Spanned<String>,
+    /// Settings every manoeuvre inherits unless it sets its own.
+    #[serde(default)]
+    pub defaults: Option<Spanned<DefaultsSpec>>,
+    /// The manoeuvres, each swept into cases.
+    pub manoeuvres: Vec<Spanned<ManoeuvreEntrySpec>>,
+}
+
+/// Run settings and start conditions shared by the manoeuvres.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DefaultsSpec {
+    /// Duration [s].
+    pub duration_s: Option<f64>,
+    /// Output sample interval [s].
+    pub sample_s: Option<f64>,
+    /// Relative tolerance of the integrator.
+    pub rtol: Option<f64>,
+    /// Non-linear cross-flow drag on (default) or off.
+    pub cross_flow: Option<bool>,
+    /// Sail vortex on (default) or off.
+    pub vortex: Option<bool>,
+    /// Start depth [m] (a start key of every manoeuvre kind).
+    pub depth_m: Option<f64>,
+    /// Start heading [deg].
+    pub heading_deg: Option<f64>,
+    /// `zero` or `neutral`.
+    pub start_trim: Option<String>,
+    /// The run ends as "surfaced" above this depth [m].
+    pub surface_limit_m: Option<f64>,
+    /// The run ends at "depth limit" below this depth [m].
+    pub depth_limit_m: Option<f64>,
+}
+
+impl DefaultsSpec {
+    /// The start keys that go into every case's manoeuvre keys unless the case sets them.
+    pub fn start_keys(&self) -> Vec<(&'static str, serde_json::Value)> {
+        let mut v = Vec::new();
+        let num = |x: f64| serde_json::Value::from(x);
+        if let Some(x) = self.depth_m {
+            v.push(("depth_m", num(x)));
+        }
+        if let Some(x) = self.heading_deg {
+            v.push(("heading_deg", num(x)));
+        }
+        if let Some(x) = &self.start_trim {
+            v.push(("start_trim", serde_json::Value::from(x.clone())));
+        }
+        if let Some(x) = self.surface_limit_m {
+            v.push(("surface_limit_m", num(x)));
+        }
+        if let Some(x) = self.depth_limit_m {
+            v.push(("depth_limit_m", num(x)));
+        }
+        v
+    }
+
+    /// `self` with every unset field taken from `base`.
+    pub fn or(&self, base: &DefaultsSpec) -> DefaultsSpec {
+        DefaultsSpec {
+            duration_s: self.duration_s.or(base.duration_s),
+            sample_s: self.sample_s.or(base.sample_s),
+            rtol: self.rtol.or(base.rtol),
+            cross_flow: self.cross_flow.or(base.cross_flow),
+            vortex: self.vortex.or(base.vortex),
+            depth_m: self.depth_m.or(base.depth_m),
+            heading_deg: self.heading_deg.or(base.heading_deg),
+            start_trim: self.start_trim.clone().or_else(|| base.start_trim.clone()),
+            surface_limit_m: self.surface_limit_m.or(base.surface_limit_m),
+            depth_limit_m: self.depth_limit_m.or(base.depth_limit_m),
+        }
+    }
+}
+
+/// One manoeuvre of the campaign.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ManoeuvreEntrySpec {
+    /// Name; case ids start with it.
+    pub name: Spanned<String>,
+    /// Manoeuvre kind (`turning_circle`, `zigzag`, ...).
+    pub kind: Spanned<String>,
+    /// Keys of the kind common to every case; may also hold the run keys of [`RUN_KEYS`]
+    /// (`duration_s`, ...), which override `defaults` for this manoeuvre.
+    #[serde(default)]
+    pub with: OrderedMap<SpannedValue>,
+    /// Keys swept over lists of values (cartesian product, first key slowest).
+    #[serde(default)]
+    pub sweep: OrderedMap<Spanned<Vec<serde_json::Value>>>,
+    /// Explicit cases (each a mapping of keys); combined with `sweep` if both are given.
+    #[serde(default)]
+    pub cases: Vec<Spanned<OrderedMap<SpannedValue>>>,
+    /// Requirement criteria checked on every case.
+    #[serde(default)]
+    pub requirements: Vec<Spanned<RequirementSpec>>,
+}

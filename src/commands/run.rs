@@ -1,0 +1,234 @@
+//! `subsim run CAMPAIGN.yaml` and `subsim merge`: validate the whole campaign, run its cases in
+//! parallel, judge the requirements, write results.json, timings.json, junit.xml and the case
+//! folders, and print a summary.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use super::CommandError;
+use crate::campaign::plan::{Campaign, Case, load_campaign};
+use crate::campaign::results::{CaseTiming, Results, Timings, exit_flags, write_all};
+use crate::campaign::runner::{CaseResult, run_cases};
+use crate::output::OutputError;
+
+/// Options of `subsim run`.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub campaign: PathBuf,
+    /// Output folder (default `out/<campaign file stem>`).
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    pub jobs: Option<usize>,
+    /// Only cases whose id matches (`*` and `?` wildcards; without them, a substring).
+    pub filter: Option<String>,
+    /// Print the resolved cases and stop.
+    pub list: bool,
+    /// `K/N`: run the cases whose index i has i mod N = K.
+    pub shard: Option<String>,
+}
+
+/// What `subsim run` returns: the exit code and the printed summary.
+#[derive(Debug)]
+pub struct RunReport {
+    pub exit_code: u8,
+    pub out: PathBuf,
+}
+
+/// `*`/`?` glob match, or substring match when the pattern has no wildcard.
+pub fn matches(pattern: &str, id: &str) -> bool {
+    if !pattern.contains(['*', '?']) {
+        return id.contains(pattern);
+    }
+    fn glob(p: &[char], s: &[char]) -> bool {
+        match p.first() {
+            None => s.is_empty(),
+            Some('*') => (0..=s.len()).any(|i| glob(&p[1..], &s[i..])),
+            Some('?') => !s.is_empty() && glob(&p[1..], &s[1..]),
+            Some(c) => s.first() == Some(c) && glob(&p[1..], &s[1..]),
+        }
+    }
+    let p: Vec<char> = pattern.chars().collect();
+    let s: Vec<char> = id.chars().collect();
+    glob(&p, &s)
+}
+
+/// Parses `K/N`.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), CommandError> {
+    let bad = || CommandError::Input(format!("--shard {s}: expected K/N with 0 <= K < N, e.g. 0/4"));
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if n == 0 || k >= n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// The cases selected by filter and shard, in campaign order.
+pub fn select<'c>(campaign: &'c Campaign, filter: Option<&str>, shard: Option<(usize, usize)>) -> Vec<&'c Case> {
+    campaign
+        .cases
+        .iter()
+        .filter(|c| filter.is_none_or(|f| matches(f, &c.id)))
+        .filter(|c| shard.is_none_or(|(k, n)| c.index % n == k))
+        .collect()
+}
+
+/// Runs `subsim run`.
+pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
+    let t0 = Instant::now();
+    let shard = opts.shard.as_deref().map(parse_shard).transpose()?;
+    if opts.jobs == Some(0) {
+        return Err(CommandError::Input("--jobs: expected at least 1".into()));
+    }
+    let campaign = load_campaign(&opts.campaign).map_err(|e| CommandError::Input(e.to_string()))?;
+    for w in &campaign.vessel.warnings {
+        eprintln!("warning: {w}");
+    }
+    let cases = select(&campaign, opts.filter.as_deref(), shard);
+    let out = opts.out.clone().unwrap_or_else(|| {
+        let stem = opts.campaign.file_stem().map_or("campaign".into(), |s| s.to_string_lossy().into_owned());
+        PathBuf::from("out").join(stem)
+    });
+    if opts.list {
+        print_list(&campaign, &cases);
+        return Ok(RunReport { exit_code: 0, out });
+    }
+    std::fs::create_dir_all(&out).map_err(|source| {
+        CommandError::Output(OutputError::Io { path: out.clone(), action: "cannot create the output folder".into(), source })
+    })?;
+    let jobs = opts.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let terminal = std::io::stderr().is_terminal();
+    let progress = |k: usize, n: usize, r: &CaseResult| {
+        let mut e = std::io::stderr().lock();
+        if terminal {
+            let _ = write!(e, "\r[{k}/{n}] {:<60}", truncate(&r.id, 60));
+            if k == n {
+                let _ = writeln!(e);
+            }
+        } else {
+            let _ = writeln!(e, "[{k}/{n}] {}: {} ({})", r.id, r.status(), r.outcome.describe());
+        }
+    };
+    let results = run_cases(&campaign, &cases, &out, jobs, &progress);
+    let shard_text = shard.map(|(k, n)| format!("{k}/{n}"));
+    let record = Results::new(&campaign, &results, shard_text);
+    let timings = Timings {
+        wall_s: t0.elapsed().as_secs_f64(),
+        jobs,
+        cases: results.iter().map(|r| CaseTiming { id: r.id.clone(), wall_s: r.wall_s }).collect(),
+    };
+    write_all(&out, &record, &timings)?;
+    print_summary(&record, &results, timings.wall_s, &out);
+    Ok(RunReport { exit_code: exit_code(&record), out })
+}
+
+fn truncate(s: &str, n: usize) -> &str {
+    match s.char_indices().nth(n) {
+        Some((i, _)) => &s[..i],
+        None => s,
+    }
+}
+
+/// 3 if a case errored, else 1 if a required criterion failed, else 0.
+pub fn exit_code(record: &Results) -> u8 {
+    match exit_flags(record) {
+        (true, _) => 3,
+        (false, true) => 1,
+        _ => 0,
+    }
+}
+
+fn print_list(campaign: &Campaign, cases: &[&Case]) {
+    println!("{}: {} of {} cases (vessel {})", campaign.name, cases.len(), campaign.cases.len(), campaign.vessel.vessel.data.name);
+    for c in cases {
+        let m = &campaign.manoeuvres[c.manoeuvre];
+        let params = serde_json::Value::Object(c.params.clone());
+        println!(
+            "{:>4}  {}  {} {}  duration {} s, {} requirement(s)",
+            c.index,
+            c.id,
+            m.kind,
+            params,
+            c.duration_s,
+            m.requirements.len()
+        );
+    }
+}
+
+fn print_summary(record: &Results, results: &[CaseResult], wall_s: f64, out: &Path) {
+    let t = &record.totals;
+    let n = |k: &str| t[k].as_u64().unwrap_or(0);
+    for r in results.iter().filter(|r| r.status() != "pass") {
+        eprintln!("{:<6} {}: {}", r.status(), r.id, r.outcome.describe());
+        for v in r.verdicts.iter().filter(|v| v.fails_campaign()) {
+            eprintln!("         {}", v.summary());
+        }
+    }
+    eprintln!("+-------+------+------+--------+-----------+");
+    eprintln!("| cases | pass | fail | errors | wall time |");
+    eprintln!("+-------+------+------+--------+-----------+");
+    eprintln!("| {:>5} | {:>4} | {:>4} | {:>6} | {:>7.2} s |", n("cases"), n("pass"), n("fail"), n("errors"), wall_s);
+    eprintln!("+-------+------+------+--------+-----------+");
+    eprintln!("results: {}", out.join("results.json").display());
+}
+
+/// Runs `subsim merge --out DIR SHARD_DIR...`.
+pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
+    if shards.is_empty() {
+        return Err(CommandError::Input("merge: give at least one shard folder".into()));
+    }
+    let mut merged: Option<Results> = None;
+    let mut timings = Timings::default();
+    for dir in shards {
+        let r = Results::read(&dir.join("results.json")).map_err(CommandError::Input)?;
+        if let Some(m) = &merged
+            && (m.campaign_sha256 != r.campaign_sha256 || m.vessel_sha256 != r.vessel_sha256)
+        {
+            return Err(CommandError::Input(format!(
+                "{}: this shard ran another campaign or vessel (hashes differ)",
+                dir.display()
+            )));
+        }
+        let t: Timings = std::fs::read_to_string(dir.join("timings.json"))
+            .ok()
+            .and_then(|s| serde_json::from_str(&s).ok())
+            .unwrap_or_default();
+        timings.wall_s = timings.wall_s.max(t.wall_s);
+        timings.jobs += t.jobs;
+        timings.cases.extend(t.cases);
+        copy_cases(&dir.join("cases"), &out.join("cases"))?;
+        match &mut merged {
+            None => merged = Some(r),
+            Some(m) => m.cases.extend(r.cases),
+        }
+    }
+    let mut m = merged.expect("at least one shard");
+    m.cases.sort_by_key(|c| c["index"].as_u64().unwrap_or(u64::MAX));
+    m.cases.dedup_by(|a, b| a["index"] == b["index"]);
+    m.shard = None;
+    m.retotal();
+    std::fs::create_dir_all(out).map_err(|source| {
+        CommandError::Output(OutputError::Io { path: out.to_path_buf(), action: "cannot create the output folder".into(), source })
+    })?;
+    write_all(out, &m, &timings)?;
+    eprintln!("merged {} shard(s): {} of {} cases -> {}", shards.len(), m.cases.len(), m.total_cases, out.display());
+    Ok(exit_code(&m))
+}
+
+fn copy_cases(from: &Path, to: &Path) -> Result<(), CommandError> {
+    let Ok(entries) = std::fs::read_dir(from) else {
+        return Ok(());
+    };
+    let io = |path: &Path, source| CommandError::Output(OutputError::Io { path: path.to_path_buf(), action: "cannot copy".into(), source });
+    for e in entries {
+        let e = e.map_err(|s| io(from, s))?;
+        let target = to.join(e.file_name());
+        std::fs::create_dir_all(&target).map_err(|s| io(&target, s))?;
+        for f in std::fs::read_dir(e.path()).map_err(|s| io(&e.path(), s))? {
+            let f = f.map_err(|s| io(&e.path(), s))?;
+            std::fs::copy(f.path(), target.join(f.file_name())).map_err(|s| io(&f.path(), s))?;
+        }
+    }
+    Ok(())
+}
