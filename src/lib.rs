@@ -11,6 +11,7 @@
 //! | output (CSV, MCAP, JSON; atomic writes) | [`output`] |
 //! | subcommands of the binary | [`commands`] |
 
+pub mod campaign;
 pub mod commands;
 pub mod dataset;
 pub mod manoeuvre;
