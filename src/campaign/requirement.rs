@@ -1,1 +1,473 @@
+//! Requirements: as written in a campaign ([`RequirementSpec`]), validated ([`Requirement`]),
+//! and judged on one case's metric value ([`evaluate`] -> [`Verdict`]).
+//!
+//! ```yaml
+//! requirements:
+//!   - id: REQ-TURN-01
+//!     metric: tactical_diameter_m
+//!     limit: "<= 5 L"
+//!     source: IMO MSC.137(76) 5.3.1.2
+//!   - id: REQ-ZZ-01
+//!     metric: first_overshoot_deg
+//!     limit: "<= clamp(5 + 0.5*L/V, 10, 20) deg"
+//!     severity: advisory
+//! ```
+//!
+//! Quote limits in YAML: a plain scalar starting with `>` is a folded block scalar.
+//!
+//! A [`Verdict`] is data for `results.json` and the reports; [`Verdict::fails_campaign`] says
+//! whether it makes the campaign fail (exit code 1).
 
+use serde::{Deserialize, Serialize};
+
+use super::limit::{Bound, Context, Limit, Unit, format_number};
+
+/// One entry of a campaign's `requirements` list, exactly as written.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RequirementSpec {
+    /// Identifier, e.g. `REQ-TURN-01`: letters, digits, `-`, `_` and `.`.
+    pub id: String,
+    /// Metric name, e.g. `tactical_diameter_m`; its suffix gives its unit ([`Unit::of_metric`]).
+    pub metric: String,
+    /// The limit, e.g. `"<= 5 L"` (grammar in [`super::limit`]).
+    pub limit: String,
+    /// Where the requirement comes from (standard and clause).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    /// `required` (the default) or `advisory`.
+    #[serde(default)]
+    pub severity: Severity,
+}
+
+/// Whether a requirement that is not met fails the campaign.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Severity {
+    /// Not met: the campaign fails.
+    #[default]
+    Required,
+    /// Not met: reported, the campaign does not fail.
+    Advisory,
+}
+
+/// A problem in one [`RequirementSpec`]. `field` is the YAML key it is about, so a caller can
+/// write `file:line:col: requirements[2].limit: message`; `column` is the 1-based character
+/// column within the limit string, for limit errors.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{field}: {message}")]
+pub struct RequirementError {
+    pub field: &'static str,
+    pub column: Option<usize>,
+    pub message: String,
+}
+
+/// A validated requirement.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Requirement {
+    pub id: String,
+    pub metric: String,
+    /// Parsed, with its unit resolved against the metric's.
+    pub limit: Limit,
+    pub severity: Severity,
+    pub source: Option<String>,
+}
+
+impl Requirement {
+    /// Validates a spec, reporting every problem in it at once.
+    pub fn from_spec(spec: &RequirementSpec) -> Result<Requirement, Vec<RequirementError>> {
+        let mut problems = Vec::new();
+        let mut problem = |field, message: String| {
+            problems.push(RequirementError {
+                field,
+                column: None,
+                message,
+            });
+        };
+        let id_char = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
+        if spec.id.is_empty() {
+            problem("id", "must not be empty".to_string());
+        } else if !spec.id.chars().all(id_char) {
+            problem(
+                "id",
+                format!(
+                    "`{}` may contain only letters, digits, `-`, `_` and `.`",
+                    spec.id
+                ),
+            );
+        }
+        let metric_char = |c: char| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_';
+        if spec.metric.is_empty() {
+            problem("metric", "must not be empty".to_string());
+        } else if !spec.metric.chars().all(metric_char) {
+            problem(
+                "metric",
+                format!(
+                    "`{}` may contain only lowercase letters, digits and `_`",
+                    spec.metric
+                ),
+            );
+        }
+        if spec.source.as_deref().is_some_and(|s| s.trim().is_empty()) {
+            problem(
+                "source",
+                "must not be empty (leave the key out instead)".to_string(),
+            );
+        }
+        let limit = Limit::parse(&spec.limit, &spec.metric);
+        if let Err(e) = &limit {
+            problems.push(RequirementError {
+                field: "limit",
+                column: Some(e.column),
+                message: e.message.clone(),
+            });
+        }
+        match limit {
+            Ok(limit) if problems.is_empty() => Ok(Requirement {
+                id: spec.id.clone(),
+                metric: spec.metric.clone(),
+                limit,
+                severity: spec.severity,
+                source: spec.source.clone(),
+            }),
+            _ => Err(problems),
+        }
+    }
+
+    /// The metric's unit, which the evaluated limit and the margin are in.
+    pub fn unit(&self) -> Unit {
+        self.limit.unit()
+    }
+}
+
+/// The outcome of one requirement on one case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// The value satisfies the limit.
+    Pass,
+    /// The value misses the limit, or is not a finite number.
+    Fail,
+    /// The run ended before the metric was reached (e.g. it surfaced before reaching the
+    /// depth change): a failure for a required requirement.
+    NotReached,
+    /// The limit does not evaluate for this case (e.g. `L/V` with V = 0): an input error,
+    /// which fails the campaign whatever the severity.
+    InvalidLimit,
+}
+
+/// One requirement judged on one case; what `results.json` records.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub struct Verdict {
+    pub id: String,
+    pub metric: String,
+    /// The metric's unit: of `value`, `limit` and `margin`.
+    pub unit: Unit,
+    /// The metric's value; `None` when not reached or not a finite number.
+    pub value: Option<f64>,
+    /// The evaluated limit; `None` when it does not evaluate.
+    pub limit: Option<Bound>,
+    /// The limit as written.
+    pub limit_text: String,
+    /// By how much the value satisfies the limit (negative: misses it by that much).
+    pub margin: Option<f64>,
+    pub status: Status,
+    pub severity: Severity,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    /// Why there is no value or no limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+}
+
+/// Judges `metric_value` (in the metric's unit; `None`: not reached) against `req` for the
+/// case described by `ctx`. Never panics: NaN values and limits that do not evaluate become
+/// [`Status::Fail`] and [`Status::InvalidLimit`].
+pub fn evaluate(req: &Requirement, metric_value: Option<f64>, ctx: &Context) -> Verdict {
+    let mut v = Verdict {
+        id: req.id.clone(),
+        metric: req.metric.clone(),
+        unit: req.unit(),
+        value: metric_value.filter(|x| x.is_finite()),
+        limit: None,
+        limit_text: req.limit.text().to_string(),
+        margin: None,
+        status: Status::Fail,
+        severity: req.severity,
+        source: req.source.clone(),
+        note: None,
+    };
+    let bound = match req.limit.evaluate(ctx) {
+        Ok(b) => b,
+        Err(e) => {
+            v.status = Status::InvalidLimit;
+            v.note = Some(e.to_string());
+            return v;
+        }
+    };
+    v.limit = Some(bound);
+    match metric_value {
+        None => {
+            v.status = Status::NotReached;
+            v.note = Some("metric not reached before the run ended".to_string());
+        }
+        Some(x) if !x.is_finite() => {
+            v.note = Some(format!("metric value is {x}, not a finite number"));
+        }
+        Some(x) => {
+            v.margin = Some(bound.margin(x));
+            if bound.admits(x) {
+                v.status = Status::Pass;
+            }
+        }
+    }
+    v
+}
+
+impl Verdict {
+    /// Whether this verdict makes the campaign fail: a required requirement not passed, or a
+    /// limit that does not evaluate.
+    pub fn fails_campaign(&self) -> bool {
+        match self.status {
+            Status::Pass => false,
+            Status::InvalidLimit => true,
+            Status::Fail | Status::NotReached => self.severity == Severity::Required,
+        }
+    }
+
+    /// One line for people: `value 412.3 m, limit <= 310 m (<= 5 L), margin -102.3 m`.
+    pub fn summary(&self) -> String {
+        let with_unit = |x: f64| match self.unit {
+            Unit::Dimensionless => format_number(x),
+            u => format!("{} {u}", format_number(x)),
+        };
+        let limit = match self.limit {
+            Some(b) if self.unit == Unit::Dimensionless => {
+                format!("limit {b} ({})", self.limit_text)
+            }
+            Some(b) => format!("limit {b} {} ({})", self.unit, self.limit_text),
+            None => format!("limit {}", self.limit_text),
+        };
+        let mut parts = Vec::new();
+        match self.value {
+            Some(x) => parts.push(format!("value {}", with_unit(x))),
+            None if self.status == Status::NotReached => parts.push("not reached".to_string()),
+            None => parts.push("no value".to_string()),
+        }
+        parts.push(limit);
+        if let Some(m) = self.margin {
+            parts.push(format!("margin {}", with_unit(m)));
+        }
+        if self.status == Status::InvalidLimit
+            && let Some(note) = &self.note
+        {
+            parts.push(note.clone());
+        }
+        parts.join(", ")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use approx::assert_abs_diff_eq;
+
+    use super::*;
+    use crate::manoeuvre::start::KNOT;
+
+    fn spec(id: &str, metric: &str, limit: &str) -> RequirementSpec {
+        RequirementSpec {
+            id: id.into(),
+            metric: metric.into(),
+            limit: limit.into(),
+            source: None,
+            severity: Severity::Required,
+        }
+    }
+
+    fn req(metric: &str, limit: &str) -> Requirement {
+        Requirement::from_spec(&spec("REQ-1", metric, limit)).expect("valid")
+    }
+
+    const SHIP: Context = Context {
+        length_m: 62.0,
+        approach_speed_mps: 5.0,
+    };
+
+    #[test]
+    fn specs_read_from_yaml_with_defaults() {
+        let yaml = "- id: REQ-TURN-01\n  metric: tactical_diameter_m\n  limit: \"<= 5 L\"\n  \
+                    source: IMO MSC.137(76) 5.3.1.2\n\
+                    - {id: REQ-ZZ-01, metric: first_overshoot_deg, limit: '<= 10 deg', \
+                    severity: advisory}\n";
+        let specs: Vec<RequirementSpec> = serde_saphyr::from_str(yaml).expect("parses");
+        assert_eq!(specs[0].severity, Severity::Required);
+        assert_eq!(specs[0].source.as_deref(), Some("IMO MSC.137(76) 5.3.1.2"));
+        assert_eq!(specs[1].severity, Severity::Advisory);
+        let r = Requirement::from_spec(&specs[0]).expect("valid");
+        assert_eq!(r.unit(), Unit::Metre);
+        assert_eq!(r.limit.text(), "<= 5 L");
+    }
+
+    #[test]
+    fn unknown_keys_and_severities_are_rejected() {
+        let e = serde_saphyr::from_str::<RequirementSpec>(
+            "id: A\nmetric: x_m\nlimit: '<= 1 m'\nseverty: advisory\n",
+        )
+        .expect_err("typo");
+        assert!(e.to_string().contains("unknown field `severty`"), "{e}");
+        let e = serde_saphyr::from_str::<RequirementSpec>(
+            "id: A\nmetric: x_m\nlimit: '<= 1 m'\nseverity: mandatory\n",
+        )
+        .expect_err("bad severity");
+        assert!(e.to_string().contains("mandatory"), "{e}");
+    }
+
+    #[test]
+    fn every_problem_of_a_spec_is_reported() {
+        let mut s = spec("REQ TURN", "Advance_M", "<= 10 deg");
+        s.source = Some(" ".into());
+        let errors = Requirement::from_spec(&s).expect_err("invalid");
+        let text: Vec<String> = errors.iter().map(ToString::to_string).collect();
+        assert_eq!(
+            text,
+            [
+                "id: `REQ TURN` may contain only letters, digits, `-`, `_` and `.`",
+                "metric: `Advance_M` may contain only lowercase letters, digits and `_`",
+                "source: must not be empty (leave the key out instead)",
+                "limit: limit `<= 10 deg` has unit deg but metric `Advance_M` is dimensionless",
+            ]
+        );
+        assert_eq!(errors[3].column, Some(7));
+        let errors = Requirement::from_spec(&spec("", "", "<= 5 *")).expect_err("invalid");
+        assert_eq!(errors.len(), 3);
+        assert_eq!(
+            errors[2].to_string(),
+            "limit: expected a number, `L`, `V` or `(` at column 7, found the end of the limit"
+        );
+        assert_eq!(errors[2].column, Some(7));
+    }
+
+    #[test]
+    fn margin_is_positive_when_satisfied() {
+        let r = req("tactical_diameter_m", "<= 5 L");
+        let v = evaluate(&r, Some(300.0), &SHIP);
+        assert_eq!(v.status, Status::Pass);
+        assert_eq!(v.limit, Some(Bound::AtMost { value: 310.0 }));
+        assert_abs_diff_eq!(v.margin.expect("margin"), 10.0, epsilon = 1e-9);
+        assert!(!v.fails_campaign());
+
+        let v = evaluate(&r, Some(412.5), &SHIP);
+        assert_eq!(v.status, Status::Fail);
+        assert_abs_diff_eq!(v.margin.expect("margin"), -102.5, epsilon = 1e-9);
+        assert!(v.fails_campaign());
+        assert_eq!(
+            v.summary(),
+            "value 412.5 m, limit <= 310 m (<= 5 L), margin -102.5 m"
+        );
+
+        // A lower limit: the margin is value - limit.
+        let r = req("final_speed_kn", ">= 9 kn");
+        let v = evaluate(&r, Some(10.0), &SHIP);
+        assert_eq!(v.status, Status::Pass);
+        assert_abs_diff_eq!(v.margin.expect("margin"), 1.0, epsilon = 1e-12);
+        let v = evaluate(&r, Some(8.5), &SHIP);
+        assert_eq!(v.status, Status::Fail);
+        assert_abs_diff_eq!(v.margin.expect("margin"), -0.5, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn limits_convert_to_the_metric_unit() {
+        let r = req("final_speed_mps", ">= 9 kn");
+        let v = evaluate(&r, Some(5.0), &SHIP);
+        assert_eq!(v.unit, Unit::MetrePerSecond);
+        assert_eq!(v.status, Status::Pass);
+        assert_abs_diff_eq!(v.margin.expect("margin"), 5.0 - 9.0 * KNOT, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn imo_overshoot_at_l_over_v_20_s() {
+        let r = req("first_overshoot_deg", "<= clamp(5 + 0.5*L/V, 10, 20) deg");
+        let ctx = Context {
+            length_m: 60.0,
+            approach_speed_mps: 3.0,
+        };
+        let v = evaluate(&r, Some(12.0), &ctx);
+        assert_eq!(v.status, Status::Pass);
+        assert_abs_diff_eq!(v.margin.expect("margin"), 3.0, epsilon = 1e-12);
+        assert_eq!(
+            v.summary(),
+            "value 12 deg, limit <= 15 deg (<= clamp(5 + 0.5*L/V, 10, 20) deg), margin 3 deg"
+        );
+    }
+
+    #[test]
+    fn not_reached_fails_only_required_requirements() {
+        let r = req("max_depth_change_m", "<= 10 m");
+        let v = evaluate(&r, None, &SHIP);
+        assert_eq!(v.status, Status::NotReached);
+        assert_eq!((v.value, v.margin), (None, None));
+        assert_eq!(v.limit, Some(Bound::AtMost { value: 10.0 }));
+        assert!(v.fails_campaign());
+        assert_eq!(v.summary(), "not reached, limit <= 10 m (<= 10 m)");
+
+        let mut advisory = r.clone();
+        advisory.severity = Severity::Advisory;
+        let v = evaluate(&advisory, None, &SHIP);
+        assert_eq!(v.status, Status::NotReached);
+        assert!(!v.fails_campaign());
+        let v = evaluate(&advisory, Some(11.0), &SHIP);
+        assert_eq!(v.status, Status::Fail);
+        assert!(!v.fails_campaign());
+    }
+
+    #[test]
+    fn nan_values_and_unevaluable_limits_are_failures_not_panics() {
+        let r = req("max_depth_change_m", "<= 10 m");
+        let v = evaluate(&r, Some(f64::NAN), &SHIP);
+        assert_eq!(v.status, Status::Fail);
+        assert_eq!((v.value, v.margin), (None, None));
+        assert_eq!(
+            v.note.as_deref(),
+            Some("metric value is NaN, not a finite number")
+        );
+
+        let mut r = req("time_to_90_s", "<= L/V s");
+        r.severity = Severity::Advisory;
+        let still = Context {
+            length_m: 62.0,
+            approach_speed_mps: 0.0,
+        };
+        let v = evaluate(&r, Some(20.0), &still);
+        assert_eq!(v.status, Status::InvalidLimit);
+        assert_eq!(v.limit, None);
+        assert!(v.fails_campaign(), "an input error, whatever the severity");
+        assert!(
+            v.summary().contains("cannot be evaluated"),
+            "{}",
+            v.summary()
+        );
+    }
+
+    #[test]
+    fn verdicts_round_trip_through_json() {
+        let mut r = req("tactical_diameter_m", "<= 5 L");
+        r.source = Some("IMO MSC.137(76)".into());
+        let v = evaluate(&r, Some(300.0), &SHIP);
+        let json = serde_json::to_value(&v).expect("json");
+        assert_eq!(
+            json,
+            serde_json::json!({
+                "id": "REQ-1", "metric": "tactical_diameter_m", "unit": "m", "value": 300.0,
+                "limit": {"op": "<=", "value": 310.0}, "limit_text": "<= 5 L",
+                "margin": 10.0, "status": "pass", "severity": "required",
+                "source": "IMO MSC.137(76)"
+            })
+        );
+        let back: Verdict = serde_json::from_value(json).expect("back");
+        assert_eq!(back, v);
+        let v = evaluate(&r, None, &SHIP);
+        let text = serde_json::to_string(&v).expect("json");
+        assert!(text.contains(r#""status":"not_reached""#), "{text}");
+        assert_eq!(serde_json::from_str::<Verdict>(&text).expect("back"), v);
+    }
+}
