@@ -19,6 +19,7 @@
 mod atomic;
 pub mod channels;
 mod csv_trace;
+pub mod junit;
 mod mcap_trace;
 
 use std::path::{Path, PathBuf};

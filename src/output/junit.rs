@@ -1,0 +1,724 @@
+//! JUnit XML (`junit.xml`) for CI dashboards: one `<testsuite>` per manoeuvre, one
+//! `<testcase name="CASE-ID: REQ-ID" classname="MANOEUVRE">` per case and requirement.
+//!
+//! How verdicts map to test cases ([`JunitCase::from_verdict`], [`JunitCase::errored`]):
+//!
+//! | verdict | test case |
+//! |---|---|
+//! | pass | passed; the value, limit and margin in `<system-out>` |
+//! | fail or not reached, required | `<failure message="value .., limit .., margin ..">` with details |
+//! | fail or not reached, advisory | `<skipped message="advisory, not met: ...">` |
+//! | limit does not evaluate for the case | `<error message="...">` |
+//! | the case itself errored (diverged, NaN, step budget) | `<error message="...">` for each of its requirements |
+//!
+//! Advisory misses are `<skipped>` rather than a passed case with a `<system-out>` note: every
+//! JUnit viewer shows skipped cases as "not passed" and counts them, while `<system-out>` is
+//! hidden in most; skipped cases never fail a build. The cost is that `skipped` counts
+//! advisory misses, not cases that were not run (subsim runs every case it plans).
+//!
+//! The writer is deterministic: output depends only on the input, in input order; times are
+//! printed with 3 decimals (s), a suite's and the report's time being the sum of their cases'.
+//! Text and attributes are escaped (`& < > " '`, and line breaks and tabs in attributes);
+//! characters that XML 1.0 cannot carry (control characters, U+FFFE, U+FFFF) become U+FFFD.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::{OutputError, write_atomic};
+use crate::campaign::limit::{Unit, format_number};
+use crate::campaign::requirement::{Severity, Status, Verdict};
+
+/// A whole `junit.xml`: the `<testsuites>` element.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct JunitReport {
+    /// Name of the run (e.g. the campaign's).
+    pub name: String,
+    pub suites: Vec<JunitSuite>,
+}
+
+/// One `<testsuite>`: the cases of one manoeuvre.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct JunitSuite {
+    pub name: String,
+    pub cases: Vec<JunitCase>,
+}
+
+/// One `<testcase>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JunitCase {
+    /// `CASE-ID: REQ-ID`.
+    pub name: String,
+    /// The manoeuvre's name.
+    pub classname: String,
+    /// Wall time [s] attributed to this test case (negative or non-finite is written as 0).
+    /// Several requirements share one run: give the run's time to one of them, or split it, so
+    /// that the suite's sum stays the run time.
+    pub time_s: f64,
+    pub outcome: JunitOutcome,
+    /// Text for `<system-out>`.
+    pub system_out: Option<String>,
+}
+
+/// What happened to a test case.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JunitOutcome {
+    Passed,
+    /// `message` is the one-line summary (an attribute), `text` the details (element text).
+    Failed {
+        message: String,
+        text: String,
+    },
+    Error {
+        message: String,
+    },
+    Skipped {
+        message: String,
+    },
+}
+
+/// The counts written as attributes of `<testsuite>` and `<testsuites>`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct JunitCounts {
+    pub tests: usize,
+    pub failures: usize,
+    pub errors: usize,
+    pub skipped: usize,
+    pub time_s: f64,
+}
+
+impl JunitCounts {
+    fn add(mut self, other: JunitCounts) -> JunitCounts {
+        self.tests += other.tests;
+        self.failures += other.failures;
+        self.errors += other.errors;
+        self.skipped += other.skipped;
+        self.time_s += other.time_s;
+        self
+    }
+}
+
+impl JunitCase {
+    /// The test case of requirement verdict `v` on case `case_id` of manoeuvre `manoeuvre`
+    /// (mapping in the module docs).
+    pub fn from_verdict(case_id: &str, manoeuvre: &str, v: &Verdict, time_s: f64) -> JunitCase {
+        let summary = v.summary();
+        let (outcome, system_out) = match (v.status, v.severity) {
+            (Status::Pass, _) => (JunitOutcome::Passed, Some(details(v))),
+            (Status::InvalidLimit, _) => (JunitOutcome::Error { message: summary }, None),
+            (Status::Fail | Status::NotReached, Severity::Required) => (
+                JunitOutcome::Failed {
+                    message: summary,
+                    text: details(v),
+                },
+                None,
+            ),
+            (Status::Fail | Status::NotReached, Severity::Advisory) => (
+                JunitOutcome::Skipped {
+                    message: format!("advisory, not met: {summary}"),
+                },
+                Some(details(v)),
+            ),
+        };
+        JunitCase {
+            name: format!("{case_id}: {}", v.id),
+            classname: manoeuvre.to_string(),
+            time_s,
+            outcome,
+            system_out,
+        }
+    }
+
+    /// The test case of requirement `requirement_id` on a case that errored (diverged, produced
+    /// NaN, exceeded its step budget): `message` says what happened.
+    pub fn errored(
+        case_id: &str,
+        manoeuvre: &str,
+        requirement_id: &str,
+        message: &str,
+        time_s: f64,
+    ) -> JunitCase {
+        JunitCase {
+            name: format!("{case_id}: {requirement_id}"),
+            classname: manoeuvre.to_string(),
+            time_s,
+            outcome: JunitOutcome::Error {
+                message: message.to_string(),
+            },
+            system_out: None,
+        }
+    }
+
+    fn counts(&self) -> JunitCounts {
+        let is = |b: bool| usize::from(b);
+        JunitCounts {
+            tests: 1,
+            failures: is(matches!(self.outcome, JunitOutcome::Failed { .. })),
+            errors: is(matches!(self.outcome, JunitOutcome::Error { .. })),
+            skipped: is(matches!(self.outcome, JunitOutcome::Skipped { .. })),
+            time_s: seconds(self.time_s),
+        }
+    }
+}
+
+/// The lines of a verdict for people: requirement, value, limit, margin, note.
+fn details(v: &Verdict) -> String {
+    let quantity = |x: f64| match v.unit {
+        Unit::Dimensionless => format_number(x),
+        u => format!("{} {u}", format_number(x)),
+    };
+    let severity = match v.severity {
+        Severity::Required => "required",
+        Severity::Advisory => "advisory",
+    };
+    let mut text = format!("requirement {} ({severity})", v.id);
+    if let Some(source) = &v.source {
+        let _ = write!(text, ", source: {source}");
+    }
+    let value = v.value.map_or_else(|| "no value".to_string(), quantity);
+    let _ = write!(
+        text,
+        "\nmetric {}: {value}\nlimit {}",
+        v.metric, v.limit_text
+    );
+    if let Some(b) = v.limit {
+        let _ = write!(text, " = {b}");
+        if v.unit != Unit::Dimensionless {
+            let _ = write!(text, " {}", v.unit);
+        }
+    }
+    if let Some(m) = v.margin {
+        let _ = write!(text, "\nmargin {}", quantity(m));
+    }
+    if let Some(note) = &v.note {
+        let _ = write!(text, "\nnote: {note}");
+    }
+    text
+}
+
+impl JunitSuite {
+    /// Counts and summed time of the suite's cases.
+    pub fn counts(&self) -> JunitCounts {
+        self.cases
+            .iter()
+            .map(JunitCase::counts)
+            .fold(JunitCounts::default(), JunitCounts::add)
+    }
+}
+
+impl JunitReport {
+    /// An empty report.
+    pub fn new(name: impl Into<String>) -> JunitReport {
+        JunitReport {
+            name: name.into(),
+            suites: Vec::new(),
+        }
+    }
+
+    /// Adds `case` to the suite named `suite`, which is created (after the existing ones) on
+    /// first use.
+    pub fn push(&mut self, suite: &str, case: JunitCase) {
+        match self.suites.iter_mut().find(|s| s.name == suite) {
+            Some(s) => s.cases.push(case),
+            None => self.suites.push(JunitSuite {
+                name: suite.to_string(),
+                cases: vec![case],
+            }),
+        }
+    }
+
+    /// Counts and summed time of all suites.
+    pub fn counts(&self) -> JunitCounts {
+        self.suites
+            .iter()
+            .map(JunitSuite::counts)
+            .fold(JunitCounts::default(), JunitCounts::add)
+    }
+
+    /// The report as a JUnit XML document (UTF-8, final newline).
+    pub fn to_xml(&self) -> String {
+        let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        open(&mut x, 0, "testsuites", &self.name, self.counts());
+        for suite in &self.suites {
+            open(&mut x, 1, "testsuite", &suite.name, suite.counts());
+            for case in &suite.cases {
+                write_case(&mut x, case);
+            }
+            x.push_str("  </testsuite>\n");
+        }
+        x.push_str("</testsuites>\n");
+        x
+    }
+}
+
+/// Writes `report` to `path` atomically.
+pub fn write_junit(path: impl AsRef<Path>, report: &JunitReport) -> Result<(), OutputError> {
+    write_atomic(path, report.to_xml().as_bytes())
+}
+
+/// `<tag name=".." tests=".." failures=".." errors=".." skipped=".." time="..">` on its own line.
+fn open(x: &mut String, depth: usize, tag: &str, name: &str, c: JunitCounts) {
+    x.push_str(&"  ".repeat(depth));
+    let _ = writeln!(
+        x,
+        "<{tag} name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\" time=\"{:.3}\">",
+        attr(name),
+        c.tests,
+        c.failures,
+        c.errors,
+        c.skipped,
+        c.time_s
+    );
+}
+
+fn write_case(x: &mut String, case: &JunitCase) {
+    let _ = write!(
+        x,
+        "    <testcase name=\"{}\" classname=\"{}\" time=\"{:.3}\"",
+        attr(&case.name),
+        attr(&case.classname),
+        seconds(case.time_s)
+    );
+    let system_out = case.system_out.as_deref();
+    if case.outcome == JunitOutcome::Passed && system_out.is_none() {
+        x.push_str("/>\n");
+        return;
+    }
+    x.push_str(">\n");
+    match &case.outcome {
+        JunitOutcome::Passed => {}
+        JunitOutcome::Failed { message, text } if text.is_empty() => {
+            let _ = writeln!(x, "      <failure message=\"{}\"/>", attr(message));
+        }
+        JunitOutcome::Failed { message, text } => {
+            let _ = writeln!(
+                x,
+                "      <failure message=\"{}\">{}</failure>",
+                attr(message),
+                text_content(text)
+            );
+        }
+        JunitOutcome::Error { message } => {
+            let _ = writeln!(x, "      <error message=\"{}\"/>", attr(message));
+        }
+        JunitOutcome::Skipped { message } => {
+            let _ = writeln!(x, "      <skipped message=\"{}\"/>", attr(message));
+        }
+    }
+    if let Some(out) = system_out {
+        let _ = writeln!(x, "      <system-out>{}</system-out>", text_content(out));
+    }
+    x.push_str("    </testcase>\n");
+}
+
+/// A time for the `time` attribute: finite and >= 0, else 0.
+fn seconds(t: f64) -> f64 {
+    if t.is_finite() && t > 0.0 { t } else { 0.0 }
+}
+
+/// Escaped for a double-quoted attribute value.
+fn attr(s: &str) -> String {
+    escape(s, true)
+}
+
+/// Escaped for element text.
+fn text_content(s: &str) -> String {
+    escape(s, false)
+}
+
+fn escape(s: &str, in_attribute: bool) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' if in_attribute => out.push_str("&quot;"),
+            '\'' if in_attribute => out.push_str("&apos;"),
+            // Attribute-value normalization would turn these into spaces; a bare CR in text
+            // would become LF.
+            '\n' if in_attribute => out.push_str("&#10;"),
+            '\t' if in_attribute => out.push_str("&#9;"),
+            '\r' => out.push_str("&#13;"),
+            c if is_xml_char(c) => out.push(c),
+            _ => out.push('\u{FFFD}'),
+        }
+    }
+    out
+}
+
+/// Whether XML 1.0 can carry `c` (production `Char`; Rust chars are never surrogates).
+fn is_xml_char(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{FFFD}' | '\u{10000}'..)
+}
+
+#[cfg(test)]
+mod tests {
+    use quick_xml::events::Event;
+
+    use super::*;
+    use crate::campaign::limit::Context;
+    use crate::campaign::requirement::{Requirement, RequirementSpec, evaluate};
+    use crate::output::atomic::tests::scratch_dir;
+
+    /// An element parsed back by quick-xml: name, attributes (unescaped), children, text.
+    #[derive(Debug, Default)]
+    struct Element {
+        name: String,
+        attrs: Vec<(String, String)>,
+        children: Vec<Element>,
+        text: String,
+    }
+
+    impl Element {
+        fn attr(&self, key: &str) -> &str {
+            self.attrs
+                .iter()
+                .find(|(k, _)| k == key)
+                .map_or_else(|| panic!("<{}> has no `{key}`", self.name), |(_, v)| v)
+        }
+        fn count(&self, key: &str) -> usize {
+            self.attr(key).parse().expect("a count")
+        }
+        fn all(&self, name: &str) -> Vec<&Element> {
+            self.children.iter().filter(|c| c.name == name).collect()
+        }
+    }
+
+    fn element(start: &quick_xml::events::BytesStart) -> Element {
+        let attrs = start
+            .attributes()
+            .map(|a| {
+                let a = a.expect("well-formed attribute");
+                let key = a.key.as_ref().to_string();
+                let value = a
+                    .normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                    .expect("valid escapes");
+                (key, value.into_owned())
+            })
+            .collect();
+        Element {
+            name: start.name().as_ref().to_string(),
+            attrs,
+            ..Element::default()
+        }
+    }
+
+    /// Parses `xml` (end names checked) into its root element.
+    fn parse(xml: &str) -> Element {
+        let mut reader = quick_xml::Reader::from_str(xml);
+        let mut stack = vec![Element::default()];
+        loop {
+            match reader.read_event().expect("well-formed XML") {
+                Event::Start(s) => stack.push(element(&s)),
+                Event::Empty(s) => {
+                    let e = element(&s);
+                    stack.last_mut().expect("open").children.push(e);
+                }
+                Event::End(_) => {
+                    let mut done = stack.pop().expect("open");
+                    if done.text.trim().is_empty() {
+                        done.text.clear(); // indentation between child elements
+                    }
+                    stack.last_mut().expect("parent").children.push(done);
+                }
+                Event::Text(t) => {
+                    let text = t.xml10_content();
+                    stack.last_mut().expect("open").text.push_str(&text);
+                }
+                Event::GeneralRef(r) => {
+                    let c = match r.resolve_char_ref().expect("char ref") {
+                        Some(c) => c.to_string(),
+                        None => quick_xml::escape::resolve_predefined_entity(&r)
+                            .expect("predefined entity")
+                            .to_string(),
+                    };
+                    stack.last_mut().expect("open").text.push_str(&c);
+                }
+                Event::Eof => break,
+                _ => {}
+            }
+        }
+        assert_eq!(stack.len(), 1, "unclosed elements");
+        let mut root = stack.pop().expect("document");
+        assert_eq!(root.children.len(), 1, "one root element");
+        root.children.pop().expect("root")
+    }
+
+    fn case(name: &str, outcome: JunitOutcome, time_s: f64) -> JunitCase {
+        JunitCase {
+            name: name.to_string(),
+            classname: "turning_circle".to_string(),
+            time_s,
+            outcome,
+            system_out: None,
+        }
+    }
+
+    const NASTY: &str = "value <12> & \"quoted\" 'single'\nline\ttab";
+
+    fn sample_report() -> JunitReport {
+        let mut r = JunitReport::new("turn & zigzag");
+        r.push(
+            "turning_circle",
+            case("C1: REQ-1", JunitOutcome::Passed, 1.5),
+        );
+        r.push(
+            "zigzag_10_10",
+            case(
+                "C2: REQ-2",
+                JunitOutcome::Failed {
+                    message: NASTY.to_string(),
+                    text: format!("details {NASTY}"),
+                },
+                2.25,
+            ),
+        );
+        r.push(
+            "turning_circle",
+            case(
+                "C3: REQ-1",
+                JunitOutcome::Skipped {
+                    message: "advisory, not met: <&\">".to_string(),
+                },
+                0.0,
+            ),
+        );
+        r.push(
+            "turning_circle",
+            case(
+                "C4: REQ-1",
+                JunitOutcome::Error {
+                    message: "diverged at t = 12 s".to_string(),
+                },
+                f64::NAN,
+            ),
+        );
+        r.push(
+            "zigzag_10_10",
+            case(
+                "C5: REQ-2",
+                JunitOutcome::Failed {
+                    message: "m".to_string(),
+                    text: String::new(),
+                },
+                -1.0,
+            ),
+        );
+        r
+    }
+
+    #[test]
+    fn counts_in_attributes_match_the_test_cases() {
+        let report = sample_report();
+        let root = parse(&report.to_xml());
+        assert_eq!(root.name, "testsuites");
+        assert_eq!(root.attr("name"), "turn & zigzag");
+        assert_eq!(
+            (
+                root.count("tests"),
+                root.count("failures"),
+                root.count("errors"),
+                root.count("skipped")
+            ),
+            (5, 2, 1, 1)
+        );
+        assert_eq!(root.attr("time"), "3.750");
+        let suites = root.all("testsuite");
+        let names: Vec<&str> = suites.iter().map(|s| s.attr("name")).collect();
+        assert_eq!(names, ["turning_circle", "zigzag_10_10"]);
+        for suite in &suites {
+            let cases = suite.all("testcase");
+            let with = |child: &str| cases.iter().filter(|c| !c.all(child).is_empty()).count();
+            assert_eq!(suite.count("tests"), cases.len());
+            assert_eq!(suite.count("failures"), with("failure"));
+            assert_eq!(suite.count("errors"), with("error"));
+            assert_eq!(suite.count("skipped"), with("skipped"));
+        }
+        assert_eq!(suites[0].attr("time"), "1.500");
+        assert_eq!(suites[1].attr("time"), "2.250");
+        let times: Vec<&str> = suites[0]
+            .all("testcase")
+            .iter()
+            .map(|c| c.attr("time"))
+            .collect();
+        assert_eq!(times, ["1.500", "0.000", "0.000"]);
+        let c = report.counts();
+        assert_eq!((c.tests, c.failures, c.errors, c.skipped), (5, 2, 1, 1));
+    }
+
+    #[test]
+    fn messages_survive_escaping() {
+        let root = parse(&sample_report().to_xml());
+        let failed = root.all("testsuite")[1].all("testcase")[0];
+        assert_eq!(failed.attr("name"), "C2: REQ-2");
+        let failure = failed.all("failure")[0];
+        assert_eq!(failure.attr("message"), NASTY);
+        assert_eq!(failure.text, format!("details {NASTY}"));
+        let skipped = root.all("testsuite")[0].all("testcase")[1].all("skipped")[0];
+        assert_eq!(skipped.attr("message"), "advisory, not met: <&\">");
+    }
+
+    #[test]
+    fn escaping_covers_markup_and_characters_xml_cannot_carry() {
+        assert_eq!(attr("<&\">'"), "&lt;&amp;&quot;&gt;&apos;");
+        assert_eq!(text_content("<&\">'"), "&lt;&amp;\"&gt;'");
+        assert_eq!(attr("a\nb\tc\rd"), "a&#10;b&#9;c&#13;d");
+        assert_eq!(text_content("a\nb\tc\rd"), "a\nb\tc&#13;d");
+        assert_eq!(
+            attr("nul\u{0} bell\u{7} \u{FFFF}"),
+            "nul\u{FFFD} bell\u{FFFD} \u{FFFD}"
+        );
+        assert_eq!(text_content("]]> ü ⚓ 😀"), "]]&gt; ü ⚓ 😀");
+    }
+
+    #[test]
+    fn output_is_deterministic_and_exact() {
+        let mut r = JunitReport::new("c");
+        r.push("turning_circle", case("C1: R1", JunitOutcome::Passed, 0.5));
+        let mut with_out = case(
+            "C1: R2",
+            JunitOutcome::Skipped {
+                message: "advisory".to_string(),
+            },
+            0.0,
+        );
+        with_out.system_out = Some("a < b".to_string());
+        r.push("turning_circle", with_out);
+        let xml = r.to_xml();
+        assert_eq!(xml, r.clone().to_xml());
+        assert_eq!(
+            xml,
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+             <testsuites name=\"c\" tests=\"2\" failures=\"0\" errors=\"0\" skipped=\"1\" time=\"0.500\">\n\
+             \x20 <testsuite name=\"turning_circle\" tests=\"2\" failures=\"0\" errors=\"0\" skipped=\"1\" time=\"0.500\">\n\
+             \x20   <testcase name=\"C1: R1\" classname=\"turning_circle\" time=\"0.500\"/>\n\
+             \x20   <testcase name=\"C1: R2\" classname=\"turning_circle\" time=\"0.000\">\n\
+             \x20     <skipped message=\"advisory\"/>\n\
+             \x20     <system-out>a &lt; b</system-out>\n\
+             \x20   </testcase>\n\
+             \x20 </testsuite>\n\
+             </testsuites>\n"
+        );
+    }
+
+    #[test]
+    fn an_empty_report_is_well_formed() {
+        let root = parse(&JunitReport::new("none").to_xml());
+        assert_eq!((root.count("tests"), root.attr("time")), (0, "0.000"));
+    }
+
+    fn verdict(limit: &str, severity: &str, value: Option<f64>, ctx: Context) -> Verdict {
+        let spec: RequirementSpec = serde_saphyr::from_str(&format!(
+            "{{id: REQ-TURN-01, metric: tactical_diameter_m, limit: '{limit}', \
+             source: 'IMO <MSC.137>', severity: {severity}}}"
+        ))
+        .expect("spec");
+        evaluate(&Requirement::from_spec(&spec).expect("valid"), value, &ctx)
+    }
+
+    #[test]
+    fn verdicts_map_to_outcomes() {
+        let ship = Context {
+            length_m: 62.0,
+            approach_speed_mps: 5.0,
+        };
+        let pass = JunitCase::from_verdict(
+            "C1",
+            "turning_circle",
+            &verdict("<= 5 L", "required", Some(300.0), ship),
+            1.0,
+        );
+        assert_eq!(pass.name, "C1: REQ-TURN-01");
+        assert_eq!(pass.classname, "turning_circle");
+        assert_eq!(pass.outcome, JunitOutcome::Passed);
+        assert!(
+            pass.system_out
+                .as_deref()
+                .is_some_and(|s| s.contains("margin 10 m"))
+        );
+
+        let fail = verdict("<= 5 L", "required", Some(412.5), ship);
+        match JunitCase::from_verdict("C1", "turning_circle", &fail, 1.0).outcome {
+            JunitOutcome::Failed { message, text } => {
+                assert_eq!(
+                    message,
+                    "value 412.5 m, limit <= 310 m (<= 5 L), margin -102.5 m"
+                );
+                assert_eq!(
+                    text,
+                    "requirement REQ-TURN-01 (required), source: IMO <MSC.137>\n\
+                     metric tactical_diameter_m: 412.5 m\nlimit <= 5 L = <= 310 m\nmargin -102.5 m"
+                );
+            }
+            o => panic!("{o:?}"),
+        }
+        let not_reached = verdict("<= 5 L", "required", None, ship);
+        let c = JunitCase::from_verdict("C1", "turning_circle", &not_reached, 1.0);
+        assert!(matches!(c.outcome, JunitOutcome::Failed { .. }), "{c:?}");
+
+        let advisory = verdict("<= 5 L", "advisory", Some(412.5), ship);
+        match JunitCase::from_verdict("C1", "turning_circle", &advisory, 1.0).outcome {
+            JunitOutcome::Skipped { message } => {
+                assert!(
+                    message.starts_with("advisory, not met: value 412.5 m"),
+                    "{message}"
+                );
+            }
+            o => panic!("{o:?}"),
+        }
+        let still = Context {
+            length_m: 62.0,
+            approach_speed_mps: 0.0,
+        };
+        let invalid = verdict("<= L/V m", "advisory", Some(1.0), still);
+        let c = JunitCase::from_verdict("C1", "turning_circle", &invalid, 1.0);
+        assert!(matches!(c.outcome, JunitOutcome::Error { .. }), "{c:?}");
+
+        let errored = JunitCase::errored("C9", "zigzag", "REQ-ZZ-01", "diverged at t = 3 s", 0.2);
+        assert_eq!(errored.name, "C9: REQ-ZZ-01");
+        assert_eq!(
+            errored.outcome,
+            JunitOutcome::Error {
+                message: "diverged at t = 3 s".to_string()
+            }
+        );
+
+        // Round trip through the writer: one of each, counted.
+        let mut r = JunitReport::new("campaign");
+        for (i, v) in [&fail, &not_reached, &advisory, &invalid]
+            .into_iter()
+            .enumerate()
+        {
+            r.push(
+                "turning_circle",
+                JunitCase::from_verdict(&format!("C{i}"), "turning_circle", v, 0.1),
+            );
+        }
+        r.push("zigzag", errored);
+        let root = parse(&r.to_xml());
+        assert_eq!(
+            (
+                root.count("tests"),
+                root.count("failures"),
+                root.count("errors"),
+                root.count("skipped")
+            ),
+            (5, 2, 2, 1)
+        );
+    }
+
+    #[test]
+    fn writes_the_file_atomically() {
+        let dir = scratch_dir("junit_write");
+        let path = dir.join("junit.xml");
+        let report = sample_report();
+        write_junit(&path, &report).expect("write");
+        let back = std::fs::read_to_string(&path).expect("read");
+        assert_eq!(back, report.to_xml());
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name())
+            .collect();
+        assert_eq!(names, ["junit.xml"]);
+    }
+}
