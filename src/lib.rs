@@ -14,5 +14,6 @@
 pub mod commands;
 pub mod dataset;
 pub mod manoeuvre;
+pub mod metrics;
 pub mod output;
 pub mod physics;
