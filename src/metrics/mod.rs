@@ -33,11 +33,15 @@
 
 pub mod extrema;
 pub mod series;
+pub mod turning;
 mod value;
+pub mod zigzag;
 
 #[cfg(test)]
 mod testing;
 
 pub use extrema::{Quantity, at_time, extrema, peak_metrics, peaks, value_at};
 pub use series::{Interpolation, Peak, Series};
+pub use turning::{TurningCircleParams, turning_circle};
 pub use value::{MetricValue, Metrics};
+pub use zigzag::{Plane, ZigZagParams, zigzag};
