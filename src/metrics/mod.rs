@@ -31,8 +31,10 @@
 //! ([`Interpolation`]). Extremes and peaks are refined with the parabola through the extreme
 //! sample and its neighbours ([`Series::refine`]).
 
+pub mod excursion;
 pub mod extrema;
 pub mod series;
+pub mod steps;
 pub mod turning;
 mod value;
 pub mod zigzag;
@@ -40,8 +42,10 @@ pub mod zigzag;
 #[cfg(test)]
 mod testing;
 
+pub use excursion::{AccelerationParams, FailureParams, acceleration, failure};
 pub use extrema::{Quantity, at_time, extrema, peak_metrics, peaks, value_at};
 pub use series::{Interpolation, Peak, Series};
+pub use steps::{MeanderParams, StepParams, meander, steps};
 pub use turning::{TurningCircleParams, turning_circle};
 pub use value::{MetricValue, Metrics};
 pub use zigzag::{Plane, ZigZagParams, zigzag};
