@@ -31,6 +31,7 @@
 //! ([`Interpolation`]). Extremes and peaks are refined with the parabola through the extreme
 //! sample and its neighbours ([`Series::refine`]).
 
+pub mod analytic;
 pub mod excursion;
 pub mod extrema;
 pub mod series;
@@ -42,6 +43,10 @@ pub mod zigzag;
 #[cfg(test)]
 mod testing;
 
+pub use analytic::{
+    analytic, depth_rate_per_stern_plane, horizontal_stability, stern_plane_reversal_speed,
+    vertical_stability,
+};
 pub use excursion::{AccelerationParams, FailureParams, acceleration, failure};
 pub use extrema::{Quantity, at_time, extrema, peak_metrics, peaks, value_at};
 pub use series::{Interpolation, Peak, Series};

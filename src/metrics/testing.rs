@@ -7,6 +7,17 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 use crate::physics::sample::Sample;
+use crate::physics::vessel::Vessel;
+
+/// The Flipper Topolino data set of the repository.
+pub fn flipper() -> Vessel {
+    crate::dataset::parse_vessel(
+        include_str!("../../coefficients/flipper_topolino.yaml"),
+        "flipper_topolino.yaml",
+    )
+    .expect("the repository's data set loads")
+    .vessel
+}
 
 /// A reference series of `reference/flipper_topolino/<name>.csv`.
 pub fn read_reference(name: &str) -> Vec<Sample> {
