@@ -15,6 +15,7 @@ pub mod campaign;
 pub mod commands;
 pub mod dataset;
 pub mod manoeuvre;
+pub mod metrics;
 pub mod output;
 pub mod physics;
 pub mod yaml;
