@@ -1,9 +1,20 @@
-//! Requirement campaigns: what a manoeuvre's results must satisfy.
+//! Requirement campaigns, in documented passes: parse ([`spec`]: the YAML as written, with
+//! positions) -> validate and plan ([`plan`]: every problem at once, then the ordered, fully
+//! resolved cases) -> run ([`runner`]: parallel, ordered by case) -> record ([`results`]:
+//! results.json, timings.json, junit.xml).
 //!
 //! - [`limit`]: the limit strings of requirements (`"<= 5 L"`, `">= 9 kn"`,
 //!   `"<= clamp(5 + 0.5*L/V, 10, 20) deg"`): grammar, parser, units, evaluation per case.
 //! - [`requirement`]: a requirement as written ([`requirement::RequirementSpec`]), validated
 //!   ([`requirement::Requirement`]), and its [`requirement::Verdict`] on one case's metric value.
+//! - [`evaluate`]: which metrics a case of each manoeuvre kind gets.
+//! - [`schema`]: the JSON Schema of the format (`subsim schema`).
 
+pub mod evaluate;
 pub mod limit;
+pub mod plan;
 pub mod requirement;
+pub mod results;
+pub mod runner;
+pub mod schema;
+pub mod spec;

@@ -14,7 +14,7 @@ use super::requirement::{Requirement, RequirementError};
 use super::spec::{CampaignSpec, DefaultsSpec, ManoeuvreEntrySpec, RUN_KEYS};
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
 use crate::manoeuvre::{Manoeuvre, ManoeuvreError, RunSettings};
-use crate::metrics::metric_names;
+use super::evaluate::metric_names;
 use crate::physics::dynamics::ModelOptions;
 use crate::physics::solver;
 use crate::yaml::{describe, nearest};
@@ -258,7 +258,8 @@ fn check_requirements(
     kind: &str,
     ids: &mut BTreeSet<String>,
 ) -> Vec<Requirement> {
-    let known = metric_names(kind);
+    let known_owned = metric_names(kind);
+    let known: Vec<&str> = known_owned.iter().map(String::as_str).collect();
     let mut out = Vec::new();
     for (ri, r) in e.requirements.iter().enumerate() {
         let rat = format!("{at}.requirements[{ri}]");
@@ -266,7 +267,7 @@ fn check_requirements(
             p.at(&r.referenced, format!("{rat}.id"), format!("duplicate requirement id `{}`", r.value.id));
         }
         if !known.contains(&r.value.metric.as_str()) {
-            let hint = nearest(&r.value.metric, known).map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+            let hint = nearest(&r.value.metric, &known).map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
             p.at(
                 &r.referenced,
                 format!("{rat}.metric"),

@@ -9,8 +9,9 @@ use serde::{Deserialize, Serialize};
 
 use super::plan::Campaign;
 use super::runner::{CaseResult, Totals, totals};
-use crate::output::junit::{JunitCase, JunitOutcome, JunitSuite, write_junit};
-use crate::output::{OutputError, write_atomic, write_json_atomic};
+use super::requirement::Verdict;
+use crate::output::junit::{JunitCase, JunitOutcome, JunitReport, JunitSuite, write_junit};
+use crate::output::{OutputError, write_json_atomic};
 
 /// `results.json`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -106,43 +107,51 @@ pub fn case_status(c: &serde_json::Value) -> &'static str {
     if failed { "fail" } else { "pass" }
 }
 
-/// The JUnit suites of a results record.
-pub fn junit_suites(results: &Results) -> Vec<JunitSuite> {
-    results
-        .manoeuvres
-        .iter()
-        .map(|m| {
-            let mut cases = Vec::new();
-            for c in results.cases.iter().filter(|c| c["manoeuvre"] == m.as_str()) {
-                let id = c["id"].as_str().unwrap_or("");
-                let status = case_status(c);
-                let verdicts = c["verdicts"].as_array().cloned().unwrap_or_default();
-                if status == "error" || verdicts.is_empty() {
-                    let outcome = if status == "error" {
-                        JunitOutcome::Error { message: outcome_text(c) }
-                    } else {
-                        JunitOutcome::Passed
-                    };
-                    cases.push(JunitCase { name: format!("{id}: run"), classname: m.clone(), time_s: 0.0, outcome });
-                    if status == "error" {
-                        continue;
-                    }
-                }
-                for v in &verdicts {
-                    let req = v["id"].as_str().unwrap_or("");
-                    let summary = v["summary"].as_str().map(str::to_string).unwrap_or_else(|| v.to_string());
-                    let failed = matches!(v["status"].as_str(), Some("fail") | Some("not_reached"));
-                    let outcome = match (failed, v["severity"].as_str()) {
-                        (false, _) => JunitOutcome::Passed,
-                        (true, Some("advisory")) => JunitOutcome::Skipped { message: format!("advisory: {summary}") },
-                        (true, _) => JunitOutcome::Failed { message: summary.clone(), text: format!("{summary}\noutcome: {}", outcome_text(c)) },
-                    };
-                    cases.push(JunitCase { name: format!("{id}: {req}"), classname: m.clone(), time_s: 0.0, outcome });
-                }
-            }
-            JunitSuite { name: m.clone(), cases }
-        })
-        .collect()
+/// The JUnit report of a results record: one suite per manoeuvre (campaign order), one testcase
+/// per case x requirement; a case that errored is one `<error>` testcase per requirement (or one
+/// `run` testcase when the manoeuvre has no requirement).
+pub fn junit_report(results: &Results) -> JunitReport {
+    let mut report = JunitReport::new(results.campaign.clone());
+    for m in &results.manoeuvres {
+        report.suites.push(JunitSuite { name: m.clone(), cases: Vec::new() });
+    }
+    for c in &results.cases {
+        let id = c["id"].as_str().unwrap_or("");
+        let m = c["manoeuvre"].as_str().unwrap_or("");
+        let errored = case_status(c) == "error";
+        let verdicts: Vec<Verdict> = c["verdicts"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|v| serde_json::from_value(v.clone()).ok())
+            .collect();
+        if verdicts.is_empty() {
+            let outcome = if errored {
+                JunitOutcome::Error { message: outcome_text(c) }
+            } else {
+                JunitOutcome::Passed
+            };
+            report.push(
+                m,
+                JunitCase {
+                    name: format!("{id}: run"),
+                    classname: m.to_string(),
+                    time_s: 0.0,
+                    outcome,
+                    system_out: Some(outcome_text(c)),
+                },
+            );
+        }
+        for v in &verdicts {
+            let case = if errored {
+                JunitCase::errored(id, m, &v.id, &outcome_text(c), 0.0)
+            } else {
+                JunitCase::from_verdict(id, m, v, 0.0)
+            };
+            report.push(m, case);
+        }
+    }
+    report
 }
 
 fn outcome_text(c: &serde_json::Value) -> String {
@@ -163,7 +172,7 @@ fn outcome_text(c: &serde_json::Value) -> String {
 pub fn write_all(out: &Path, results: &Results, timings: &Timings) -> Result<(), OutputError> {
     write_json_atomic(out.join("results.json"), results)?;
     write_json_atomic(out.join("timings.json"), timings)?;
-    write_atomic(out.join("junit.xml"), write_junit(&junit_suites(results)).as_bytes())?;
+    write_junit(out.join("junit.xml"), &junit_report(results))?;
     Ok(())
 }
 

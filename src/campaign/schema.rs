@@ -10,7 +10,7 @@ use serde_json::{Value, json};
 
 use super::spec::RUN_KEYS;
 use crate::manoeuvre::Manoeuvre;
-use crate::metrics::metric_names;
+use super::evaluate::metric_names;
 
 /// Records the field names of the struct serde deserializes.
 struct FieldNames<'a>(&'a mut Vec<&'static str>);

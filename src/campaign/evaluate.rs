@@ -1,0 +1,62 @@
+//! Which metrics a case gets: the metric family of its manoeuvre kind (from the manoeuvre's
+//! [`MetricHints`]), plus the extrema every review looks at (depth, pitch, heel, yaw rate).
+//!
+//! The list of metric names a kind offers is what the family returns on an empty run (every
+//! family returns all its names, "not reached" when there is no data), so requirement validation
+//! and the JSON schema cannot drift from what is computed.
+
+use crate::manoeuvre::{Manoeuvre, MetricHints, Plane as OrderPlane};
+use crate::metrics::{
+    AccelerationParams, FailureParams, MeanderParams, Metrics, Plane, Quantity, StepParams,
+    TurningCircleParams, ZigZagParams, acceleration, extrema, failure, meander, steps,
+    turning_circle, zigzag,
+};
+use crate::physics::sample::Sample;
+use crate::physics::simulate::{RunSummary, SwitchRecord};
+
+/// Every metric of a case of the manoeuvre described by `hints`.
+pub fn case_metrics(length_m: f64, hints: &MetricHints, samples: &[Sample], summary: &RunSummary) -> Metrics {
+    family_metrics(length_m, hints, samples, &summary.switches)
+}
+
+fn family_metrics(length_m: f64, hints: &MetricHints, samples: &[Sample], switches: &[SwitchRecord]) -> Metrics {
+    let mut m = match hints.kind {
+        "turning_circle" | "pull_out" => turning_circle(
+            samples,
+            &TurningCircleParams { t_order: hints.order_time_s, length: Some(length_m), ..TurningCircleParams::default() },
+        ),
+        "zigzag" => {
+            let plane = match hints.plane {
+                Some(OrderPlane::Stern) => Plane::Vertical,
+                _ => Plane::Horizontal,
+            };
+            let check = hints.check_angle_rad.unwrap_or(0.0);
+            zigzag(samples, switches, &ZigZagParams::new(plane, check))
+        }
+        "control_system_failure" | "hydroplane_failure" => failure(
+            samples,
+            switches,
+            &FailureParams { t_counter: hints.scheduled_times_s.first().copied() },
+        ),
+        "acceleration" => acceleration(samples, &AccelerationParams::new(hints.q_max_nm)),
+        "meander" => meander(samples, switches, &MeanderParams { t_reset: None, ..MeanderParams::default() }),
+        _ => steps(samples, switches, &StepParams::default()),
+    };
+    for q in [Quantity::DEPTH, Quantity::PITCH, Quantity::YAW_RATE] {
+        m.extend(extrema(samples, q));
+    }
+    if let Some(phi) = Quantity::by_name("phi_deg") {
+        m.extend(extrema(samples, phi));
+    }
+    m
+}
+
+/// The metric names a case of `kind` has.
+pub fn metric_names(kind: &str) -> Vec<String> {
+    let hints = MetricHints::empty(kind_static(kind));
+    family_metrics(1.0, &hints, &[], &[]).names().map(str::to_string).collect()
+}
+
+fn kind_static(kind: &str) -> &'static str {
+    Manoeuvre::KINDS.iter().find(|k| **k == kind).copied().unwrap_or("straight_line")
+}
