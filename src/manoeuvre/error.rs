@@ -1,0 +1,151 @@
+//! The errors of reading and preparing a manoeuvre.
+
+/// Why a manoeuvre could not be read or prepared. Every message names the manoeuvre kind and,
+/// where there is one, the key (`zigzag: switch_deg: must be > 0, found -5`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ManoeuvreError {
+    /// The kind is not one of [`Manoeuvre::KINDS`](super::Manoeuvre::KINDS).
+    #[error("unknown manoeuvre kind `{kind}`{}, expected one of {}", hint(.suggestion), list(.valid))]
+    UnknownKind {
+        kind: String,
+        suggestion: Option<&'static str>,
+        valid: &'static [&'static str],
+    },
+    /// A key that the kind does not have.
+    #[error("{kind}: {key}: unknown key{}, valid keys are {}", hint(.suggestion), list(.valid))]
+    UnknownKey {
+        kind: &'static str,
+        key: String,
+        suggestion: Option<&'static str>,
+        valid: &'static [&'static str],
+    },
+    /// A required key that was not given.
+    #[error("{kind}: {key}: required key missing")]
+    MissingKey { kind: &'static str, key: String },
+    /// A value of the wrong type or form (`speed_kn: expected a number, found `fast``).
+    #[error("{kind}: {key}: {message}")]
+    BadValue {
+        kind: &'static str,
+        key: String,
+        message: String,
+    },
+    /// Any other problem reported while deserializing (message from the deserializer).
+    #[error("{kind}: {message}")]
+    Parse { kind: &'static str, message: String },
+    /// A value of the right type outside its valid range, or keys that contradict each other.
+    #[error("{kind}: {key}: {message}")]
+    Invalid {
+        kind: &'static str,
+        key: String,
+        message: String,
+    },
+    /// A run setting (duration, sample interval, solver) that cannot be used.
+    #[error("{kind}: run settings: {message}")]
+    Settings { kind: &'static str, message: String },
+    /// No neutral level flight (ISO 13643-5 3.3) exists at the speed within the vessel's limits.
+    #[error(
+        "no neutral level flight at {speed_kn:.3} kn with the bow planes at {bow_deg:.2} deg: {reason}"
+    )]
+    NoTrim {
+        speed_kn: f64,
+        bow_deg: f64,
+        reason: TrimFailure,
+    },
+}
+
+/// Why [`neutral_level_flight`](super::neutral_level_flight) found no trim.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum TrimFailure {
+    /// The speed is not positive: at rest no hydrodynamic force can balance anything.
+    #[error("a trim needs a forward speed")]
+    NoSpeed,
+    /// Newton's method did not reach the tolerance.
+    #[error(
+        "Newton's method did not converge ({iterations} iterations, largest scaled residual {residual:.3e})"
+    )]
+    NotConverged { iterations: u32, residual: f64 },
+    /// The solution needs the stern planes beyond their limit.
+    #[error(
+        "the stern planes would have to stand at {ds_deg:.2} deg, beyond the limit of {limit_deg:.2} deg"
+    )]
+    PlaneLimit { ds_deg: f64, limit_deg: f64 },
+    /// The solution needs a shaft speed beyond the vessel's largest.
+    #[error("the shaft would have to turn at {rpm:.1} rpm, beyond n_max_rpm {limit_rpm:.1}")]
+    RpmLimit { rpm: f64, limit_rpm: f64 },
+    /// The solution lies at a pitch where the model does not apply.
+    #[error("the solution lies at a pitch of {theta_deg:.1} deg, beyond +-45 deg")]
+    PitchLimit { theta_deg: f64 },
+}
+
+fn hint(suggestion: &Option<&'static str>) -> String {
+    suggestion.map_or_else(String::new, |s| format!(" (did you mean `{s}`?)"))
+}
+
+fn list(valid: &[&str]) -> String {
+    let names: Vec<String> = valid.iter().map(|k| format!("`{k}`")).collect();
+    names.join(", ")
+}
+
+/// The candidate closest to `word`, if close enough to be a likely misspelling: at most
+/// max(1, len/3) edits (optimal string alignment), ignoring case.
+pub fn nearest(word: &str, candidates: &'static [&'static str]) -> Option<&'static str> {
+    let lower = word.to_lowercase();
+    let limit = (word.chars().count() / 3).max(1);
+    candidates
+        .iter()
+        .map(|c| (edit_distance(&lower, &c.to_lowercase()), *c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// Insertions, deletions, substitutions and transpositions of adjacent characters each cost 1.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut before = vec![0usize; b.len() + 1];
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0usize; b.len() + 1];
+    for i in 1..=a.len() {
+        cur[0] = i;
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut d = (prev[j] + 1).min(cur[j - 1] + 1).min(prev[j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                d = d.min(before[j - 2] + 1);
+            }
+            cur[j] = d;
+        }
+        std::mem::swap(&mut before, &mut prev);
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_finds_misspellings_only() {
+        const KEYS: &[&str] = &["speed_kn", "rudder_deg", "depth_m"];
+        assert_eq!(nearest("rudder_dg", KEYS), Some("rudder_deg"));
+        assert_eq!(nearest("Speed_kn", KEYS), Some("speed_kn"));
+        assert_eq!(nearest("trim", KEYS), None);
+    }
+
+    #[test]
+    fn unknown_key_message_names_kind_key_suggestion_and_valid_keys() {
+        let e = ManoeuvreError::UnknownKey {
+            kind: "turning_circle",
+            key: "rudder_dg".into(),
+            suggestion: Some("rudder_deg"),
+            valid: &["speed_kn", "rudder_deg"],
+        };
+        assert_eq!(
+            e.to_string(),
+            "turning_circle: rudder_dg: unknown key (did you mean `rudder_deg`?), \
+             valid keys are `speed_kn`, `rudder_deg`"
+        );
+    }
+}
