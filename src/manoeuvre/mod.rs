@@ -3,10 +3,12 @@
 
 mod check;
 pub mod error;
+mod pairs;
 pub mod schedule;
 pub mod start;
 pub mod thesis;
 pub mod trim;
 
 pub use error::{ManoeuvreError, TrimFailure};
+pub use start::{StartConditions, StartTrim};
 pub use trim::{NeutralTrim, neutral_level_flight};
