@@ -1,0 +1,374 @@
+//! The manoeuvre kinds as one enum, reading them (campaign YAML through serde, the command line
+//! through `--set key=value` pairs) and preparing a run: setup, control and what the metrics
+//! need to know.
+
+use serde::de::{self, DeserializeSeed, Deserializer};
+
+use super::acceleration::Acceleration;
+use super::check::Checker;
+use super::control_system_failure::ControlSystemFailure;
+use super::error::{ManoeuvreError, nearest};
+use super::hydroplane_failure::HydroplaneFailure;
+use super::meander::Meander;
+use super::neutral_level_flight::NeutralLevelFlight;
+use super::pairs::{Pairs, PairsError};
+use super::pull_out::PullOut;
+use super::start::{Start, StartConditions};
+use super::step_response::StepResponse;
+use super::stern_plane_deflection::SternPlaneDeflection;
+use super::straight_line::StraightLine;
+use super::trim::NeutralTrim;
+use super::turning_circle::TurningCircle;
+use super::zigzag::Zigzag;
+use crate::physics::dynamics::ModelOptions;
+use crate::physics::integrator::SolverOptions;
+use crate::physics::simulate::{Control, RunSetup};
+use crate::physics::solver::default_solver;
+use crate::physics::state::N_STATES;
+use crate::physics::vessel::Vessel;
+
+/// One manoeuvre with its parameters. In YAML it is a single-key mapping from the kind to its
+/// keys (`turning_circle: {speed_kn: 5, rudder_deg: -20}`); see also
+/// [`Manoeuvre::deserialize_kind`] for a kind given beside its keys.
+#[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Manoeuvre {
+    StraightLine(StraightLine),
+    Acceleration(Acceleration),
+    TurningCircle(TurningCircle),
+    SternPlaneDeflection(SternPlaneDeflection),
+    StepResponse(StepResponse),
+    Meander(Meander),
+    Zigzag(Zigzag),
+    ControlSystemFailure(ControlSystemFailure),
+    HydroplaneFailure(HydroplaneFailure),
+    PullOut(PullOut),
+    NeutralLevelFlight(NeutralLevelFlight),
+}
+
+/// What each kind adds to a run: its control logic and limits, and its part of the hints.
+pub(crate) trait Plan {
+    /// The bow-plane angle of the trim with `start_trim: neutral` [deg], and whether the kind
+    /// always starts from the trim.
+    fn trim_bow_deg(&self) -> (f64, bool) {
+        (0.0, false)
+    }
+    /// Checks the kind's own keys and builds its control from the resolved start.
+    fn plan(&self, ctx: &Context, hints: &mut MetricHints) -> Result<Planned, ManoeuvreError>;
+}
+
+/// What [`Plan::plan`] sees.
+pub(crate) struct Context<'a> {
+    pub check: Checker<'a>,
+    pub start: &'a Start,
+}
+
+/// What [`Plan::plan`] returns.
+pub(crate) struct Planned {
+    pub control: Box<dyn Control + Send>,
+    /// Largest rpm rate [rpm/s]; the data set's when `None`.
+    pub ndot_max: Option<f64>,
+    /// Largest shaft torque [N m]; the data set's when `None`.
+    pub q_max: Option<f64>,
+}
+
+impl Planned {
+    /// A control with the data set's shaft limits.
+    pub fn new(control: impl Control + Send + 'static) -> Planned {
+        Planned {
+            control: Box::new(control),
+            ndot_max: None,
+            q_max: None,
+        }
+    }
+}
+
+macro_rules! kinds {
+    ($($variant:ident),* $(,)?) => {
+        impl Manoeuvre {
+            /// The kind names, as in campaigns and on the command line.
+            pub const KINDS: &'static [&'static str] = &[$($variant::KIND),*];
+
+            /// This manoeuvre's kind name.
+            pub fn kind(&self) -> &'static str {
+                match self { $(Manoeuvre::$variant(_) => $variant::KIND),* }
+            }
+
+            /// The common start keys.
+            pub fn start(&self) -> StartConditions {
+                match self { $(Manoeuvre::$variant(m) => m.start()),* }
+            }
+
+            fn plan_of(&self) -> &dyn Plan {
+                match self { $(Manoeuvre::$variant(m) => m),* }
+            }
+
+            /// Deserializes the keys of the kind named `kind` from any serde deserializer (for a
+            /// campaign that gives the kind beside its keys); an unknown kind is the
+            /// deserializer's `unknown_variant` error.
+            pub fn deserialize_kind<'de, D: Deserializer<'de>>(
+                kind: &str,
+                deserializer: D,
+            ) -> Result<Manoeuvre, D::Error> {
+                use serde::Deserialize;
+                $(
+                    if kind == $variant::KIND {
+                        return $variant::deserialize(deserializer).map(Manoeuvre::$variant);
+                    }
+                )*
+                Err(de::Error::unknown_variant(kind, Manoeuvre::KINDS))
+            }
+        }
+    };
+}
+
+kinds!(
+    StraightLine,
+    Acceleration,
+    TurningCircle,
+    SternPlaneDeflection,
+    StepResponse,
+    Meander,
+    Zigzag,
+    ControlSystemFailure,
+    HydroplaneFailure,
+    PullOut,
+    NeutralLevelFlight,
+);
+
+/// A [`DeserializeSeed`] for the keys of one kind, for use in a campaign's own visitor
+/// (`map.next_value_seed(KindSeed(kind))`).
+#[derive(Debug, Clone, Copy)]
+pub struct KindSeed<'k>(pub &'k str);
+
+impl<'de> DeserializeSeed<'de> for KindSeed<'_> {
+    type Value = Manoeuvre;
+
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Manoeuvre, D::Error> {
+        Manoeuvre::deserialize_kind(self.0, deserializer)
+    }
+}
+
+impl Manoeuvre {
+    /// The kind name `kind` as written, or [`ManoeuvreError::UnknownKind`].
+    fn known_kind(kind: &str) -> Result<&'static str, ManoeuvreError> {
+        Manoeuvre::KINDS
+            .iter()
+            .find(|k| **k == kind)
+            .copied()
+            .ok_or_else(|| ManoeuvreError::UnknownKind {
+                kind: kind.to_string(),
+                suggestion: nearest(kind, Manoeuvre::KINDS),
+                valid: Manoeuvre::KINDS,
+            })
+    }
+
+    /// The manoeuvre of the command line's `--manoeuvre KIND --set key=value ...`: the same
+    /// serde struct as in a campaign, built from the pairs (numbers as numbers, enums by name,
+    /// `steps` as `t_s:deg,t_s:deg`). An unknown key names the valid ones and the nearest.
+    pub fn from_pairs(kind: &str, pairs: &[(String, String)]) -> Result<Manoeuvre, ManoeuvreError> {
+        let kind = Manoeuvre::known_kind(kind)?;
+        Manoeuvre::deserialize_kind(kind, Pairs(pairs)).map_err(|e| match e {
+            PairsError::UnknownKey { key, valid } => ManoeuvreError::UnknownKey {
+                kind,
+                suggestion: nearest(&key, valid),
+                key,
+                valid,
+            },
+            PairsError::MissingKey(key) => ManoeuvreError::MissingKey {
+                kind,
+                key: key.to_string(),
+            },
+            PairsError::Value { key, message } => ManoeuvreError::BadValue { kind, key, message },
+            PairsError::Message(message) => ManoeuvreError::Parse { kind, message },
+        })
+    }
+
+    /// The manoeuvre of kind `kind` from a JSON value (or a YAML mapping read into one): the
+    /// deserializer's message, which names the key, becomes [`ManoeuvreError::Parse`]. Campaign
+    /// code that wants file positions uses [`Manoeuvre::deserialize_kind`] or [`KindSeed`] with
+    /// its own deserializer instead.
+    pub fn from_kind_value(
+        kind: &str,
+        value: &serde_json::Value,
+    ) -> Result<Manoeuvre, ManoeuvreError> {
+        let kind = Manoeuvre::known_kind(kind)?;
+        Manoeuvre::deserialize_kind(kind, value).map_err(|e| ManoeuvreError::Parse {
+            kind,
+            message: e.to_string(),
+        })
+    }
+
+    /// Checks every key against the vessel, resolves the start (solving the neutral level flight
+    /// when asked) and builds the run: setup, control, trim and metric hints.
+    pub fn prepare(
+        &self,
+        vessel: &Vessel,
+        run: &RunSettings,
+    ) -> Result<PreparedRun, ManoeuvreError> {
+        let kind = self.kind();
+        run.check(kind)?;
+        let check = Checker { kind, vessel };
+        let plan = self.plan_of();
+        let (bow_deg, always_neutral) = plan.trim_bow_deg();
+        let bow = check.angle("bow_deg", bow_deg)?;
+        let start = self
+            .start()
+            .resolve(&check, run.options, bow, always_neutral)?;
+        let p = &vessel.data.propeller;
+        let mut hints = MetricHints {
+            kind,
+            approach_speed_mps: start.speed_mps,
+            start_depth_m: start.depth_m,
+            start_heading_rad: start.heading_rad,
+            start_pitch_rad: start.pitch_rad,
+            rpm_command: start.datum.rpm,
+            ndot_max_rpm_s: p.ndot_max_rpm_s,
+            q_max_nm: p.q_max,
+            ..MetricHints::default()
+        };
+        let ctx = Context {
+            check,
+            start: &start,
+        };
+        let planned = plan.plan(&ctx, &mut hints)?;
+        if let Some(n) = planned.ndot_max {
+            hints.ndot_max_rpm_s = n;
+        }
+        if let Some(q) = planned.q_max {
+            hints.q_max_nm = q;
+        }
+        hints.scheduled_times_s.retain(|&t| t > 0.0);
+        let setup = RunSetup {
+            initial: start.initial,
+            duration: run.duration_s,
+            sample_interval: run.sample_s,
+            options: run.options,
+            solver: run.solver,
+            ndot_max: planned.ndot_max,
+            q_max: planned.q_max,
+            limits: start.limits,
+        };
+        Ok(PreparedRun {
+            setup,
+            control: planned.control,
+            trim: start.trim,
+            metric_hints: hints,
+        })
+    }
+}
+
+/// Settings of a run that are not manoeuvre parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSettings {
+    /// Duration [s].
+    pub duration_s: f64,
+    /// Output sample interval [s].
+    pub sample_s: f64,
+    /// Integrator settings.
+    pub solver: SolverOptions<N_STATES>,
+    /// Model switches.
+    pub options: ModelOptions,
+}
+
+impl RunSettings {
+    /// `duration_s` with samples every 0.5 s (MODEL.md Sec. 13.3), the default solver and the
+    /// full model.
+    pub fn new(duration_s: f64) -> RunSettings {
+        RunSettings {
+            duration_s,
+            sample_s: 0.5,
+            solver: default_solver(),
+            options: ModelOptions::default(),
+        }
+    }
+
+    fn check(&self, kind: &'static str) -> Result<(), ManoeuvreError> {
+        let bad = |message: String| ManoeuvreError::Settings { kind, message };
+        if !(self.duration_s > 0.0 && self.duration_s.is_finite()) {
+            return Err(bad(format!(
+                "duration_s must be finite and > 0, found {}",
+                self.duration_s
+            )));
+        }
+        if !(self.sample_s > 0.0 && self.sample_s.is_finite()) {
+            return Err(bad(format!(
+                "sample_s must be finite and > 0, found {}",
+                self.sample_s
+            )));
+        }
+        self.solver.check().map_err(|m| bad(format!("solver: {m}")))
+    }
+}
+
+/// A run ready for [`simulate`](crate::physics::simulate::simulate).
+pub struct PreparedRun {
+    /// Initial state, duration, sampling, model, solver, shaft and validity limits.
+    pub setup: RunSetup,
+    /// The command logic.
+    pub control: Box<dyn Control + Send>,
+    /// The neutral level flight the run starts from (`start_trim: neutral` and the
+    /// neutral-level-flight kind).
+    pub trim: Option<NeutralTrim>,
+    /// What the metrics need to know about the manoeuvre.
+    pub metric_hints: MetricHints,
+}
+
+impl std::fmt::Debug for PreparedRun {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PreparedRun")
+            .field("setup", &self.setup)
+            .field("trim", &self.trim)
+            .field("metric_hints", &self.metric_hints)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The plane a manoeuvre's order acts on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Plane {
+    /// The mixed rudder angle delta_r of the stern planes.
+    Rudder,
+    /// The mixed stern-plane angle delta_s.
+    Stern,
+    /// The bow (sail) planes delta_b.
+    Bow,
+}
+
+/// Facts about a prepared manoeuvre that metric extraction needs besides the trajectory. SI
+/// units; angles relative to the datum unless stated.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct MetricHints {
+    /// The kind name.
+    pub kind: &'static str,
+    /// Approach speed u0 [m/s].
+    pub approach_speed_mps: f64,
+    /// z0(0) [m]; depth changes are measured from it.
+    pub start_depth_m: f64,
+    /// psi(0) [rad]; heading changes are measured from it.
+    pub start_heading_rad: f64,
+    /// theta(0) [rad] (the trim pitch with `start_trim: neutral`); pitch changes are measured
+    /// from it.
+    pub start_pitch_rad: f64,
+    /// Time of the first order (rudder or plane execute) [s]: 0 for every kind.
+    pub order_time_s: f64,
+    /// The plane of the order, when the kind works one plane.
+    pub plane: Option<Plane>,
+    /// The first ordered deflection [rad] (signed, relative to the datum).
+    pub deflection_rad: Option<f64>,
+    /// Zig-zag switch angle (heading or pitch change) or meander pitch threshold [rad].
+    pub check_angle_rad: Option<f64>,
+    /// Zig-zag switch depth change [m].
+    pub check_depth_m: Option<f64>,
+    /// Zig-zag executes limit (including the first), when given.
+    pub executes: Option<u32>,
+    /// Times of the scheduled command changes after t = 0 [s], ascending.
+    pub scheduled_times_s: Vec<f64>,
+    /// Shaft-speed command [rpm].
+    pub rpm_command: f64,
+    /// Largest rpm rate of the run [rpm/s].
+    pub ndot_max_rpm_s: f64,
+    /// Largest shaft torque of the run [N m].
+    pub q_max_nm: f64,
+}

@@ -1,0 +1,39 @@
+//! Pull-out: the rudder is put over to `rudder_deg` at t = 0 and returned amidships (the datum)
+//! at `turn_s`; the yaw rate then decays to its residual value.
+
+use super::error::ManoeuvreError;
+use super::prepare::{Context, MetricHints, Plan, Plane, Planned};
+use super::schedule::Schedule;
+use super::start::manoeuvre_spec;
+
+manoeuvre_spec! {
+    /// `pull_out {speed_kn, rudder_deg, turn_s}`.
+    "pull_out" => pub struct PullOut {
+        /// Approach speed [kn].
+        pub speed_kn: f64,
+        /// Rudder angle delta_r during the turn [deg]; negative turns to starboard.
+        pub rudder_deg: f64,
+        /// Time the rudder returns amidships, from the start of the run [s].
+        pub turn_s: f64,
+    }
+}
+
+impl Plan for PullOut {
+    fn plan(&self, ctx: &Context, hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
+        let dr = ctx.check.angle("rudder_deg", self.rudder_deg)?;
+        let turn = ctx.check.time("turn_s", self.turn_s)?;
+        let datum = &ctx.start.datum;
+        hints.plane = Some(Plane::Rudder);
+        hints.deflection_rad = Some(dr);
+        hints.scheduled_times_s = vec![turn];
+        let schedule = Schedule::new(
+            datum.config,
+            datum.commands(),
+            vec![
+                (0.0, datum.change(dr, 0.0, 0.0)),
+                (turn, datum.change(0.0, 0.0, 0.0)),
+            ],
+        );
+        Ok(Planned::new(schedule))
+    }
+}

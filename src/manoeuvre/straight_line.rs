@@ -1,0 +1,21 @@
+//! Straight line (thesis Sec. 6.1, MODEL.md Sec. 14 `straight_line`): the planes hold the datum
+//! and the shaft its start rpm for the whole run.
+
+use super::error::ManoeuvreError;
+use super::prepare::{Context, MetricHints, Plan, Planned};
+use super::start::manoeuvre_spec;
+use crate::physics::simulate::Constant;
+
+manoeuvre_spec! {
+    /// `straight_line {speed_kn}`.
+    "straight_line" => pub struct StraightLine {
+        /// Start speed [kn].
+        pub speed_kn: f64,
+    }
+}
+
+impl Plan for StraightLine {
+    fn plan(&self, ctx: &Context, _hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
+        Ok(Planned::new(Constant(ctx.start.datum.commands())))
+    }
+}
