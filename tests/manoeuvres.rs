@@ -240,11 +240,13 @@ fn horizontal_zigzag_switches_at_the_reference_times() {
     assert!((at(&samples, 20.0).dr.to_degrees() - 10.0).abs() < 1e-6);
     assert!((at(&samples, 40.0).dr.to_degrees() + 10.0).abs() < 1e-6);
 
-    // The heading change is measured from the start heading: the same switches heading east.
+    // The heading change is measured from the start heading: the same switches heading east,
+    // to the integration accuracy (x0 and y0 differ, so the step sizes do; measured up to
+    // 1.2e-4 s; MODEL.md Sec. 13.1 gives 1 ms as the scale of tolerance effects on event times).
     let mut east = ZIGZAG_10_10.to_vec();
     east.push(("heading_deg", "90"));
     let (summary_east, _) = run(&v, "zigzag", &east, 400.0);
-    assert_times(&event_times(&summary_east), &event_times(&summary), 1e-6);
+    assert_times(&event_times(&summary_east), &event_times(&summary), 1e-3);
 }
 
 #[test]

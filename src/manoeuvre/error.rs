@@ -53,7 +53,7 @@ pub enum ManoeuvreError {
     },
 }
 
-/// Why [`neutral_level_flight`](super::neutral_level_flight) found no trim.
+/// Why [`neutral_level_flight`](super::trim::neutral_level_flight()) found no trim.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum TrimFailure {
     /// The speed is not positive: at rest no hydrodynamic force can balance anything.

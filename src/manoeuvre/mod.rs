@@ -19,7 +19,7 @@
 //! | `control_system_failure` | [`control_system_failure`] | Sec 7.2 |
 //! | `hydroplane_failure` | [`hydroplane_failure`] | Sec 7.3 |
 //! | `pull_out` | [`pull_out`] | - |
-//! | `neutral_level_flight` | [`neutral_level_flight`] | ISO 13643-5 3.3 |
+//! | `neutral_level_flight` | [`neutral_level_flight`](mod@neutral_level_flight) | ISO 13643-5 3.3 |
 //!
 //! Every kind also takes the start keys of [`start`] (`depth_m`, `heading_deg`, `initial_rpm`,
 //! `start_trim`, `surface_limit_m`, `depth_limit_m`). Times are from the start of the run; the

@@ -1,5 +1,5 @@
 //! Neutral level flight (ISO 13643-5, 3.3): the run starts in the trim at `speed_kn` with the
-//! bow planes at `bow_deg` ([`neutral_level_flight`](super::neutral_level_flight)) and holds it:
+//! bow planes at `bow_deg` ([`neutral_level_flight`](super::trim::neutral_level_flight())) and holds it:
 //! the planes stay at the trim angles and the shaft at the trim rpm. The trim is reported in
 //! [`PreparedRun::trim`](super::PreparedRun::trim); the run shows how well it holds.
 
