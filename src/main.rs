@@ -28,6 +28,44 @@ enum Command {
     Simulate(SimulateArgs),
     /// Time the 400 s turning circle (5 kn, rudder -20 deg) in memory and print the median.
     Bench(BenchArgs),
+    /// Validate a campaign, run its cases in parallel, judge the requirements and write
+    /// results.json, junit.xml, timings.json and the case folders.
+    Run(RunArgs),
+    /// Combine the output folders of `subsim run --shard K/N` into the outputs of a single run.
+    Merge(MergeArgs),
+    /// Print the JSON Schema of the campaign format.
+    Schema,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// Campaign file (YAML).
+    campaign: PathBuf,
+    /// Output folder [default: out/<campaign file stem>].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads [default: all cores]; results are identical for any value.
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run only the cases whose id matches (`*`, `?` wildcards; otherwise a substring).
+    #[arg(long)]
+    filter: Option<String>,
+    /// Print the resolved cases and exit.
+    #[arg(long)]
+    list: bool,
+    /// Run the cases whose index i has i mod N = K (K from 0 to N-1).
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Output folder of the merged results.
+    #[arg(long)]
+    out: PathBuf,
+    /// Shard output folders.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
 }
 
 #[derive(Args)]
@@ -100,6 +138,12 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(a) => simulate(a),
         Command::Bench(a) => bench(a),
+        Command::Run(a) => run(a),
+        Command::Merge(a) => subsim::commands::run::merge(&a.out, &a.shards),
+        Command::Schema => {
+            println!("{:#}", subsim::campaign::schema::campaign_schema());
+            Ok(0)
+        }
     };
     match result {
         Ok(code) => ExitCode::from(code),
@@ -163,4 +207,16 @@ fn bench(a: BenchArgs) -> Result<u8, CommandError> {
         r.median_ms, r.counters.rhs_evals
     );
     Ok(0)
+}
+
+fn run(a: RunArgs) -> Result<u8, CommandError> {
+    let opts = subsim::commands::run::RunOptions {
+        campaign: a.campaign,
+        out: a.out,
+        jobs: a.jobs,
+        filter: a.filter,
+        list: a.list,
+        shard: a.shard,
+    };
+    Ok(subsim::commands::run::run_campaign(&opts)?.exit_code)
 }

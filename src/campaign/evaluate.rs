@@ -15,15 +15,29 @@ use crate::physics::sample::Sample;
 use crate::physics::simulate::{RunSummary, SwitchRecord};
 
 /// Every metric of a case of the manoeuvre described by `hints`.
-pub fn case_metrics(length_m: f64, hints: &MetricHints, samples: &[Sample], summary: &RunSummary) -> Metrics {
+pub fn case_metrics(
+    length_m: f64,
+    hints: &MetricHints,
+    samples: &[Sample],
+    summary: &RunSummary,
+) -> Metrics {
     family_metrics(length_m, hints, samples, &summary.switches)
 }
 
-fn family_metrics(length_m: f64, hints: &MetricHints, samples: &[Sample], switches: &[SwitchRecord]) -> Metrics {
+fn family_metrics(
+    length_m: f64,
+    hints: &MetricHints,
+    samples: &[Sample],
+    switches: &[SwitchRecord],
+) -> Metrics {
     let mut m = match hints.kind {
         "turning_circle" | "pull_out" => turning_circle(
             samples,
-            &TurningCircleParams { t_order: hints.order_time_s, length: Some(length_m), ..TurningCircleParams::default() },
+            &TurningCircleParams {
+                t_order: hints.order_time_s,
+                length: Some(length_m),
+                ..TurningCircleParams::default()
+            },
         ),
         "zigzag" => {
             let plane = match hints.plane {
@@ -36,27 +50,51 @@ fn family_metrics(length_m: f64, hints: &MetricHints, samples: &[Sample], switch
         "control_system_failure" | "hydroplane_failure" => failure(
             samples,
             switches,
-            &FailureParams { t_counter: hints.scheduled_times_s.first().copied() },
+            &FailureParams {
+                t_counter: hints.scheduled_times_s.first().copied(),
+            },
         ),
         "acceleration" => acceleration(samples, &AccelerationParams::new(hints.q_max_nm)),
-        "meander" => meander(samples, switches, &MeanderParams { t_reset: None, ..MeanderParams::default() }),
+        "meander" => meander(
+            samples,
+            switches,
+            &MeanderParams {
+                t_reset: None,
+                ..MeanderParams::default()
+            },
+        ),
         _ => steps(samples, switches, &StepParams::default()),
     };
-    for q in [Quantity::DEPTH, Quantity::PITCH, Quantity::YAW_RATE] {
+    for q in [
+        Some(Quantity::DEPTH),
+        Quantity::by_name("theta_deg"),
+        Quantity::by_name("phi_deg"),
+        Some(Quantity::YAW_RATE),
+    ]
+    .into_iter()
+    .flatten()
+    {
         m.extend(extrema(samples, q));
-    }
-    if let Some(phi) = Quantity::by_name("phi_deg") {
-        m.extend(extrema(samples, phi));
     }
     m
 }
 
 /// The metric names a case of `kind` has.
 pub fn metric_names(kind: &str) -> Vec<String> {
-    let hints = MetricHints::empty(kind_static(kind));
-    family_metrics(1.0, &hints, &[], &[]).names().map(str::to_string).collect()
+    let hints = MetricHints {
+        kind: kind_static(kind),
+        ..MetricHints::default()
+    };
+    family_metrics(1.0, &hints, &[], &[])
+        .names()
+        .map(str::to_string)
+        .collect()
 }
 
 fn kind_static(kind: &str) -> &'static str {
-    Manoeuvre::KINDS.iter().find(|k| **k == kind).copied().unwrap_or("straight_line")
+    Manoeuvre::KINDS
+        .iter()
+        .find(|k| **k == kind)
+        .copied()
+        .unwrap_or("straight_line")
 }

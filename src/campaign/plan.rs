@@ -10,11 +10,11 @@ use serde::Serialize;
 use serde_json::{Map, Value};
 use sha2::{Digest, Sha256};
 
+use super::evaluate::metric_names;
 use super::requirement::{Requirement, RequirementError};
 use super::spec::{CampaignSpec, DefaultsSpec, ManoeuvreEntrySpec, RUN_KEYS};
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
 use crate::manoeuvre::{Manoeuvre, ManoeuvreError, RunSettings};
-use super::evaluate::metric_names;
 use crate::physics::dynamics::ModelOptions;
 use crate::physics::solver;
 use crate::yaml::{describe, nearest};
@@ -33,9 +33,17 @@ pub struct Problem {
 impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.path.is_empty() {
-            write!(f, "{}:{}:{}: {}", self.file, self.line, self.column, self.message)
+            write!(
+                f,
+                "{}:{}:{}: {}",
+                self.file, self.line, self.column, self.message
+            )
         } else {
-            write!(f, "{}:{}:{}: {}: {}", self.file, self.line, self.column, self.path, self.message)
+            write!(
+                f,
+                "{}:{}:{}: {}: {}",
+                self.file, self.line, self.column, self.path, self.message
+            )
         }
     }
 }
@@ -44,7 +52,10 @@ impl fmt::Display for Problem {
 #[derive(Debug, thiserror::Error)]
 pub enum CampaignError {
     #[error("{file}: cannot read the campaign: {source}")]
-    Io { file: String, source: std::io::Error },
+    Io {
+        file: String,
+        source: std::io::Error,
+    },
     /// A YAML syntax or shape error (serde stops at the first one).
     #[error("{0}")]
     Syntax(String),
@@ -122,7 +133,10 @@ pub const DEFAULT_DURATION_S: f64 = 300.0;
 /// Reads, validates and plans a campaign file.
 pub fn load_campaign(path: &Path) -> Result<Campaign, CampaignError> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| CampaignError::Io { file: file.clone(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| CampaignError::Io {
+        file: file.clone(),
+        source,
+    })?;
     let text = String::from_utf8(bytes.clone())
         .map_err(|e| CampaignError::Syntax(format!("{file}: not UTF-8 text: {e}")))?;
     let spec: CampaignSpec =
@@ -153,8 +167,16 @@ impl Problems<'_> {
     }
 }
 
-fn plan(path: &Path, file: &str, spec: CampaignSpec, sha256: String) -> Result<Campaign, CampaignError> {
-    let mut p = Problems { file, list: Vec::new() };
+fn plan(
+    path: &Path,
+    file: &str,
+    spec: CampaignSpec,
+    sha256: String,
+) -> Result<Campaign, CampaignError> {
+    let mut p = Problems {
+        file,
+        list: Vec::new(),
+    };
     let base_dir = path.parent().unwrap_or(Path::new("."));
     let vessel_file = base_dir.join(&spec.vessel.value);
     let vessel = match load_vessel(&vessel_file) {
@@ -163,7 +185,10 @@ fn plan(path: &Path, file: &str, spec: CampaignSpec, sha256: String) -> Result<C
             p.at(
                 &spec.vessel.referenced,
                 "vessel".into(),
-                format!("cannot read the vessel file {}: {source}", vessel_file.display()),
+                format!(
+                    "cannot read the vessel file {}: {source}",
+                    vessel_file.display()
+                ),
             );
             None
         }
@@ -180,20 +205,33 @@ fn plan(path: &Path, file: &str, spec: CampaignSpec, sha256: String) -> Result<C
             None
         }
     };
-    let defaults = spec.defaults.as_ref().map(|d| d.value.clone()).unwrap_or_default();
+    let defaults = spec
+        .defaults
+        .as_ref()
+        .map(|d| d.value.clone())
+        .unwrap_or_default();
 
     let mut manoeuvres = Vec::new();
     let mut cases: Vec<Case> = Vec::new();
     let mut names = BTreeSet::new();
     let mut requirement_ids = BTreeSet::new();
+    let mut case_ids = BTreeSet::new();
     for (mi, entry) in spec.manoeuvres.iter().enumerate() {
         let e = &entry.value;
         let at = format!("manoeuvres[{mi}]");
         if !names.insert(e.name.value.clone()) {
-            p.at(&e.name.referenced, format!("{at}.name"), format!("duplicate manoeuvre name `{}`", e.name.value));
+            p.at(
+                &e.name.referenced,
+                format!("{at}.name"),
+                format!("duplicate manoeuvre name `{}`", e.name.value),
+            );
         }
         if !is_id(&e.name.value) {
-            p.at(&e.name.referenced, format!("{at}.name"), "expected a name of letters, digits, `-`, `_` and `.`".into());
+            p.at(
+                &e.name.referenced,
+                format!("{at}.name"),
+                "expected a name of letters, digits, `-`, `_` and `.`".into(),
+            );
         }
         let Some(kind) = Manoeuvre::KINDS.iter().find(|k| **k == e.kind.value) else {
             let hint = nearest(&e.kind.value, Manoeuvre::KINDS)
@@ -202,29 +240,50 @@ fn plan(path: &Path, file: &str, spec: CampaignSpec, sha256: String) -> Result<C
             p.at(
                 &e.kind.referenced,
                 format!("{at}.kind"),
-                format!("unknown manoeuvre kind `{}`{hint} (kinds: {})", e.kind.value, Manoeuvre::KINDS.join(", ")),
+                format!(
+                    "unknown manoeuvre kind `{}`{hint} (kinds: {})",
+                    e.kind.value,
+                    Manoeuvre::KINDS.join(", ")
+                ),
             );
             continue;
         };
         let requirements = check_requirements(&mut p, &at, e, kind, &mut requirement_ids);
-        manoeuvres.push(ManoeuvrePlan { name: e.name.value.clone(), kind: kind.to_string(), requirements });
+        manoeuvres.push(ManoeuvrePlan {
+            name: e.name.value.clone(),
+            kind: kind.to_string(),
+            requirements,
+        });
         for resolved in expand(&mut p, &at, e, &defaults) {
             let index = cases.len();
-            let Some(case) = resolve_case(&mut p, &at, e, kind, resolved, index, manoeuvres.len() - 1) else {
+            let Some(case) = resolve_case(
+                &mut p,
+                &at,
+                e,
+                kind,
+                resolved,
+                (index, manoeuvres.len() - 1),
+                &defaults,
+            ) else {
                 continue;
             };
             if let Some(v) = &vessel
                 && let Err(err) = case.spec.prepare(&v.vessel, &case.run_settings())
             {
-                p.at(&entry.referenced, format!("{at} case `{}`", case.id), err.to_string());
+                p.at(
+                    &entry.referenced,
+                    format!("{at} case `{}`", case.id),
+                    err.to_string(),
+                );
+            }
+            if !case_ids.insert(case.id.clone()) {
+                p.at(
+                    &entry.referenced,
+                    at.clone(),
+                    format!("two cases have the id `{}`: give the manoeuvres different names or the cases different keys", case.id),
+                );
             }
             cases.push(case);
-        }
-    }
-    let mut seen = BTreeSet::new();
-    for (c, entry) in cases.iter().map(|c| (c, &spec.manoeuvres[0])) {
-        if !seen.insert(c.id.clone()) {
-            p.at(&entry.referenced, "manoeuvres".into(), format!("two cases have the id `{}`: give the manoeuvres different names", c.id));
         }
     }
     let mut list = p.list;
@@ -233,7 +292,8 @@ fn plan(path: &Path, file: &str, spec: CampaignSpec, sha256: String) -> Result<C
     match (vessel, list.is_empty()) {
         (Some(vessel), true) => Ok(Campaign {
             name: spec.name.clone().unwrap_or_else(|| {
-                path.file_stem().map_or("campaign".into(), |s| s.to_string_lossy().into_owned())
+                path.file_stem()
+                    .map_or("campaign".into(), |s| s.to_string_lossy().into_owned())
             }),
             description: spec.description.clone(),
             file: path.to_path_buf(),
@@ -248,7 +308,9 @@ fn plan(path: &Path, file: &str, spec: CampaignSpec, sha256: String) -> Result<C
 }
 
 fn is_id(s: &str) -> bool {
-    !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
 }
 
 fn check_requirements(
@@ -264,23 +326,44 @@ fn check_requirements(
     for (ri, r) in e.requirements.iter().enumerate() {
         let rat = format!("{at}.requirements[{ri}]");
         if !ids.insert(r.value.id.clone()) {
-            p.at(&r.referenced, format!("{rat}.id"), format!("duplicate requirement id `{}`", r.value.id));
+            p.at(
+                &r.referenced,
+                format!("{rat}.id"),
+                format!("duplicate requirement id `{}`", r.value.id),
+            );
         }
         if !known.contains(&r.value.metric.as_str()) {
-            let hint = nearest(&r.value.metric, &known).map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+            let hint = nearest(&r.value.metric, &known)
+                .map(|s| format!("; did you mean `{s}`?"))
+                .unwrap_or_default();
             p.at(
                 &r.referenced,
                 format!("{rat}.metric"),
-                format!("unknown metric `{}` for a {kind}{hint} (metrics: {})", r.value.metric, known.join(", ")),
+                format!(
+                    "unknown metric `{}` for a {kind}{hint} (metrics: {})",
+                    r.value.metric,
+                    known.join(", ")
+                ),
             );
             continue;
         }
         match Requirement::from_spec(&r.value) {
             Ok(req) => out.push(req),
             Err(errors) => {
-                for RequirementError { field, column, message } in errors {
-                    let col = column.map(|c| format!(" (column {c} of the limit)")).unwrap_or_default();
-                    p.at(&r.referenced, format!("{rat}.{field}"), format!("{message}{col}"));
+                for RequirementError {
+                    field,
+                    column,
+                    message,
+                } in errors
+                {
+                    let col = column
+                        .map(|c| format!(" (column {c} of the limit)"))
+                        .unwrap_or_default();
+                    p.at(
+                        &r.referenced,
+                        format!("{rat}.{field}"),
+                        format!("{message}{col}"),
+                    );
                 }
             }
         }
@@ -296,7 +379,13 @@ struct Resolved {
     explicit_index: Option<usize>,
 }
 
-fn set(keys: &mut Vec<(String, Value, serde_saphyr::Location, String)>, k: &str, v: Value, loc: serde_saphyr::Location, path: String) {
+fn set(
+    keys: &mut Vec<(String, Value, serde_saphyr::Location, String)>,
+    k: &str,
+    v: Value,
+    loc: serde_saphyr::Location,
+    path: String,
+) {
     if let Some(slot) = keys.iter_mut().find(|(key, ..)| key == k) {
         *slot = (k.to_string(), v, loc, path);
     } else {
@@ -304,20 +393,35 @@ fn set(keys: &mut Vec<(String, Value, serde_saphyr::Location, String)>, k: &str,
     }
 }
 
-fn expand(p: &mut Problems, at: &str, e: &ManoeuvreEntrySpec, defaults: &DefaultsSpec) -> Vec<Resolved> {
+fn expand(
+    p: &mut Problems,
+    at: &str,
+    e: &ManoeuvreEntrySpec,
+    defaults: &DefaultsSpec,
+) -> Vec<Resolved> {
     let entry_loc = e.name.referenced;
     let mut base = Vec::new();
     for (k, v) in defaults.start_keys() {
         set(&mut base, k, v, entry_loc, format!("defaults.{k}"));
     }
     for (k, v) in &e.with.0 {
-        set(&mut base, k, v.value.clone(), v.referenced, format!("{at}.with.{k}"));
+        set(
+            &mut base,
+            k,
+            v.value.clone(),
+            v.referenced,
+            format!("{at}.with.{k}"),
+        );
     }
     // Sweep: cartesian product, first key slowest.
     let mut combos: Vec<Vec<(String, Value, serde_saphyr::Location, String)>> = vec![vec![]];
     for (k, list) in &e.sweep.0 {
         if list.value.is_empty() {
-            p.at(&list.referenced, format!("{at}.sweep.{k}"), "expected a non-empty list of values".into());
+            p.at(
+                &list.referenced,
+                format!("{at}.sweep.{k}"),
+                "expected a non-empty list of values".into(),
+            );
             continue;
         }
         combos = combos
@@ -325,13 +429,22 @@ fn expand(p: &mut Problems, at: &str, e: &ManoeuvreEntrySpec, defaults: &Default
             .flat_map(|c| {
                 list.value.iter().map(move |v| {
                     let mut c = c.clone();
-                    c.push((k.clone(), v.clone(), list.referenced, format!("{at}.sweep.{k}")));
+                    c.push((
+                        k.clone(),
+                        v.clone(),
+                        list.referenced,
+                        format!("{at}.sweep.{k}"),
+                    ));
                     c
                 })
             })
             .collect();
     }
-    let explicit: Vec<Option<usize>> = if e.cases.is_empty() { vec![None] } else { (0..e.cases.len()).map(Some).collect() };
+    let explicit: Vec<Option<usize>> = if e.cases.is_empty() {
+        vec![None]
+    } else {
+        (0..e.cases.len()).map(Some).collect()
+    };
     let mut out = Vec::new();
     for ci in explicit {
         for combo in &combos {
@@ -339,7 +452,13 @@ fn expand(p: &mut Problems, at: &str, e: &ManoeuvreEntrySpec, defaults: &Default
             let mut id_keys = Vec::new();
             if let Some(ci) = ci {
                 for (k, v) in &e.cases[ci].value.0 {
-                    set(&mut keys, k, v.value.clone(), v.referenced, format!("{at}.cases[{ci}].{k}"));
+                    set(
+                        &mut keys,
+                        k,
+                        v.value.clone(),
+                        v.referenced,
+                        format!("{at}.cases[{ci}].{k}"),
+                    );
                     id_keys.push((k.clone(), v.value.clone()));
                 }
             }
@@ -347,7 +466,11 @@ fn expand(p: &mut Problems, at: &str, e: &ManoeuvreEntrySpec, defaults: &Default
                 set(&mut keys, k, v.clone(), *loc, path.clone());
                 id_keys.push((k.clone(), v.clone()));
             }
-            out.push(Resolved { keys, id_keys, explicit_index: ci });
+            out.push(Resolved {
+                keys,
+                id_keys,
+                explicit_index: ci,
+            });
         }
     }
     out
@@ -359,15 +482,17 @@ fn resolve_case(
     e: &ManoeuvreEntrySpec,
     kind: &str,
     r: Resolved,
-    index: usize,
-    manoeuvre: usize,
+    (index, manoeuvre): (usize, usize),
+    defaults: &DefaultsSpec,
 ) -> Option<Case> {
-    let mut settings = DefaultsSpec::default();
+    let mut settings = defaults.clone();
     let mut params = Map::new();
     let mut ok = true;
     for (k, v, loc, path) in &r.keys {
         if RUN_KEYS.contains(&k.as_str()) {
-            let bad = |p: &mut Problems, what: &str| p.at(loc, path.clone(), format!("expected {what}, found {v}"));
+            let bad = |p: &mut Problems, what: &str| {
+                p.at(loc, path.clone(), format!("expected {what}, found {v}"))
+            };
             match k.as_str() {
                 "cross_flow" | "vortex" => match v.as_bool() {
                     Some(b) if k == "cross_flow" => settings.cross_flow = Some(b),
@@ -397,7 +522,10 @@ fn resolve_case(
             let key = error_key(&err);
             let (loc, path) = key
                 .and_then(|k| r.keys.iter().find(|(key, ..)| key == k))
-                .map_or((e.name.referenced, format!("{at}.with")), |(_, _, loc, path)| (*loc, path.clone()));
+                .map_or(
+                    (e.name.referenced, format!("{at}.with")),
+                    |(_, _, loc, path)| (*loc, path.clone()),
+                );
             p.at(&loc, path, err.to_string());
             return None;
         }
@@ -422,7 +550,9 @@ fn resolve_case(
 /// The key a manoeuvre error is about, if it names one.
 fn error_key(e: &ManoeuvreError) -> Option<&str> {
     match e {
-        ManoeuvreError::UnknownKey { key, .. } | ManoeuvreError::MissingKey { key, .. } | ManoeuvreError::BadValue { key, .. } => Some(key),
+        ManoeuvreError::UnknownKey { key, .. }
+        | ManoeuvreError::MissingKey { key, .. }
+        | ManoeuvreError::BadValue { key, .. } => Some(key),
         ManoeuvreError::Parse { message, .. } => message.split('`').nth(1),
         _ => None,
     }
@@ -434,7 +564,10 @@ pub fn case_id(name: &str, keys: &[(String, Value)], explicit: Option<usize>) ->
     let mut scalar = true;
     for (k, v) in keys {
         match v {
-            Value::Number(n) => id.push_str(&format!("-{k}={}", n.as_f64().map_or(n.to_string(), fmt_num))),
+            Value::Number(n) => id.push_str(&format!(
+                "-{k}={}",
+                n.as_f64().map_or(n.to_string(), fmt_num)
+            )),
             Value::String(s) => id.push_str(&format!("-{k}={s}")),
             Value::Bool(b) => id.push_str(&format!("-{k}={b}")),
             _ => scalar = false,
@@ -443,9 +576,21 @@ pub fn case_id(name: &str, keys: &[(String, Value)], explicit: Option<usize>) ->
     if !scalar && let Some(i) = explicit {
         id.push_str(&format!("-case{i}"));
     }
-    id.chars().map(|c| if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.' | '=') { c } else { '_' }).collect()
+    id.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.' | '=') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }
 
 fn fmt_num(x: f64) -> String {
-    if x == x.trunc() && x.abs() < 1e15 { format!("{}", x as i64) } else { format!("{x}") }
+    if x == x.trunc() && x.abs() < 1e15 {
+        format!("{}", x as i64)
+    } else {
+        format!("{x}")
+    }
 }

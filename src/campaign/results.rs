@@ -8,8 +8,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::plan::Campaign;
-use super::runner::{CaseResult, Totals, totals};
 use super::requirement::Verdict;
+use super::runner::{CaseResult, Totals, totals};
 use crate::output::junit::{JunitCase, JunitOutcome, JunitReport, JunitSuite, write_junit};
 use crate::output::{OutputError, write_json_atomic};
 
@@ -51,7 +51,10 @@ pub struct CaseTiming {
 impl Results {
     /// The record of `results` (sorted by case index) of `campaign`.
     pub fn new(campaign: &Campaign, results: &[CaseResult], shard: Option<String>) -> Results {
-        let cases = results.iter().map(|r| serde_json::to_value(r).unwrap_or_default()).collect();
+        let cases = results
+            .iter()
+            .map(|r| serde_json::to_value(r).unwrap_or_default())
+            .collect();
         Results {
             subsim_version: env!("CARGO_PKG_VERSION").to_string(),
             campaign: campaign.name.clone(),
@@ -70,7 +73,10 @@ impl Results {
 
     /// Recomputes `totals` from the cases (after a merge).
     pub fn retotal(&mut self) {
-        let mut t = Totals { cases: self.cases.len(), ..Totals::default() };
+        let mut t = Totals {
+            cases: self.cases.len(),
+            ..Totals::default()
+        };
         for c in &self.cases {
             match case_status(c) {
                 "error" => t.errors += 1,
@@ -91,13 +97,17 @@ impl Results {
     /// Reads a `results.json`.
     pub fn read(path: &Path) -> Result<Results, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        serde_json::from_str(&text).map_err(|e| format!("{}: not a subsim results.json: {e}", path.display()))
+        serde_json::from_str(&text)
+            .map_err(|e| format!("{}: not a subsim results.json: {e}", path.display()))
     }
 }
 
 /// pass / fail / error of a case record in results.json.
 pub fn case_status(c: &serde_json::Value) -> &'static str {
-    if matches!(c["outcome"]["kind"].as_str(), Some("error") | Some("diverged")) {
+    if matches!(
+        c["outcome"]["kind"].as_str(),
+        Some("error") | Some("diverged")
+    ) {
         return "error";
     }
     let failed = c["verdicts"].as_array().into_iter().flatten().any(|v| {
@@ -113,7 +123,10 @@ pub fn case_status(c: &serde_json::Value) -> &'static str {
 pub fn junit_report(results: &Results) -> JunitReport {
     let mut report = JunitReport::new(results.campaign.clone());
     for m in &results.manoeuvres {
-        report.suites.push(JunitSuite { name: m.clone(), cases: Vec::new() });
+        report.suites.push(JunitSuite {
+            name: m.clone(),
+            cases: Vec::new(),
+        });
     }
     for c in &results.cases {
         let id = c["id"].as_str().unwrap_or("");
@@ -127,7 +140,9 @@ pub fn junit_report(results: &Results) -> JunitReport {
             .collect();
         if verdicts.is_empty() {
             let outcome = if errored {
-                JunitOutcome::Error { message: outcome_text(c) }
+                JunitOutcome::Error {
+                    message: outcome_text(c),
+                }
             } else {
                 JunitOutcome::Passed
             };
@@ -181,4 +196,3 @@ pub fn exit_flags(results: &Results) -> (bool, bool) {
     let statuses: Vec<&str> = results.cases.iter().map(case_status).collect();
     (statuses.contains(&"error"), statuses.contains(&"fail"))
 }
-

@@ -73,7 +73,10 @@ impl From<Outcome> for CaseOutcome {
 impl CaseOutcome {
     /// Whether this case counts as errored for the exit code (3).
     pub fn is_error(&self) -> bool {
-        matches!(self, CaseOutcome::Error { .. } | CaseOutcome::Diverged { .. })
+        matches!(
+            self,
+            CaseOutcome::Error { .. } | CaseOutcome::Diverged { .. }
+        )
     }
 
     /// One-line description.
@@ -128,7 +131,10 @@ pub fn run_cases(
             })
             .collect::<Vec<_>>()
     };
-    match rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build() {
+    match rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+    {
         Ok(pool) => pool.install(work),
         Err(_) => work(),
     }
@@ -145,7 +151,9 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
         manoeuvre: plan.name.clone(),
         kind: plan.kind.clone(),
         params: case.params.clone(),
-        outcome: CaseOutcome::Error { message: String::new() },
+        outcome: CaseOutcome::Error {
+            message: String::new(),
+        },
         metrics: Metrics::default(),
         verdicts: Vec::new(),
         counters: Counters::default(),
@@ -155,14 +163,20 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
     let prepared = match case.spec.prepare(vessel, &case.run_settings()) {
         Ok(p) => p,
         Err(e) => {
-            result.outcome = CaseOutcome::Error { message: e.to_string() };
+            result.outcome = CaseOutcome::Error {
+                message: e.to_string(),
+            };
             result.verdicts = judge(campaign, case, &result.metrics, true);
             return result;
         }
     };
-    result.trim = prepared.trim.as_ref().and_then(|t| serde_json::to_value(t).ok());
+    result.trim = prepared
+        .trim
+        .as_ref()
+        .and_then(|t| serde_json::to_value(t).ok());
     let dir = out.join("cases").join(&case.id);
-    let mut samples: Vec<Sample> = Vec::with_capacity((case.duration_s / case.sample_s) as usize + 2);
+    let mut samples: Vec<Sample> =
+        Vec::with_capacity((case.duration_s / case.sample_s) as usize + 2);
     let run = (|| -> Result<_, OutputError> {
         std::fs::create_dir_all(&dir).map_err(|source| OutputError::Io {
             path: dir.clone(),
@@ -191,13 +205,16 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
     match run {
         Ok(summary) => {
             result.counters = summary.counters;
-            result.metrics = case_metrics(vessel, &prepared.metric_hints, &samples, &summary);
+            result.metrics =
+                case_metrics(vessel.length(), &prepared.metric_hints, &samples, &summary);
             let errored = matches!(summary.outcome, Outcome::Diverged { .. });
             result.outcome = summary.outcome.into();
             result.verdicts = judge(campaign, case, &result.metrics, errored);
         }
         Err(e) => {
-            result.outcome = CaseOutcome::Error { message: e.to_string() };
+            result.outcome = CaseOutcome::Error {
+                message: e.to_string(),
+            };
             result.verdicts = judge(campaign, case, &result.metrics, true);
         }
     }
@@ -209,14 +226,25 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
 /// (the run surfaced or reached the depth limit first, or errored) is `not_reached`, which fails
 /// a required criterion.
 fn judge(campaign: &Campaign, case: &Case, metrics: &Metrics, errored: bool) -> Vec<Verdict> {
-    let approach = case.params.get("speed_kn").and_then(Value::as_f64).unwrap_or(0.0)
+    let approach = case
+        .params
+        .get("speed_kn")
+        .and_then(Value::as_f64)
+        .unwrap_or(0.0)
         * crate::manoeuvre::start::KNOT;
-    let ctx = Context { length_m: campaign.vessel.vessel.length(), approach_speed_mps: approach };
+    let ctx = Context {
+        length_m: campaign.vessel.vessel.length(),
+        approach_speed_mps: approach,
+    };
     campaign.manoeuvres[case.manoeuvre]
         .requirements
         .iter()
         .map(|r| {
-            let value = if errored { None } else { metrics.value(&r.metric) };
+            let value = if errored {
+                None
+            } else {
+                metrics.number(&r.metric)
+            };
             evaluate(r, value, &ctx)
         })
         .collect()
@@ -235,15 +263,26 @@ pub struct Totals {
 
 /// Totals over `results`.
 pub fn totals(results: &[CaseResult]) -> Totals {
-    let mut t = Totals { cases: results.len(), ..Totals::default() };
+    let mut t = Totals {
+        cases: results.len(),
+        ..Totals::default()
+    };
     for r in results {
         match r.status() {
             "error" => t.errors += 1,
             "fail" => t.fail += 1,
             _ => t.pass += 1,
         }
-        t.verdicts_failed += r.verdicts.iter().filter(|v| v.status == Status::Fail).count();
-        t.verdicts_not_reached += r.verdicts.iter().filter(|v| v.status == Status::NotReached).count();
+        t.verdicts_failed += r
+            .verdicts
+            .iter()
+            .filter(|v| v.status == Status::Fail)
+            .count();
+        t.verdicts_not_reached += r
+            .verdicts
+            .iter()
+            .filter(|v| v.status == Status::NotReached)
+            .count();
     }
     t
 }

@@ -8,9 +8,9 @@
 use serde::de::{self, Deserializer, Visitor};
 use serde_json::{Value, json};
 
+use super::evaluate::metric_names;
 use super::spec::RUN_KEYS;
 use crate::manoeuvre::Manoeuvre;
-use super::evaluate::metric_names;
 
 /// Records the field names of the struct serde deserializes.
 struct FieldNames<'a>(&'a mut Vec<&'static str>);
@@ -66,7 +66,9 @@ pub fn kind_keys(kind: &str) -> Vec<&'static str> {
 /// The JSON schema of one manoeuvre key, from its name.
 fn key_schema(key: &str) -> Value {
     match key {
-        "plane" => json!({"type": "string", "enum": ["rudder", "stern", "bow", "horizontal", "vertical"]}),
+        "plane" => {
+            json!({"type": "string", "enum": ["rudder", "stern", "bow", "horizontal", "vertical"]})
+        }
         "switch_on" => json!({"type": "string", "enum": ["pitch", "depth"]}),
         "start_trim" => json!({"type": "string", "enum": ["zero", "neutral"]}),
         "steps" => json!({
@@ -90,7 +92,10 @@ fn with_schema(kind: &str) -> Value {
 fn sweep_schema(kind: &str) -> Value {
     let mut props = serde_json::Map::new();
     for k in kind_keys(kind).into_iter().chain(RUN_KEYS.iter().copied()) {
-        props.insert(k.to_string(), json!({"type": "array", "items": key_schema(k), "minItems": 1}));
+        props.insert(
+            k.to_string(),
+            json!({"type": "array", "items": key_schema(k), "minItems": 1}),
+        );
     }
     json!({"type": "object", "properties": props, "additionalProperties": false})
 }

@@ -27,8 +27,14 @@ pub const RUN_KEYS: &[&str] = &["duration_s", "sample_s", "rtol", "cross_flow", 
 pub type SpannedValue = Spanned<serde_json::Value>;
 
 /// A mapping that keeps the keys in file order (sweep keys name the cases in that order).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct OrderedMap<V>(pub Vec<(String, V)>);
+
+impl<V> Default for OrderedMap<V> {
+    fn default() -> Self {
+        OrderedMap(Vec::new())
+    }
+}
 
 impl<V> OrderedMap<V> {
     /// The value of `key`, if present.

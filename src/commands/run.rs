@@ -55,9 +55,16 @@ pub fn matches(pattern: &str, id: &str) -> bool {
 
 /// Parses `K/N`.
 pub fn parse_shard(s: &str) -> Result<(usize, usize), CommandError> {
-    let bad = || CommandError::Input(format!("--shard {s}: expected K/N with 0 <= K < N, e.g. 0/4"));
+    let bad = || {
+        CommandError::Input(format!(
+            "--shard {s}: expected K/N with 0 <= K < N, e.g. 0/4"
+        ))
+    };
     let (k, n) = s.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
     if n == 0 || k >= n {
         return Err(bad());
     }
@@ -65,7 +72,11 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), CommandError> {
 }
 
 /// The cases selected by filter and shard, in campaign order.
-pub fn select<'c>(campaign: &'c Campaign, filter: Option<&str>, shard: Option<(usize, usize)>) -> Vec<&'c Case> {
+pub fn select<'c>(
+    campaign: &'c Campaign,
+    filter: Option<&str>,
+    shard: Option<(usize, usize)>,
+) -> Vec<&'c Case> {
     campaign
         .cases
         .iter()
@@ -87,7 +98,10 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     }
     let cases = select(&campaign, opts.filter.as_deref(), shard);
     let out = opts.out.clone().unwrap_or_else(|| {
-        let stem = opts.campaign.file_stem().map_or("campaign".into(), |s| s.to_string_lossy().into_owned());
+        let stem = opts
+            .campaign
+            .file_stem()
+            .map_or("campaign".into(), |s| s.to_string_lossy().into_owned());
         PathBuf::from("out").join(stem)
     });
     if opts.list {
@@ -95,9 +109,15 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         return Ok(RunReport { exit_code: 0, out });
     }
     std::fs::create_dir_all(&out).map_err(|source| {
-        CommandError::Output(OutputError::Io { path: out.clone(), action: "cannot create the output folder".into(), source })
+        CommandError::Output(OutputError::Io {
+            path: out.clone(),
+            action: "cannot create the output folder".into(),
+            source,
+        })
     })?;
-    let jobs = opts.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = opts
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let terminal = std::io::stderr().is_terminal();
     let progress = |k: usize, n: usize, r: &CaseResult| {
         let mut e = std::io::stderr().lock();
@@ -107,7 +127,13 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
                 let _ = writeln!(e);
             }
         } else {
-            let _ = writeln!(e, "[{k}/{n}] {}: {} ({})", r.id, r.status(), r.outcome.describe());
+            let _ = writeln!(
+                e,
+                "[{k}/{n}] {}: {} ({})",
+                r.id,
+                r.status(),
+                r.outcome.describe()
+            );
         }
     };
     let results = run_cases(&campaign, &cases, &out, jobs, &progress);
@@ -116,11 +142,20 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     let timings = Timings {
         wall_s: t0.elapsed().as_secs_f64(),
         jobs,
-        cases: results.iter().map(|r| CaseTiming { id: r.id.clone(), wall_s: r.wall_s }).collect(),
+        cases: results
+            .iter()
+            .map(|r| CaseTiming {
+                id: r.id.clone(),
+                wall_s: r.wall_s,
+            })
+            .collect(),
     };
     write_all(&out, &record, &timings)?;
     print_summary(&record, &results, timings.wall_s, &out);
-    Ok(RunReport { exit_code: exit_code(&record), out })
+    Ok(RunReport {
+        exit_code: exit_code(&record),
+        out,
+    })
 }
 
 fn truncate(s: &str, n: usize) -> &str {
@@ -140,11 +175,20 @@ pub fn exit_code(record: &Results) -> u8 {
 }
 
 fn print_list(campaign: &Campaign, cases: &[&Case]) {
-    println!("{}: {} of {} cases (vessel {})", campaign.name, cases.len(), campaign.cases.len(), campaign.vessel.vessel.data.name);
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(
+        out,
+        "{}: {} of {} cases (vessel {})",
+        campaign.name,
+        cases.len(),
+        campaign.cases.len(),
+        campaign.vessel.vessel.data.name
+    );
     for c in cases {
         let m = &campaign.manoeuvres[c.manoeuvre];
         let params = serde_json::Value::Object(c.params.clone());
-        println!(
+        let _ = writeln!(
+            out,
             "{:>4}  {}  {} {}  duration {} s, {} requirement(s)",
             c.index,
             c.id,
@@ -168,7 +212,14 @@ fn print_summary(record: &Results, results: &[CaseResult], wall_s: f64, out: &Pa
     eprintln!("+-------+------+------+--------+-----------+");
     eprintln!("| cases | pass | fail | errors | wall time |");
     eprintln!("+-------+------+------+--------+-----------+");
-    eprintln!("| {:>5} | {:>4} | {:>4} | {:>6} | {:>7.2} s |", n("cases"), n("pass"), n("fail"), n("errors"), wall_s);
+    eprintln!(
+        "| {:>5} | {:>4} | {:>4} | {:>6} | {:>7.2} s |",
+        n("cases"),
+        n("pass"),
+        n("fail"),
+        n("errors"),
+        wall_s
+    );
     eprintln!("+-------+------+------+--------+-----------+");
     eprintln!("results: {}", out.join("results.json").display());
 }
@@ -176,7 +227,9 @@ fn print_summary(record: &Results, results: &[CaseResult], wall_s: f64, out: &Pa
 /// Runs `subsim merge --out DIR SHARD_DIR...`.
 pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
     if shards.is_empty() {
-        return Err(CommandError::Input("merge: give at least one shard folder".into()));
+        return Err(CommandError::Input(
+            "merge: give at least one shard folder".into(),
+        ));
     }
     let mut merged: Option<Results> = None;
     let mut timings = Timings::default();
@@ -204,15 +257,26 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
         }
     }
     let mut m = merged.expect("at least one shard");
-    m.cases.sort_by_key(|c| c["index"].as_u64().unwrap_or(u64::MAX));
+    m.cases
+        .sort_by_key(|c| c["index"].as_u64().unwrap_or(u64::MAX));
     m.cases.dedup_by(|a, b| a["index"] == b["index"]);
     m.shard = None;
     m.retotal();
     std::fs::create_dir_all(out).map_err(|source| {
-        CommandError::Output(OutputError::Io { path: out.to_path_buf(), action: "cannot create the output folder".into(), source })
+        CommandError::Output(OutputError::Io {
+            path: out.to_path_buf(),
+            action: "cannot create the output folder".into(),
+            source,
+        })
     })?;
     write_all(out, &m, &timings)?;
-    eprintln!("merged {} shard(s): {} of {} cases -> {}", shards.len(), m.cases.len(), m.total_cases, out.display());
+    eprintln!(
+        "merged {} shard(s): {} of {} cases -> {}",
+        shards.len(),
+        m.cases.len(),
+        m.total_cases,
+        out.display()
+    );
     Ok(exit_code(&m))
 }
 
@@ -220,7 +284,13 @@ fn copy_cases(from: &Path, to: &Path) -> Result<(), CommandError> {
     let Ok(entries) = std::fs::read_dir(from) else {
         return Ok(());
     };
-    let io = |path: &Path, source| CommandError::Output(OutputError::Io { path: path.to_path_buf(), action: "cannot copy".into(), source });
+    let io = |path: &Path, source| {
+        CommandError::Output(OutputError::Io {
+            path: path.to_path_buf(),
+            action: "cannot copy".into(),
+            source,
+        })
+    };
     for e in entries {
         let e = e.map_err(|s| io(from, s))?;
         let target = to.join(e.file_name());
