@@ -10,9 +10,11 @@
 //! | manoeuvres (command logic, start conditions) | [`manoeuvre`] |
 //! | output (CSV, MCAP, JSON; atomic writes) | [`output`] |
 //! | subcommands of the binary | [`commands`] |
+//! | SVG line charts (verification figures, report) | [`plot`] |
 
 pub mod commands;
 pub mod dataset;
 pub mod manoeuvre;
 pub mod output;
 pub mod physics;
+pub mod plot;

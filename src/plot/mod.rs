@@ -1,0 +1,180 @@
+//! Small SVG line charts: time series overlays, x-y tracks and error plots, for the verification
+//! figures and the HTML report.
+//!
+//! A [`LineChart`] is plain data (title, axis labels with units, [`Series`], optional
+//! [`LimitLine`]s, equal axis scaling for tracks); [`LineChart::to_svg`] renders it with
+//! plotters' SVG backend into a `String`. Long series should go through [`decimate`] first: a
+//! figure needs a few points per pixel column, not one per solver sample.
+//!
+//! Text layout (title fitting, tick-label widths, legend size) uses DejaVu Sans, embedded in the
+//! library (`assets/DejaVuSans.ttf`), so nothing depends on fonts installed on the machine. The
+//! SVG asks the viewer for `DejaVu Sans` and falls back to its `sans-serif`, which is no wider.
+
+mod decimate;
+mod render;
+
+pub use decimate::decimate;
+
+/// How a series is stroked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LineStyle {
+    /// Continuous line.
+    #[default]
+    Solid,
+    /// Dashes (e.g. a reference drawn over a solid result).
+    Dashed,
+}
+
+/// One named curve.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Series {
+    /// Legend text.
+    pub name: String,
+    /// (x, y) in chart units. Non-finite points are skipped and break the line.
+    pub points: Vec<(f64, f64)>,
+    /// Stroke style.
+    pub style: LineStyle,
+    /// Index into [`PALETTE`] (taken modulo its length).
+    pub colour: usize,
+}
+
+impl Series {
+    /// A solid series in colour 0.
+    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            name: name.into(),
+            points,
+            style: LineStyle::Solid,
+            colour: 0,
+        }
+    }
+
+    /// The same series with another stroke style.
+    pub fn with_style(mut self, style: LineStyle) -> Self {
+        self.style = style;
+        self
+    }
+
+    /// The same series with another palette colour.
+    pub fn with_colour(mut self, colour: usize) -> Self {
+        self.colour = colour;
+        self
+    }
+}
+
+/// A labelled horizontal (constant y) or vertical (constant x) line, e.g. a tolerance or a
+/// command change. It is included in the axis range.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LimitLine {
+    /// Position on its axis, in chart units.
+    pub value: f64,
+    /// Text drawn along the line.
+    pub label: String,
+}
+
+impl LimitLine {
+    /// A limit line at `value`.
+    pub fn new(value: f64, label: impl Into<String>) -> Self {
+        LimitLine {
+            value,
+            label: label.into(),
+        }
+    }
+}
+
+/// Where the legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LegendPosition {
+    /// The inside corner covering the fewest data points.
+    #[default]
+    Auto,
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
+    /// No legend.
+    Hidden,
+}
+
+/// A line chart.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LineChart {
+    /// Title above the plot.
+    pub title: String,
+    /// Horizontal axis label, with its unit, e.g. `"t [s]"`.
+    pub x_label: String,
+    /// Vertical axis label, with its unit, e.g. `"z0 [m]"`.
+    pub y_label: String,
+    /// Curves, drawn in order (later on top).
+    pub series: Vec<Series>,
+    /// Horizontal lines (constant y).
+    pub y_limits: Vec<LimitLine>,
+    /// Vertical lines (constant x).
+    pub x_limits: Vec<LimitLine>,
+    /// One unit is as long on both axes (x-y tracks).
+    pub equal_axes: bool,
+    /// y grows downwards (depth).
+    pub invert_y: bool,
+    /// Fixed x range instead of the data extent.
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range instead of the data extent.
+    pub y_range: Option<(f64, f64)>,
+    /// Legend placement.
+    pub legend: LegendPosition,
+}
+
+impl LineChart {
+    /// An empty chart with a title and axis labels (with units).
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        LineChart {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..LineChart::default()
+        }
+    }
+
+    /// Adds a series.
+    pub fn with_series(mut self, series: Series) -> Self {
+        self.series.push(series);
+        self
+    }
+
+    /// Renders the chart as a standalone SVG document of `width` x `height` pixels.
+    pub fn to_svg(&self, width: u32, height: u32) -> Result<String, PlotError> {
+        render::to_svg(self, width, height)
+    }
+}
+
+/// Series colours (Okabe-Ito, readable by most colour-blind viewers, without its yellow), as
+/// RGB. The HTML report can use the same values for its own elements.
+pub const PALETTE: [(u8, u8, u8); 7] = [
+    (0, 114, 178),   // blue
+    (213, 94, 0),    // vermillion
+    (0, 158, 115),   // bluish green
+    (204, 121, 167), // reddish purple
+    (230, 159, 0),   // orange
+    (86, 180, 233),  // sky blue
+    (0, 0, 0),       // black
+];
+
+/// Why a chart could not be rendered.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// Too small to hold the axes and labels.
+    #[error("chart size {width} x {height} px is too small (at least {min} x {min})")]
+    TooSmall { width: u32, height: u32, min: u32 },
+    /// The embedded font could not be registered (a build problem, not a data problem).
+    #[error("the embedded font could not be loaded")]
+    Font,
+    /// plotters reported an error while drawing.
+    #[error("drawing the chart: {0}")]
+    Drawing(String),
+}
+
+#[cfg(test)]
+mod tests;

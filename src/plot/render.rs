@@ -1,0 +1,582 @@
+//! [`LineChart`] to SVG with plotters.
+
+use std::fmt::Display;
+use std::sync::OnceLock;
+
+use plotters::coord::ranged1d::Ranged;
+use plotters::coord::types::RangedCoordf64;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::{LegendPosition, LimitLine, LineChart, LineStyle, PALETTE, PlotError};
+
+/// Family name in the SVG and in plotters' font table: the viewer uses DejaVu Sans where it has
+/// it and its sans-serif otherwise; layout is measured with the embedded DejaVu Sans.
+const FONT: &str = "DejaVu Sans, sans-serif";
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+const MIN_SIZE: u32 = 160;
+const TITLE_PX: f64 = 20.0;
+const TICK_PX: f64 = 14.0;
+const DESC_PX: f64 = 15.0;
+const LEGEND_PX: f64 = 14.0;
+const N_TICKS: usize = 8;
+const MARGIN: i32 = 12;
+const LEGEND_MARGIN: i32 = 8;
+const LEGEND_SAMPLE: i32 = 30;
+const LINE_WIDTH: u32 = 2;
+const DASH: (i32, i32) = (7, 4);
+const LIMIT_RGB: RGBColor = RGBColor(150, 0, 0);
+
+/// Registers the embedded font once; later calls return the first outcome.
+fn ensure_font() -> Result<(), PlotError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()
+    });
+    if ok { Ok(()) } else { Err(PlotError::Font) }
+}
+
+fn drawing<E: Display>(e: E) -> PlotError {
+    PlotError::Drawing(e.to_string())
+}
+
+/// Pixel size of `text` at `px`.
+fn text_size(text: &str, px: f64) -> Result<(i32, i32), PlotError> {
+    let (w, h) = (FONT, px).into_font().box_size(text).map_err(drawing)?;
+    Ok((w as i32, h as i32))
+}
+
+/// An axis: its range (in drawing order), tick positions and tick-label decimals.
+#[derive(Debug, Clone)]
+struct Axis {
+    lo: f64,
+    hi: f64,
+    decimals: usize,
+    ticks: Vec<f64>,
+}
+
+impl Axis {
+    fn new(lo: f64, hi: f64) -> Axis {
+        let ticks = RangedCoordf64::from(lo..hi).key_points(N_TICKS);
+        let step = ticks
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(f64::INFINITY, f64::min);
+        let step = if step.is_finite() {
+            step
+        } else {
+            (hi - lo).abs()
+        };
+        let decimals = (0..=12)
+            .find(|&d| {
+                ticks.iter().all(|&v| {
+                    let s = 10f64.powi(d as i32);
+                    ((v * s).round() / s - v).abs() <= step * 1e-6
+                })
+            })
+            .unwrap_or(12);
+        Axis {
+            lo,
+            hi,
+            decimals,
+            ticks,
+        }
+    }
+
+    fn label(&self, v: f64) -> String {
+        let s = format!("{:.*}", self.decimals, v);
+        // No "-0.0": a tick that rounds to zero is zero.
+        if s.trim_start_matches('-')
+            .chars()
+            .all(|c| c == '0' || c == '.')
+        {
+            s.trim_start_matches('-').to_string()
+        } else {
+            s
+        }
+    }
+
+    /// Widest and tallest tick label [px].
+    fn label_extent(&self) -> Result<(i32, i32), PlotError> {
+        let mut ext = (0, 0);
+        for &t in &self.ticks {
+            let (w, h) = text_size(&self.label(t), TICK_PX)?;
+            ext = (ext.0.max(w), ext.1.max(h));
+        }
+        Ok(ext)
+    }
+
+    fn span(&self) -> f64 {
+        self.hi - self.lo
+    }
+}
+
+/// Data extent of finite values, with a fallback.
+fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
+}
+
+/// A drawable range from a data extent: padded by 3 %, never empty or absurdly thin.
+fn padded(ext: Option<(f64, f64)>) -> (f64, f64) {
+    let (lo, hi) = ext.unwrap_or((0.0, 1.0));
+    let mag = lo.abs().max(hi.abs());
+    let min_span = if mag > 0.0 { mag * 1e-6 } else { 1e-9 };
+    if hi - lo < min_span {
+        let c = 0.5 * (lo + hi);
+        let half = if mag > 0.0 { mag * 0.01 } else { 1.0 };
+        return (c - half, c + half);
+    }
+    let pad = 0.03 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+/// A fixed range as given (ordered, finite, not empty), else `None`.
+fn fixed(range: Option<(f64, f64)>) -> Option<(f64, f64)> {
+    let (a, b) = range?;
+    (a.is_finite() && b.is_finite() && a != b).then(|| (a.min(b), a.max(b)))
+}
+
+/// Widens the shorter side so that a data unit has the same length in x and y.
+fn equalise(x: (f64, f64), y: (f64, f64), plot_w: i32, plot_h: i32) -> ((f64, f64), (f64, f64)) {
+    let (pw, ph) = (f64::from(plot_w.max(1)), f64::from(plot_h.max(1)));
+    let scale = ((x.1 - x.0) / pw).max((y.1 - y.0) / ph);
+    let widen = |r: (f64, f64), px: f64| {
+        let c = 0.5 * (r.0 + r.1);
+        (c - 0.5 * scale * px, c + 0.5 * scale * px)
+    };
+    (widen(x, pw), widen(y, ph))
+}
+
+/// The pieces of the finite, in-range parts of a polyline (Liang-Barsky clipping per segment).
+fn clipped_runs(points: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+    let inside = |p: (f64, f64)| p.0 >= x.0 && p.0 <= x.1 && p.1 >= y.0 && p.1 <= y.1;
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    let mut prev: Option<(f64, f64)> = None;
+    let flush = |current: &mut Vec<(f64, f64)>, runs: &mut Vec<Vec<(f64, f64)>>| {
+        if !current.is_empty() {
+            runs.push(std::mem::take(current));
+        }
+    };
+    for &p in points {
+        if !(p.0.is_finite() && p.1.is_finite()) {
+            flush(&mut current, &mut runs);
+            prev = None;
+            continue;
+        }
+        match prev {
+            None => {
+                if inside(p) {
+                    current.push(p);
+                }
+            }
+            Some(a) => match clip_segment(a, p, x, y) {
+                None => flush(&mut current, &mut runs),
+                Some((c0, c1)) => {
+                    if current.last() != Some(&c0) {
+                        flush(&mut current, &mut runs);
+                        current.push(c0);
+                    }
+                    current.push(c1);
+                    if c1 != p {
+                        flush(&mut current, &mut runs);
+                    }
+                }
+            },
+        }
+        prev = Some(p);
+    }
+    flush(&mut current, &mut runs);
+    runs
+}
+
+type Pt = (f64, f64);
+
+fn clip_segment(a: Pt, b: Pt, x: (f64, f64), y: (f64, f64)) -> Option<(Pt, Pt)> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - x.0),
+        (dx, x.1 - a.0),
+        (-dy, a.1 - y.0),
+        (dy, y.1 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+            if t0 > t1 {
+                return None;
+            }
+        }
+    }
+    let at = |t: f64| {
+        if t == 0.0 {
+            a
+        } else if t == 1.0 {
+            b
+        } else {
+            (a.0 + t * dx, a.1 + t * dy)
+        }
+    };
+    Some((at(t0), at(t1)))
+}
+
+/// The full layout of a chart: ranges and label-area sizes.
+struct Layout {
+    x: Axis,
+    y: Axis,
+    y_area: i32,
+    x_area: i32,
+    margin_right: i32,
+}
+
+fn layout(
+    chart: &LineChart,
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+    area: (i32, i32),
+) -> Result<Layout, PlotError> {
+    let (_, desc_h) = text_size("Ag", DESC_PX)?;
+    let mut x = Axis::new(x_range.0, x_range.1);
+    let mut y = Axis::new(y_range.0, y_range.1);
+    let mut y_area = 0;
+    // The tick labels depend on the ranges and, with equal axes, the ranges on the space the
+    // labels leave: iterate to a fixed point (two or three rounds).
+    for _ in 0..4 {
+        let (yw, _) = y.label_extent()?;
+        let (xw, xh) = x.label_extent()?;
+        let new_y_area = yw + desc_h + 22;
+        let x_area = xh + desc_h + 22;
+        let margin_right = MARGIN.max(xw / 2 + 4);
+        let stable = new_y_area == y_area;
+        y_area = new_y_area;
+        if stable || !chart.equal_axes {
+            return Ok(Layout {
+                x,
+                y,
+                y_area,
+                x_area,
+                margin_right,
+            });
+        }
+        let plot_w = area.0 - MARGIN - margin_right - y_area;
+        let plot_h = area.1 - 2 * MARGIN - x_area;
+        let (xr, yr) = equalise(x_range, y_range, plot_w, plot_h);
+        x = Axis::new(xr.0, xr.1);
+        y = Axis::new(yr.0, yr.1);
+    }
+    let (xw, xh) = x.label_extent()?;
+    Ok(Layout {
+        x,
+        y,
+        y_area,
+        x_area: xh + desc_h + 22,
+        margin_right: MARGIN.max(xw / 2 + 4),
+    })
+}
+
+fn colour(index: usize) -> RGBColor {
+    let (r, g, b) = PALETTE[index % PALETTE.len()];
+    RGBColor(r, g, b)
+}
+
+/// Legend box size [px], as plotters lays it out.
+fn legend_size(names: &[&str]) -> Result<(i32, i32), PlotError> {
+    let (_, line_h) = text_size("Ag", LEGEND_PX)?;
+    let mut w = 0;
+    for n in names {
+        w = w.max(text_size(n, LEGEND_PX)?.0);
+    }
+    let h = (f64::from(line_h) * 1.25 * names.len() as f64).ceil() as i32;
+    Ok((w + LEGEND_SAMPLE + 2 * LEGEND_MARGIN, h + 2 * LEGEND_MARGIN))
+}
+
+/// The inside corner whose legend box covers the fewest samples of the curves.
+fn auto_corner(
+    chart: &LineChart,
+    lay: &Layout,
+    plot: (i32, i32),
+    legend: (i32, i32),
+    invert_y: bool,
+) -> SeriesLabelPosition {
+    let to_px = |p: (f64, f64)| {
+        let fx = (p.0 - lay.x.lo) / lay.x.span();
+        let fy = (p.1 - lay.y.lo) / lay.y.span();
+        let fy = if invert_y { fy } else { 1.0 - fy };
+        (fx * f64::from(plot.0), fy * f64::from(plot.1))
+    };
+    let (lw, lh) = (f64::from(legend.0 + 5), f64::from(legend.1 + 5));
+    let (pw, ph) = (f64::from(plot.0), f64::from(plot.1));
+    let corners = [
+        (SeriesLabelPosition::UpperRight, (pw - lw, 0.0)),
+        (SeriesLabelPosition::UpperLeft, (0.0, 0.0)),
+        (SeriesLabelPosition::LowerRight, (pw - lw, ph - lh)),
+        (SeriesLabelPosition::LowerLeft, (0.0, ph - lh)),
+    ];
+    let mut counts = [0usize; 4];
+    for s in &chart.series {
+        for w in s.points.windows(2) {
+            let (a, b) = (to_px(w[0]), to_px(w[1]));
+            if !(a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite()) {
+                continue;
+            }
+            // Sample each segment about every 4 px so long segments count too.
+            let len = (b.0 - a.0).hypot(b.1 - a.1);
+            let steps = ((len / 4.0).ceil() as usize).clamp(1, 200);
+            for k in 0..=steps {
+                let t = k as f64 / steps as f64;
+                let p = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+                for (c, (_, (cx, cy))) in counts.iter_mut().zip(corners.iter()) {
+                    if p.0 >= *cx && p.0 <= cx + lw && p.1 >= *cy && p.1 <= cy + lh {
+                        *c += 1;
+                    }
+                }
+            }
+        }
+    }
+    let best = (0..4).min_by_key(|&i| counts[i]).unwrap_or(0);
+    corners
+        .into_iter()
+        .nth(best)
+        .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
+}
+
+pub(super) fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotError> {
+    if width < MIN_SIZE || height < MIN_SIZE {
+        return Err(PlotError::TooSmall {
+            width,
+            height,
+            min: MIN_SIZE,
+        });
+    }
+    ensure_font()?;
+
+    let xs = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().filter(|p| p.1.is_finite()).map(|p| p.0))
+        .chain(chart.x_limits.iter().map(|l| l.value));
+    let ys = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().filter(|p| p.0.is_finite()).map(|p| p.1))
+        .chain(chart.y_limits.iter().map(|l| l.value));
+    let x_range = fixed(chart.x_range).unwrap_or_else(|| padded(extent(xs)));
+    let y_range = fixed(chart.y_range).unwrap_or_else(|| padded(extent(ys)));
+
+    // Title: shrink until it fits the width.
+    let mut title_px = TITLE_PX;
+    while title_px > 10.0 && text_size(&chart.title, title_px)?.0 > width as i32 - 2 * MARGIN {
+        title_px -= 1.0;
+    }
+
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(drawing)?;
+        let area = if chart.title.is_empty() {
+            root.clone()
+        } else {
+            root.titled(&chart.title, (FONT, title_px))
+                .map_err(drawing)?
+        };
+        let (aw, ah) = area.dim_in_pixel();
+        let lay = layout(chart, x_range, y_range, (aw as i32, ah as i32))?;
+        let (xr, yr) = (lay.x.lo..lay.x.hi, lay.y.lo..lay.y.hi);
+        let yr = if chart.invert_y { yr.end..yr.start } else { yr };
+
+        let mut ctx = ChartBuilder::on(&area)
+            .margin_top(MARGIN)
+            .margin_bottom(MARGIN)
+            .margin_left(MARGIN)
+            .margin_right(lay.margin_right)
+            .x_label_area_size(lay.x_area)
+            .y_label_area_size(lay.y_area)
+            .build_cartesian_2d(xr, yr)
+            .map_err(drawing)?;
+
+        let x_fmt = |v: &f64| lay.x.label(*v);
+        let y_fmt = |v: &f64| lay.y.label(*v);
+        ctx.configure_mesh()
+            .x_desc(chart.x_label.as_str())
+            .y_desc(chart.y_label.as_str())
+            .x_labels(N_TICKS)
+            .y_labels(N_TICKS)
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
+            .label_style((FONT, TICK_PX))
+            .axis_desc_style((FONT, DESC_PX))
+            .bold_line_style(RGBColor(205, 205, 205))
+            .light_line_style(RGBColor(238, 238, 238))
+            .max_light_lines(4)
+            .draw()
+            .map_err(drawing)?;
+
+        let plot = ctx.plotting_area().dim_in_pixel();
+        let (plot_w, plot_h) = (plot.0 as i32, plot.1 as i32);
+        let (xb, yb) = ((lay.x.lo, lay.x.hi), (lay.y.lo, lay.y.hi));
+        let px_x = lay.x.span() / f64::from(plot_w.max(1));
+        let px_y = lay.y.span() / f64::from(plot_h.max(1));
+        let limit_font = (FONT, TICK_PX).into_font().color(&LIMIT_RGB);
+
+        draw_limits(
+            &mut ctx,
+            &chart.y_limits,
+            true,
+            xb,
+            yb,
+            &limit_font,
+            (px_x, px_y),
+            chart.invert_y,
+        )?;
+        draw_limits(
+            &mut ctx,
+            &chart.x_limits,
+            false,
+            xb,
+            yb,
+            &limit_font,
+            (px_x, px_y),
+            chart.invert_y,
+        )?;
+
+        for s in &chart.series {
+            let style = colour(s.colour).stroke_width(LINE_WIDTH);
+            if !s.name.is_empty() {
+                // The legend entry rides on an empty series, so that it exists once whatever
+                // the number of pieces (none for a series without finite points).
+                let dashed = s.style == LineStyle::Dashed;
+                ctx.draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                    .map_err(drawing)?
+                    .label(s.name.as_str())
+                    .legend(move |(x, y)| {
+                        let pts = vec![(x, y), (x + LEGEND_SAMPLE - 8, y)];
+                        if dashed {
+                            DashedPathElement::new(pts, DASH.0, DASH.1, style).into_dyn()
+                        } else {
+                            PathElement::new(pts, style).into_dyn()
+                        }
+                    });
+            }
+            for run in clipped_runs(&s.points, xb, yb) {
+                if run.len() == 1 {
+                    ctx.draw_series(std::iter::once(Circle::new(run[0], 2, style.filled())))
+                } else {
+                    match s.style {
+                        LineStyle::Solid => ctx.draw_series(LineSeries::new(run, style)),
+                        LineStyle::Dashed => {
+                            ctx.draw_series(DashedLineSeries::new(run, DASH.0, DASH.1, style))
+                        }
+                    }
+                }
+                .map_err(drawing)?;
+            }
+        }
+
+        let names: Vec<&str> = chart
+            .series
+            .iter()
+            .filter(|s| !s.name.is_empty())
+            .map(|s| s.name.as_str())
+            .collect();
+        if !names.is_empty() {
+            let pos = match chart.legend {
+                LegendPosition::Hidden => None,
+                LegendPosition::UpperLeft => Some(SeriesLabelPosition::UpperLeft),
+                LegendPosition::UpperRight => Some(SeriesLabelPosition::UpperRight),
+                LegendPosition::LowerLeft => Some(SeriesLabelPosition::LowerLeft),
+                LegendPosition::LowerRight => Some(SeriesLabelPosition::LowerRight),
+                LegendPosition::Auto => Some(auto_corner(
+                    chart,
+                    &lay,
+                    (plot_w, plot_h),
+                    legend_size(&names)?,
+                    chart.invert_y,
+                )),
+            };
+            if let Some(pos) = pos {
+                ctx.configure_series_labels()
+                    .position(pos)
+                    .margin(LEGEND_MARGIN)
+                    .legend_area_size(LEGEND_SAMPLE)
+                    .label_font((FONT, LEGEND_PX))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(RGBColor(160, 160, 160))
+                    .draw()
+                    .map_err(drawing)?;
+            }
+        }
+        root.present().map_err(drawing)?;
+    }
+    Ok(svg)
+}
+
+type Ctx<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws limit lines: `horizontal` ones at constant y (label at the right end, above the line),
+/// vertical ones at constant x (label at the top, right of the line). `px` is one pixel in data
+/// units on (x, y).
+#[allow(clippy::too_many_arguments)]
+fn draw_limits(
+    ctx: &mut Ctx<'_, '_>,
+    limits: &[LimitLine],
+    horizontal: bool,
+    x: (f64, f64),
+    y: (f64, f64),
+    font: &TextStyle<'_>,
+    px: (f64, f64),
+    invert_y: bool,
+) -> Result<(), PlotError> {
+    let style = LIMIT_RGB.stroke_width(1);
+    // Up on the screen, in data units.
+    let up = if invert_y { -px.1 } else { px.1 };
+    let top = if invert_y { y.0 } else { y.1 };
+    for l in limits.iter().filter(|l| l.value.is_finite()) {
+        let (line, at, anchor) = if horizontal {
+            if l.value < y.0 || l.value > y.1 {
+                continue;
+            }
+            (
+                vec![(x.0, l.value), (x.1, l.value)],
+                (x.1 - 6.0 * px.0, l.value + 3.0 * up),
+                Pos::new(HPos::Right, VPos::Bottom),
+            )
+        } else {
+            if l.value < x.0 || l.value > x.1 {
+                continue;
+            }
+            (
+                vec![(l.value, y.0), (l.value, y.1)],
+                (l.value + 4.0 * px.0, top - 4.0 * up),
+                Pos::new(HPos::Left, VPos::Top),
+            )
+        };
+        ctx.draw_series(DashedLineSeries::new(line, 5, 4, style))
+            .map_err(drawing)?;
+        if !l.label.is_empty() {
+            ctx.draw_series(std::iter::once(Text::new(
+                l.label.clone(),
+                at,
+                font.clone().pos(anchor),
+            )))
+            .map_err(drawing)?;
+        }
+    }
+    Ok(())
+}
