@@ -5,7 +5,6 @@ use std::sync::OnceLock;
 
 use plotters::coord::ranged1d::Ranged;
 use plotters::coord::types::RangedCoordf64;
-use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -27,8 +26,26 @@ const MARGIN: i32 = 12;
 const LEGEND_MARGIN: i32 = 8;
 const LEGEND_SAMPLE: i32 = 30;
 const LINE_WIDTH: u32 = 2;
-const DASH: (i32, i32) = (7, 4);
 const LIMIT_RGB: RGBColor = RGBColor(150, 0, 0);
+
+/// Dashed lines are drawn as plain polylines whose opacity is one of these marks, and the marks
+/// are then replaced by a `stroke-dasharray` (plotters' own dashed series writes one element per
+/// dash: three to four times the file size, and dashes snapped to whole pixels). No other
+/// element of a chart has these opacities; a test checks that none is left.
+const DASH_MARKS: [(f64, &str, &str); 2] = [
+    (
+        0.996_1,
+        "opacity=\"0.9961\"",
+        "opacity=\"1\" stroke-dasharray=\"7 4\"",
+    ),
+    (
+        0.996_2,
+        "opacity=\"0.9962\"",
+        "opacity=\"1\" stroke-dasharray=\"5 4\"",
+    ),
+];
+const SERIES_DASH: usize = 0;
+const LIMIT_DASH: usize = 1;
 
 /// Registers the embedded font once; later calls return the first outcome.
 fn ensure_font() -> Result<(), PlotError> {
@@ -107,10 +124,6 @@ impl Axis {
             ext = (ext.0.max(w), ext.1.max(h));
         }
         Ok(ext)
-    }
-
-    fn span(&self) -> f64 {
-        self.hi - self.lo
     }
 }
 
@@ -307,54 +320,84 @@ fn legend_size(names: &[&str]) -> Result<(i32, i32), PlotError> {
     Ok((w + LEGEND_SAMPLE + 2 * LEGEND_MARGIN, h + 2 * LEGEND_MARGIN))
 }
 
-/// The inside corner whose legend box covers the fewest samples of the curves.
-fn auto_corner(
-    chart: &LineChart,
-    lay: &Layout,
-    plot: (i32, i32),
-    legend: (i32, i32),
-    invert_y: bool,
-) -> SeriesLabelPosition {
-    let to_px = |p: (f64, f64)| {
-        let fx = (p.0 - lay.x.lo) / lay.x.span();
-        let fy = (p.1 - lay.y.lo) / lay.y.span();
-        let fy = if invert_y { fy } else { 1.0 - fy };
-        (fx * f64::from(plot.0), fy * f64::from(plot.1))
-    };
-    let (lw, lh) = (f64::from(legend.0 + 5), f64::from(legend.1 + 5));
-    let (pw, ph) = (f64::from(plot.0), f64::from(plot.1));
-    let corners = [
-        (SeriesLabelPosition::UpperRight, (pw - lw, 0.0)),
-        (SeriesLabelPosition::UpperLeft, (0.0, 0.0)),
-        (SeriesLabelPosition::LowerRight, (pw - lw, ph - lh)),
-        (SeriesLabelPosition::LowerLeft, (0.0, ph - lh)),
-    ];
-    let mut counts = [0usize; 4];
-    for s in &chart.series {
-        for w in s.points.windows(2) {
-            let (a, b) = (to_px(w[0]), to_px(w[1]));
-            if !(a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite()) {
-                continue;
-            }
-            // Sample each segment about every 4 px so long segments count too.
-            let len = (b.0 - a.0).hypot(b.1 - a.1);
-            let steps = ((len / 4.0).ceil() as usize).clamp(1, 200);
-            for k in 0..=steps {
-                let t = k as f64 / steps as f64;
-                let p = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
-                for (c, (_, (cx, cy))) in counts.iter_mut().zip(corners.iter()) {
-                    if p.0 >= *cx && p.0 <= cx + lw && p.1 >= *cy && p.1 <= cy + lh {
-                        *c += 1;
-                    }
+/// Where the curves run, as points in plotting-area pixels (origin top left) about every 4 px
+/// along each series, so that legend and labels can go where they hide the least.
+struct Occupancy(Vec<(f64, f64)>);
+
+impl Occupancy {
+    fn new(chart: &LineChart, frame: &Frame) -> Occupancy {
+        let mut pts = Vec::new();
+        for s in &chart.series {
+            for w in s.points.windows(2) {
+                let (a, b) = (frame.to_px(w[0]), frame.to_px(w[1]));
+                if !(a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite()) {
+                    continue;
                 }
+                let len = (b.0 - a.0).hypot(b.1 - a.1);
+                let steps = ((len / 4.0).ceil() as usize).clamp(1, 200);
+                pts.extend((0..steps).map(|k| {
+                    let t = k as f64 / steps as f64;
+                    (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+                }));
+            }
+            if let Some(&last) = s.points.last() {
+                pts.push(frame.to_px(last));
+            }
+        }
+        Occupancy(pts)
+    }
+
+    /// Marks a pixel box as taken (a grid of samples dense enough to outweigh any curve).
+    fn block(&mut self, at: (f64, f64), size: (f64, f64)) {
+        let (nx, ny) = (
+            (size.0 / 2.0).ceil() as usize,
+            (size.1 / 2.0).ceil() as usize,
+        );
+        for i in 0..=nx {
+            for j in 0..=ny {
+                self.0.push((at.0 + 2.0 * i as f64, at.1 + 2.0 * j as f64));
             }
         }
     }
-    let best = (0..4).min_by_key(|&i| counts[i]).unwrap_or(0);
-    corners
-        .into_iter()
-        .nth(best)
-        .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
+
+    /// Samples inside the pixel box with top-left corner `at` and size `size`.
+    fn count(&self, at: (f64, f64), size: (f64, f64)) -> usize {
+        self.0
+            .iter()
+            .filter(|p| p.0 >= at.0 && p.0 <= at.0 + size.0 && p.1 >= at.1 && p.1 <= at.1 + size.1)
+            .count()
+    }
+
+    /// The candidate (top-left corners) covering the fewest samples; the first on ties.
+    fn best(&self, candidates: &[(f64, f64)], size: (f64, f64)) -> usize {
+        (0..candidates.len())
+            .min_by_key(|&i| self.count(candidates[i], size))
+            .unwrap_or(0)
+    }
+}
+
+/// Top-left corner [px] of a legend box of `size` at `corner`, as plotters places it.
+fn corner_at(corner: LegendPosition, plot: (f64, f64), size: (f64, f64)) -> (f64, f64) {
+    let right = plot.0 - size.0 - 5.0;
+    let bottom = plot.1 - size.1 - 5.0;
+    match corner {
+        LegendPosition::UpperLeft => (5.0, 5.0),
+        LegendPosition::LowerLeft => (5.0, bottom),
+        LegendPosition::LowerRight => (right, bottom),
+        _ => (right, 5.0),
+    }
+}
+
+/// The inside corner whose legend box covers the fewest samples of the curves.
+fn auto_corner(occ: &Occupancy, plot: (f64, f64), size: (f64, f64)) -> LegendPosition {
+    let corners = [
+        LegendPosition::UpperRight,
+        LegendPosition::UpperLeft,
+        LegendPosition::LowerRight,
+        LegendPosition::LowerLeft,
+    ];
+    let at = corners.map(|c| corner_at(c, plot, size));
+    corners[occ.best(&at, size)]
 }
 
 pub(super) fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotError> {
@@ -430,153 +473,216 @@ pub(super) fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<Strin
 
         let plot = ctx.plotting_area().dim_in_pixel();
         let (plot_w, plot_h) = (plot.0 as i32, plot.1 as i32);
-        let (xb, yb) = ((lay.x.lo, lay.x.hi), (lay.y.lo, lay.y.hi));
-        let px_x = lay.x.span() / f64::from(plot_w.max(1));
-        let px_y = lay.y.span() / f64::from(plot_h.max(1));
-        let limit_font = (FONT, TICK_PX).into_font().color(&LIMIT_RGB);
 
-        draw_limits(
-            &mut ctx,
-            &chart.y_limits,
-            true,
-            xb,
-            yb,
-            &limit_font,
-            (px_x, px_y),
-            chart.invert_y,
-        )?;
-        draw_limits(
-            &mut ctx,
-            &chart.x_limits,
-            false,
-            xb,
-            yb,
-            &limit_font,
-            (px_x, px_y),
-            chart.invert_y,
-        )?;
+        let frame = Frame {
+            x: (lay.x.lo, lay.x.hi),
+            y: (lay.y.lo, lay.y.hi),
+            size: (f64::from(plot_w), f64::from(plot_h)),
+            invert_y: chart.invert_y,
+        };
+        // Lines under the curves, labels over them.
+        frame.draw_limit_lines(&mut ctx, &chart.y_limits, true)?;
+        frame.draw_limit_lines(&mut ctx, &chart.x_limits, false)?;
+        let (xb, yb) = (frame.x, frame.y);
 
         for s in &chart.series {
-            let style = colour(s.colour).stroke_width(LINE_WIDTH);
+            let solid = colour(s.colour).stroke_width(LINE_WIDTH);
+            let style = match s.style {
+                LineStyle::Solid => solid,
+                LineStyle::Dashed => colour(s.colour)
+                    .mix(DASH_MARKS[SERIES_DASH].0)
+                    .stroke_width(LINE_WIDTH),
+            };
             if !s.name.is_empty() {
                 // The legend entry rides on an empty series, so that it exists once whatever
                 // the number of pieces (none for a series without finite points).
-                let dashed = s.style == LineStyle::Dashed;
                 ctx.draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
                     .map_err(drawing)?
                     .label(s.name.as_str())
                     .legend(move |(x, y)| {
-                        let pts = vec![(x, y), (x + LEGEND_SAMPLE - 8, y)];
-                        if dashed {
-                            DashedPathElement::new(pts, DASH.0, DASH.1, style).into_dyn()
-                        } else {
-                            PathElement::new(pts, style).into_dyn()
-                        }
+                        PathElement::new(vec![(x, y), (x + LEGEND_SAMPLE - 8, y)], style)
                     });
             }
             for run in clipped_runs(&s.points, xb, yb) {
                 if run.len() == 1 {
-                    ctx.draw_series(std::iter::once(Circle::new(run[0], 2, style.filled())))
+                    ctx.draw_series(std::iter::once(Circle::new(run[0], 2, solid.filled())))
                 } else {
-                    match s.style {
-                        LineStyle::Solid => ctx.draw_series(LineSeries::new(run, style)),
-                        LineStyle::Dashed => {
-                            ctx.draw_series(DashedLineSeries::new(run, DASH.0, DASH.1, style))
-                        }
-                    }
+                    ctx.draw_series(LineSeries::new(run, style))
                 }
                 .map_err(drawing)?;
             }
         }
 
+        let mut occ = Occupancy::new(chart, &frame);
         let names: Vec<&str> = chart
             .series
             .iter()
             .filter(|s| !s.name.is_empty())
             .map(|s| s.name.as_str())
             .collect();
-        if !names.is_empty() {
-            let pos = match chart.legend {
+        let legend = if names.is_empty() {
+            None
+        } else {
+            let (w, h) = legend_size(&names)?;
+            let size = (f64::from(w), f64::from(h));
+            let corner = match chart.legend {
                 LegendPosition::Hidden => None,
-                LegendPosition::UpperLeft => Some(SeriesLabelPosition::UpperLeft),
-                LegendPosition::UpperRight => Some(SeriesLabelPosition::UpperRight),
-                LegendPosition::LowerLeft => Some(SeriesLabelPosition::LowerLeft),
-                LegendPosition::LowerRight => Some(SeriesLabelPosition::LowerRight),
-                LegendPosition::Auto => Some(auto_corner(
-                    chart,
-                    &lay,
-                    (plot_w, plot_h),
-                    legend_size(&names)?,
-                    chart.invert_y,
-                )),
+                LegendPosition::Auto => Some(auto_corner(&occ, frame.size, size)),
+                fixed => Some(fixed),
             };
-            if let Some(pos) = pos {
-                ctx.configure_series_labels()
-                    .position(pos)
-                    .margin(LEGEND_MARGIN)
-                    .legend_area_size(LEGEND_SAMPLE)
-                    .label_font((FONT, LEGEND_PX))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(RGBColor(160, 160, 160))
-                    .draw()
-                    .map_err(drawing)?;
-            }
+            corner.map(|c| {
+                // Keep the limit labels off the legend.
+                occ.block(corner_at(c, frame.size, size), size);
+                match c {
+                    LegendPosition::UpperLeft => SeriesLabelPosition::UpperLeft,
+                    LegendPosition::LowerLeft => SeriesLabelPosition::LowerLeft,
+                    LegendPosition::LowerRight => SeriesLabelPosition::LowerRight,
+                    _ => SeriesLabelPosition::UpperRight,
+                }
+            })
+        };
+
+        let limit_font = (FONT, TICK_PX).into_font().color(&LIMIT_RGB);
+        frame.draw_limit_labels(&mut ctx, &chart.y_limits, true, &occ, &limit_font)?;
+        frame.draw_limit_labels(&mut ctx, &chart.x_limits, false, &occ, &limit_font)?;
+
+        if let Some(pos) = legend {
+            ctx.configure_series_labels()
+                .position(pos)
+                .margin(LEGEND_MARGIN)
+                .legend_area_size(LEGEND_SAMPLE)
+                .label_font((FONT, LEGEND_PX))
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(160, 160, 160))
+                .draw()
+                .map_err(drawing)?;
         }
         root.present().map_err(drawing)?;
+    }
+    for (_, mark, dashed) in DASH_MARKS {
+        svg = svg.replace(mark, dashed);
     }
     Ok(svg)
 }
 
 type Ctx<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Draws limit lines: `horizontal` ones at constant y (label at the right end, above the line),
-/// vertical ones at constant x (label at the top, right of the line). `px` is one pixel in data
-/// units on (x, y).
-#[allow(clippy::too_many_arguments)]
-fn draw_limits(
-    ctx: &mut Ctx<'_, '_>,
-    limits: &[LimitLine],
-    horizontal: bool,
+/// The plotting frame: its data ranges and pixel size.
+struct Frame {
     x: (f64, f64),
     y: (f64, f64),
-    font: &TextStyle<'_>,
-    px: (f64, f64),
+    /// Plotting-area size [px].
+    size: (f64, f64),
     invert_y: bool,
-) -> Result<(), PlotError> {
-    let style = LIMIT_RGB.stroke_width(1);
-    // Up on the screen, in data units.
-    let up = if invert_y { -px.1 } else { px.1 };
-    let top = if invert_y { y.0 } else { y.1 };
-    for l in limits.iter().filter(|l| l.value.is_finite()) {
-        let (line, at, anchor) = if horizontal {
-            if l.value < y.0 || l.value > y.1 {
-                continue;
-            }
-            (
-                vec![(x.0, l.value), (x.1, l.value)],
-                (x.1 - 6.0 * px.0, l.value + 3.0 * up),
-                Pos::new(HPos::Right, VPos::Bottom),
-            )
+}
+
+impl Frame {
+    /// Data units per pixel on (x, y).
+    fn per_px(&self) -> (f64, f64) {
+        (
+            (self.x.1 - self.x.0) / self.size.0.max(1.0),
+            (self.y.1 - self.y.0) / self.size.1.max(1.0),
+        )
+    }
+
+    /// Data to plotting-area pixels (origin top left).
+    fn to_px(&self, p: (f64, f64)) -> (f64, f64) {
+        let (ux, uy) = self.per_px();
+        let py = if self.invert_y {
+            (p.1 - self.y.0) / uy
         } else {
-            if l.value < x.0 || l.value > x.1 {
+            (self.y.1 - p.1) / uy
+        };
+        ((p.0 - self.x.0) / ux, py)
+    }
+
+    /// Plotting-area pixels to data.
+    fn to_data(&self, p: (f64, f64)) -> (f64, f64) {
+        let (ux, uy) = self.per_px();
+        let y = if self.invert_y {
+            self.y.0 + p.1 * uy
+        } else {
+            self.y.1 - p.1 * uy
+        };
+        (self.x.0 + p.0 * ux, y)
+    }
+
+    /// Draws the limit lines that fall inside the frame: horizontal ones (constant y) or
+    /// vertical ones (constant x).
+    fn draw_limit_lines(
+        &self,
+        ctx: &mut Ctx<'_, '_>,
+        limits: &[LimitLine],
+        horizontal: bool,
+    ) -> Result<(), PlotError> {
+        let style = LIMIT_RGB.mix(DASH_MARKS[LIMIT_DASH].0).stroke_width(1);
+        for l in self.visible(limits, horizontal) {
+            let line = if horizontal {
+                vec![(self.x.0, l.value), (self.x.1, l.value)]
+            } else {
+                vec![(l.value, self.y.0), (l.value, self.y.1)]
+            };
+            ctx.draw_series(LineSeries::new(line, style))
+                .map_err(drawing)?;
+        }
+        Ok(())
+    }
+
+    fn visible<'l>(
+        &self,
+        limits: &'l [LimitLine],
+        horizontal: bool,
+    ) -> impl Iterator<Item = &'l LimitLine> {
+        let (lo, hi) = if horizontal { self.y } else { self.x };
+        limits
+            .iter()
+            .filter(move |l| l.value.is_finite() && l.value >= lo && l.value <= hi)
+    }
+
+    /// Draws the labels of the limit lines on a light box, beside their line where they hide
+    /// the fewest curve samples: a horizontal line's label above or below it at the right or
+    /// left end, a vertical line's label right or left of it at the top or bottom.
+    fn draw_limit_labels(
+        &self,
+        ctx: &mut Ctx<'_, '_>,
+        limits: &[LimitLine],
+        horizontal: bool,
+        occ: &Occupancy,
+        font: &TextStyle<'_>,
+    ) -> Result<(), PlotError> {
+        let (pw, ph) = self.size;
+        for l in self.visible(limits, horizontal) {
+            if l.label.is_empty() {
                 continue;
             }
-            (
-                vec![(l.value, y.0), (l.value, y.1)],
-                (l.value + 4.0 * px.0, top - 4.0 * up),
-                Pos::new(HPos::Left, VPos::Top),
-            )
-        };
-        ctx.draw_series(DashedLineSeries::new(line, 5, 4, style))
+            let (w, h) = text_size(&l.label, TICK_PX)?;
+            let size = (f64::from(w + 4), f64::from(h + 2));
+            let (lx, ly) = self.to_px((l.value, l.value));
+            let candidates = if horizontal {
+                let (above, below) = (ly - size.1 - 2.0, ly + 2.0);
+                let (right, left) = (pw - size.0 - 4.0, 4.0);
+                [(right, above), (left, above), (right, below), (left, below)]
+            } else {
+                let (right, left) = (lx + 2.0, lx - size.0 - 2.0);
+                let (top, bottom) = (2.0, ph - size.1 - 2.0);
+                [(right, top), (right, bottom), (left, top), (left, bottom)]
+            };
+            let at = candidates[occ.best(&candidates, size)];
+            ctx.draw_series(std::iter::once(Rectangle::new(
+                [
+                    self.to_data(at),
+                    self.to_data((at.0 + size.0, at.1 + size.1)),
+                ],
+                WHITE.mix(0.8).filled(),
+            )))
             .map_err(drawing)?;
-        if !l.label.is_empty() {
             ctx.draw_series(std::iter::once(Text::new(
                 l.label.clone(),
-                at,
-                font.clone().pos(anchor),
+                self.to_data((at.0 + 2.0, at.1 + 1.0)),
+                font.clone().pos(Pos::new(HPos::Left, VPos::Top)),
             )))
             .map_err(drawing)?;
         }
+        Ok(())
     }
-    Ok(())
 }

@@ -64,8 +64,20 @@ fn svg_is_well_formed_with_title_labels_and_a_line_per_series() {
     let (r1, g1, b1) = PALETTE[1];
     let c0 = format!("stroke=\"#{r0:02X}{g0:02X}{b0:02X}\"");
     let c1 = format!("stroke=\"#{r1:02X}{g1:02X}{b1:02X}\"");
-    assert!(count(&svg, &c0) >= 2, "solid line and its legend sample");
-    assert!(count(&svg, &c1) >= 10, "dashes and the legend sample");
+    assert_eq!(count(&svg, &c0), 2, "solid line and its legend sample");
+    assert_eq!(count(&svg, &c1), 2, "dashed line and its legend sample");
+    let dashed: Vec<&str> = svg.lines().filter(|l| l.contains(&c1)).collect();
+    assert!(
+        dashed
+            .iter()
+            .all(|l| l.contains("stroke-dasharray=\"7 4\""))
+    );
+    assert!(
+        svg.lines()
+            .filter(|l| l.contains(&c0))
+            .all(|l| !l.contains("dasharray"))
+    );
+    assert!(!svg.contains("0.996"), "a dash mark was left");
     assert!(svg.contains("font-family=\"DejaVu Sans, sans-serif\""));
 }
 
@@ -127,6 +139,12 @@ fn limit_lines_and_fixed_ranges() {
     assert_well_formed(&svg);
     // Limits widen the automatic range, so all are drawn.
     assert!(svg.contains("limit 12 m") && svg.contains("step") && svg.contains("far right"));
+    assert_eq!(
+        count(&svg, "stroke-dasharray=\"5 4\""),
+        3,
+        "three limit lines"
+    );
+    assert!(!svg.contains("0.996"), "a dash mark was left");
     // A fixed range leaves out limits beyond it and clips the curves to the frame.
     c.x_range = Some((150.0, 100.0));
     c.y_range = Some((-1.0, 1.0));
@@ -272,4 +290,40 @@ fn decimate_keeps_gaps() {
     let d = decimate(&pts, 600);
     assert!(d.len() <= 600);
     assert_eq!(d.iter().filter(|p| p.1.is_nan()).count(), 1);
+}
+
+/// x of the legend box (the only rect drawn at opacity 0.85).
+fn legend_x(svg: &str) -> f64 {
+    let line = svg
+        .lines()
+        .find(|l| l.starts_with("<rect") && l.contains("opacity=\"0.85\""))
+        .expect("a legend box");
+    line.split("x=\"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .and_then(|s| s.parse().ok())
+        .expect("x")
+}
+
+#[test]
+fn auto_legend_avoids_the_curves() {
+    // Rising to the upper right: the legend goes to the upper left.
+    let rising: Vec<_> = (0..=100)
+        .map(|i| (f64::from(i), f64::from(i * i)))
+        .collect();
+    let c = LineChart::new("rising", "t [s]", "y [m]").with_series(Series::new("y", rising));
+    assert!(legend_x(&c.to_svg(600, 400).expect("renders")) < 300.0);
+    // Falling from the upper left: upper right is free.
+    let falling: Vec<_> = (0..=100)
+        .map(|i| (f64::from(i), f64::from((100 - i) * (100 - i))))
+        .collect();
+    let c = LineChart::new("falling", "t [s]", "y [m]").with_series(Series::new("y", falling));
+    assert!(legend_x(&c.to_svg(600, 400).expect("renders")) > 300.0);
+    // A fixed corner is obeyed; Hidden draws none.
+    let mut c = c;
+    c.legend = LegendPosition::LowerLeft;
+    assert!(legend_x(&c.to_svg(600, 400).expect("renders")) < 300.0);
+    c.legend = LegendPosition::Hidden;
+    let svg = c.to_svg(600, 400).expect("renders");
+    assert!(!svg.contains("opacity=\"0.85\""));
 }
