@@ -151,6 +151,23 @@ fn padded(ext: Option<(f64, f64)>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// Largest magnitude drawn: beyond it plotters' tick search does not end (an infinite span).
+const MAX_MAGNITUDE: f64 = 1e300;
+
+/// `range` limited to +-[`MAX_MAGNITUDE`], so that its span is finite; values beyond are
+/// clipped at the frame like any out-of-range point.
+fn bounded(range: (f64, f64)) -> (f64, f64) {
+    let (lo, hi) = (
+        range.0.clamp(-MAX_MAGNITUDE, MAX_MAGNITUDE),
+        range.1.clamp(-MAX_MAGNITUDE, MAX_MAGNITUDE),
+    );
+    if lo < hi {
+        (lo, hi)
+    } else {
+        padded(Some((lo, hi)))
+    }
+}
+
 /// A fixed range as given (ordered, finite, not empty), else `None`.
 fn fixed(range: Option<(f64, f64)>) -> Option<(f64, f64)> {
     let (a, b) = range?;
@@ -291,6 +308,7 @@ fn layout(
         let plot_w = area.0 - MARGIN - margin_right - y_area;
         let plot_h = area.1 - 2 * MARGIN - x_area;
         let (xr, yr) = equalise(x_range, y_range, plot_w, plot_h);
+        let (xr, yr) = (bounded(xr), bounded(yr));
         x = Axis::new(xr.0, xr.1);
         y = Axis::new(yr.0, yr.1);
     }
@@ -420,8 +438,8 @@ pub(super) fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<Strin
         .iter()
         .flat_map(|s| s.points.iter().filter(|p| p.0.is_finite()).map(|p| p.1))
         .chain(chart.y_limits.iter().map(|l| l.value));
-    let x_range = fixed(chart.x_range).unwrap_or_else(|| padded(extent(xs)));
-    let y_range = fixed(chart.y_range).unwrap_or_else(|| padded(extent(ys)));
+    let x_range = bounded(fixed(chart.x_range).unwrap_or_else(|| padded(extent(xs))));
+    let y_range = bounded(fixed(chart.y_range).unwrap_or_else(|| padded(extent(ys))));
 
     // Title: shrink until it fits the width.
     let mut title_px = TITLE_PX;

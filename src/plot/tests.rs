@@ -327,3 +327,17 @@ fn auto_legend_avoids_the_curves() {
     let svg = c.to_svg(600, 400).expect("renders");
     assert!(!svg.contains("opacity=\"0.85\""));
 }
+
+#[test]
+fn extreme_values_neither_panic_nor_hang() {
+    for v in [f64::MAX, -f64::MAX, 1e300, 1e-300, 5e-324] {
+        let c = LineChart::new("extreme", "t [s]", "y [-]")
+            .with_series(Series::new("s", vec![(0.0, -v), (1.0, v), (2.0, 0.0)]));
+        let svg = c.to_svg(400, 300).expect("renders");
+        assert_well_formed(&svg);
+        let mut c = c;
+        c.equal_axes = true;
+        c.x_range = Some((-v, v));
+        assert_well_formed(&c.to_svg(400, 300).expect("renders"));
+    }
+}
