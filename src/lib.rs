@@ -10,6 +10,7 @@
 //! | manoeuvres (command logic, start conditions) | [`manoeuvre`] |
 //! | output (CSV, MCAP, JSON; atomic writes) | [`output`] |
 //! | subcommands of the binary | [`commands`] |
+//! | SVG line charts (verification figures, report) | [`plot`] |
 
 pub mod campaign;
 pub mod commands;
@@ -19,3 +20,4 @@ pub mod metrics;
 pub mod output;
 pub mod physics;
 pub mod yaml;
+pub mod plot;
