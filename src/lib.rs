@@ -19,5 +19,5 @@ pub mod manoeuvre;
 pub mod metrics;
 pub mod output;
 pub mod physics;
-pub mod yaml;
 pub mod plot;
+pub mod yaml;

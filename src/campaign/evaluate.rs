@@ -76,19 +76,41 @@ fn family_metrics(
     {
         m.extend(extrema(samples, q));
     }
+    // Extremes every review reads, whatever the manoeuvre (kept from the family when it has them).
+    let max_abs = |f: &dyn Fn(&Sample) -> f64| -> Option<f64> {
+        samples.iter().map(f).map(f64::abs).reduce(f64::max)
+    };
+    let z_start = samples.first().map_or(0.0, |s| s.z0);
+    let generic: [(&str, Option<f64>); 3] = [
+        ("max_depth_change_m", max_abs(&|s| s.z0 - z_start)),
+        ("max_abs_theta_deg", max_abs(&|s| s.theta.to_degrees())),
+        ("max_abs_phi_deg", max_abs(&|s| s.phi.to_degrees())),
+    ];
+    for (name, value) in generic {
+        if m.get(name).is_none() {
+            m.insert(name, value);
+        }
+    }
     m
 }
 
 /// The metric names a case of `kind` has.
 pub fn metric_names(kind: &str) -> Vec<String> {
-    let hints = MetricHints {
-        kind: kind_static(kind),
-        ..MetricHints::default()
-    };
-    family_metrics(1.0, &hints, &[], &[])
-        .names()
-        .map(str::to_string)
-        .collect()
+    let mut names: Vec<String> = Vec::new();
+    // A zig-zag's names depend on its plane: offer both.
+    for plane in [None, Some(OrderPlane::Stern)] {
+        let hints = MetricHints {
+            kind: kind_static(kind),
+            plane,
+            ..MetricHints::default()
+        };
+        for n in family_metrics(1.0, &hints, &[], &[]).names() {
+            if !names.iter().any(|x| x == n) {
+                names.push(n.to_string());
+            }
+        }
+    }
+    names
 }
 
 fn kind_static(kind: &str) -> &'static str {
