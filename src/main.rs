@@ -73,15 +73,23 @@ struct SimulateArgs {
     /// Vessel data file (YAML, see docs/vessel-format.md).
     #[arg(long)]
     vessel: PathBuf,
-    /// Start speed [kn]; the start rpm is the self-propulsion rpm of this speed.
+    /// Start speed [kn]; the start rpm is the self-propulsion rpm of this speed (the manoeuvre's
+    /// `speed_kn`).
     #[arg(long = "speed-kn")]
-    speed_kn: f64,
+    speed_kn: Option<f64>,
     /// Duration [s].
     #[arg(long = "duration-s")]
     duration_s: f64,
-    /// Start depth [m].
-    #[arg(long = "depth-m", default_value_t = 200.0)]
-    depth_m: f64,
+    /// Start depth [m] [default: 200] (the manoeuvre's `depth_m`).
+    #[arg(long = "depth-m")]
+    depth_m: Option<f64>,
+    /// Manoeuvre kind (turning_circle, zigzag, meander, ...; see the README), with its keys
+    /// given by --set.
+    #[arg(long)]
+    manoeuvre: Option<String>,
+    /// A key of the manoeuvre, e.g. --set rudder_deg=-20 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_pair, allow_hyphen_values = true)]
+    set: Vec<(String, String)>,
     /// Rudder command from t = 0 [deg] (negative turns to starboard).
     #[arg(long = "rudder-deg", allow_hyphen_values = true)]
     rudder_deg: Option<f64>,
@@ -160,6 +168,8 @@ fn simulate(a: SimulateArgs) -> Result<u8, CommandError> {
         speed_kn: a.speed_kn,
         duration_s: a.duration_s,
         depth_m: a.depth_m,
+        manoeuvre: a.manoeuvre,
+        set: a.set,
         rudder_deg: a.rudder_deg,
         stern_deg: a.stern_deg,
         bow_deg: a.bow_deg,
@@ -219,4 +229,11 @@ fn run(a: RunArgs) -> Result<u8, CommandError> {
         shard: a.shard,
     };
     Ok(subsim::commands::run::run_campaign(&opts)?.exit_code)
+}
+
+fn parse_pair(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.trim().to_string())),
+        _ => Err(format!("expected KEY=VALUE, found `{s}`")),
+    }
 }

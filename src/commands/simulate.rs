@@ -6,26 +6,38 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::CommandError;
+use crate::campaign::evaluate::case_metrics;
 use crate::dataset::{LoadedVessel, load_vessel};
 use crate::manoeuvre::schedule::{CommandChange, Schedule};
 use crate::manoeuvre::start::{KNOT, straight_and_level};
+use crate::manoeuvre::{Manoeuvre, MetricHints, RunSettings};
 use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError, write_json_atomic};
 use crate::physics::dynamics::{Commands, ModelOptions};
 use crate::physics::integrator::Counters;
-use crate::physics::simulate::{Outcome, RunSetup, SwitchRecord, ValidityLimits, simulate};
+use crate::physics::integrator::{Method, SolverOptions};
+use crate::physics::sample::Sample;
+use crate::physics::simulate::{
+    Control, Outcome, RunSetup, SwitchRecord, ValidityLimits, simulate,
+};
 use crate::physics::solver;
+use crate::physics::state::N_STATES;
+use crate::physics::vessel::Vessel;
 
 /// Everything `subsim simulate` takes, in user units.
 #[derive(Debug, Clone, Serialize)]
 pub struct SimulateOptions {
     /// Vessel data file.
     pub vessel: PathBuf,
-    /// Start speed [kn].
-    pub speed_kn: f64,
+    /// Start speed [kn] (required without `--manoeuvre`).
+    pub speed_kn: Option<f64>,
     /// Duration [s].
     pub duration_s: f64,
-    /// Start depth [m].
-    pub depth_m: f64,
+    /// Start depth [m] (default 200 m).
+    pub depth_m: Option<f64>,
+    /// Manoeuvre kind (`--manoeuvre`), with its keys in `set`.
+    pub manoeuvre: Option<String>,
+    /// `--set key=value` pairs of the manoeuvre.
+    pub set: Vec<(String, String)>,
     /// Rudder command from t = 0 [deg].
     pub rudder_deg: Option<f64>,
     /// Stern-plane command from t = 0 [deg].
@@ -153,6 +165,10 @@ pub struct RunRecord<'a> {
     pub ndot_max_rpm_s: f64,
     pub q_max_nm: f64,
     pub initial_rpm: f64,
+    /// The manoeuvre of `--manoeuvre`, with every key resolved.
+    pub manoeuvre: Option<serde_json::Value>,
+    /// The neutral trim the run started from, if any.
+    pub trim: Option<serde_json::Value>,
     pub outcome: Outcome,
     pub t_end_s: f64,
     pub counters: Counters,
@@ -184,12 +200,195 @@ fn input(msg: String) -> CommandError {
     CommandError::Input(msg)
 }
 
+/// Pairs for `Manoeuvre::from_pairs`: `--set` plus `--speed-kn`/`--depth-m`, which are the same
+/// start keys (giving both with different values is an error).
+fn manoeuvre_pairs(opts: &SimulateOptions) -> Result<Vec<(String, String)>, CommandError> {
+    let mut pairs = opts.set.clone();
+    for (key, flag, v) in [
+        ("speed_kn", "--speed-kn", opts.speed_kn),
+        ("depth_m", "--depth-m", opts.depth_m),
+    ] {
+        let Some(v) = v else { continue };
+        match pairs.iter().find(|(k, _)| k == key) {
+            Some((_, given)) if given.trim().parse::<f64>().ok() != Some(v) => {
+                return Err(input(format!(
+                    "{flag} {v} and --set {key}={given} disagree: give the start condition once"
+                )));
+            }
+            Some(_) => {}
+            None => pairs.push((key.to_string(), format!("{v}"))),
+        }
+    }
+    Ok(pairs)
+}
+
+/// The setup, control and metric hints of the run the options describe.
+struct Planned {
+    setup: RunSetup,
+    control: Box<dyn Control + Send>,
+    hints: MetricHints,
+    trim: Option<serde_json::Value>,
+    manoeuvre: Option<serde_json::Value>,
+}
+
+fn solver_options(opts: &SimulateOptions) -> Result<SolverOptions<N_STATES>, CommandError> {
+    match opts.fixed_step_s {
+        Some(h) if h > 0.0 && h.is_finite() => Ok(SolverOptions {
+            method: Method::Fixed { h },
+            max_steps: solver::MAX_STEPS,
+        }),
+        Some(h) => Err(input(format!("--fixed-step-s: invalid value {h}"))),
+        None => Ok(solver::adaptive(
+            opts.rtol,
+            solver::ATOL_SCALE,
+            solver::H_MAX,
+        )),
+    }
+}
+
+fn model_options(opts: &SimulateOptions) -> ModelOptions {
+    ModelOptions {
+        cross_flow: !opts.no_cross_flow,
+        vortex: !opts.no_vortex,
+        ..ModelOptions::default()
+    }
+}
+
+/// `--manoeuvre KIND --set key=value ...`.
+fn plan_manoeuvre(
+    opts: &SimulateOptions,
+    kind: &str,
+    vessel: &Vessel,
+) -> Result<Planned, CommandError> {
+    let open_loop = opts.rudder_deg.is_some()
+        || opts.stern_deg.is_some()
+        || opts.bow_deg.is_some()
+        || opts.rpm.is_some()
+        || opts.schedule.is_some()
+        || opts.max_torque_knm.is_some()
+        || opts.max_rpm_rate.is_some();
+    if open_loop {
+        return Err(input(
+            "--manoeuvre takes its parameters as --set key=value; the open-loop options \
+             (--rudder-deg, --stern-deg, --bow-deg, --rpm, --schedule, --max-torque-knm, \
+             --max-rpm-rate) apply without --manoeuvre"
+                .into(),
+        ));
+    }
+    let m =
+        Manoeuvre::from_pairs(kind, &manoeuvre_pairs(opts)?).map_err(|e| input(e.to_string()))?;
+    let settings = RunSettings {
+        duration_s: opts.duration_s,
+        sample_s: opts.sample_s,
+        solver: solver_options(opts)?,
+        options: model_options(opts),
+    };
+    let p = m
+        .prepare(vessel, &settings)
+        .map_err(|e| input(e.to_string()))?;
+    Ok(Planned {
+        setup: p.setup,
+        control: p.control,
+        hints: p.metric_hints,
+        trim: p.trim.as_ref().and_then(|t| serde_json::to_value(t).ok()),
+        manoeuvre: serde_json::to_value(&m).ok(),
+    })
+}
+
+/// The open-loop run: commands from t = 0 and the schedule's steps.
+fn plan_open_loop(
+    opts: &SimulateOptions,
+    vessel: &Vessel,
+    schedule: &[ScheduleStepSpec],
+) -> Result<Planned, CommandError> {
+    let speed_kn = opts.speed_kn.ok_or_else(|| {
+        input("--speed-kn is required (or give --manoeuvre KIND --set speed_kn=...)".into())
+    })?;
+    if !(speed_kn >= 0.0 && speed_kn.is_finite()) {
+        return Err(input(format!("--speed-kn: invalid value {speed_kn}")));
+    }
+    let depth_m = opts
+        .depth_m
+        .unwrap_or(crate::manoeuvre::start::DEFAULT_DEPTH_M);
+    if !depth_m.is_finite() {
+        return Err(input(format!("--depth-m: invalid value {depth_m}")));
+    }
+    for (key, v) in [
+        ("--max-torque-knm", opts.max_torque_knm),
+        ("--max-rpm-rate", opts.max_rpm_rate),
+    ] {
+        if let Some(v) = v
+            && !(v > 0.0 && v.is_finite())
+        {
+            return Err(input(format!(
+                "{key}: expected a positive number, found {v}"
+            )));
+        }
+    }
+    if !opts.set.is_empty() {
+        return Err(input("--set needs --manoeuvre KIND".into()));
+    }
+    let u0 = speed_kn * KNOT;
+    let initial = straight_and_level(vessel, u0, depth_m, None);
+    let n0 = initial[17];
+    let from_start = CommandChange {
+        rudder: opts.rudder_deg.map(f64::to_radians),
+        stern: opts.stern_deg.map(f64::to_radians),
+        bow: opts.bow_deg.map(f64::to_radians),
+        planes: [None; 4],
+        rpm: opts.rpm,
+    };
+    let mut steps = vec![(0.0, from_start)];
+    steps.extend(schedule.iter().map(|s| (s.t_s, s.change())));
+    let config = vessel.data.control_surfaces.stern_configuration;
+    let control = Schedule::new(
+        config,
+        Commands {
+            n: n0,
+            ..Commands::default()
+        },
+        steps,
+    );
+    let q_max = opts.max_torque_knm.map(|q| q * 1000.0);
+    let p = &vessel.data.propeller;
+    let mut scheduled: Vec<f64> = schedule
+        .iter()
+        .map(|s| s.t_s)
+        .filter(|t| *t > 0.0)
+        .collect();
+    scheduled.sort_by(f64::total_cmp);
+    let hints = MetricHints {
+        kind: "step_response",
+        approach_speed_mps: u0,
+        start_depth_m: depth_m,
+        scheduled_times_s: scheduled,
+        rpm_command: opts.rpm.unwrap_or(n0),
+        ndot_max_rpm_s: opts.max_rpm_rate.unwrap_or(p.ndot_max_rpm_s),
+        q_max_nm: q_max.unwrap_or(p.q_max),
+        ..MetricHints::default()
+    };
+    Ok(Planned {
+        setup: RunSetup {
+            initial,
+            duration: opts.duration_s,
+            sample_interval: opts.sample_s,
+            options: model_options(opts),
+            solver: solver_options(opts)?,
+            ndot_max: opts.max_rpm_rate,
+            q_max,
+            limits: ValidityLimits::default(),
+        },
+        control: Box::new(control),
+        hints,
+        trim: None,
+        manoeuvre: None,
+    })
+}
+
 /// Runs `subsim simulate`.
 pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandError> {
     for (key, v, ok) in [
-        ("--speed-kn", opts.speed_kn, opts.speed_kn >= 0.0),
         ("--duration-s", opts.duration_s, opts.duration_s > 0.0),
-        ("--depth-m", opts.depth_m, true),
         ("--sample-s", opts.sample_s, opts.sample_s > 0.0),
         ("--rtol", opts.rtol, opts.rtol > 0.0),
     ] {
@@ -207,61 +406,17 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
         Some(p) => read_schedule(p)?,
         None => Vec::new(),
     };
-
-    let u0 = opts.speed_kn * KNOT;
-    let initial = straight_and_level(&vessel, u0, opts.depth_m, None);
-    let n0 = initial[17];
-    let initial_commands = Commands {
-        n: n0,
-        ..Commands::default()
+    let Planned {
+        setup,
+        mut control,
+        hints,
+        trim,
+        manoeuvre,
+    } = match &opts.manoeuvre {
+        Some(kind) => plan_manoeuvre(opts, kind, &vessel)?,
+        None => plan_open_loop(opts, &vessel, &schedule)?,
     };
-    let from_start = CommandChange {
-        rudder: opts.rudder_deg.map(f64::to_radians),
-        stern: opts.stern_deg.map(f64::to_radians),
-        bow: opts.bow_deg.map(f64::to_radians),
-        planes: [None; 4],
-        rpm: opts.rpm,
-    };
-    let mut steps = vec![(0.0, from_start)];
-    steps.extend(schedule.iter().map(|s| (s.t_s, s.change())));
-    let config = vessel.data.control_surfaces.stern_configuration;
-    let mut control = Schedule::new(config, initial_commands, steps);
-
-    let solver_options = match opts.fixed_step_s {
-        Some(h) if h > 0.0 && h.is_finite() => crate::physics::integrator::SolverOptions {
-            method: crate::physics::integrator::Method::Fixed { h },
-            max_steps: solver::MAX_STEPS,
-        },
-        Some(h) => return Err(input(format!("--fixed-step-s: invalid value {h}"))),
-        None => solver::adaptive(opts.rtol, solver::ATOL_SCALE, solver::H_MAX),
-    };
-    let q_max = opts.max_torque_knm.map(|q| q * 1000.0);
-    for (key, v) in [
-        ("--max-torque-knm", opts.max_torque_knm),
-        ("--max-rpm-rate", opts.max_rpm_rate),
-    ] {
-        if let Some(v) = v
-            && !(v > 0.0 && v.is_finite())
-        {
-            return Err(input(format!(
-                "{key}: expected a positive number, found {v}"
-            )));
-        }
-    }
-    let setup = RunSetup {
-        initial,
-        duration: opts.duration_s,
-        sample_interval: opts.sample_s,
-        options: ModelOptions {
-            cross_flow: !opts.no_cross_flow,
-            vortex: !opts.no_vortex,
-            ..ModelOptions::default()
-        },
-        solver: solver_options,
-        ndot_max: opts.max_rpm_rate,
-        q_max,
-        limits: ValidityLimits::default(),
-    };
+    let n0 = setup.initial[17];
 
     std::fs::create_dir_all(&opts.out).map_err(|e| {
         CommandError::Output(OutputError::Io {
@@ -273,15 +428,15 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
     let mut csv = CsvTraceWriter::create(opts.out.join("trace.csv"))?;
     let mut mcap = McapTraceWriter::create(opts.out.join("trace.mcap"))?;
     let mut write_error: Option<OutputError> = None;
-    let mut samples = 0u64;
-    let summary = simulate(&vessel, &setup, &mut control, &mut |s| {
+    let mut samples: Vec<Sample> = Vec::new();
+    let summary = simulate(&vessel, &setup, control.as_mut(), &mut |s| {
+        samples.push(*s);
         if write_error.is_none() {
             let r = csv.write_sample(s).and_then(|_| mcap.write_sample(s));
             if let Err(e) = r {
                 write_error = Some(e);
             }
         }
-        samples += 1;
     });
     if let Some(e) = write_error {
         return Err(e.into());
@@ -323,17 +478,21 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
             .unwrap_or(vessel.data.propeller.ndot_max_rpm_s),
         q_max_nm: setup.q_max.unwrap_or(vessel.data.propeller.q_max),
         initial_rpm: n0,
+        manoeuvre,
+        trim,
         outcome: summary.outcome.clone(),
         t_end_s: summary.t_end,
         counters: summary.counters,
         switches: summary.switches.clone(),
-        samples,
+        samples: samples.len() as u64,
     };
     write_json_atomic(opts.out.join("run.json"), &record)?;
+    let metrics = case_metrics(vessel.length(), &hints, &samples, &summary);
+    write_json_atomic(opts.out.join("metrics.json"), &metrics)?;
     Ok(SimulateReport {
         outcome: summary.outcome,
         counters: summary.counters,
-        samples,
+        samples: samples.len() as u64,
         warnings: warnings.iter().map(|w| w.to_string()).collect(),
     })
 }
