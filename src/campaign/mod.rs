@@ -18,3 +18,4 @@ pub mod results;
 pub mod runner;
 pub mod schema;
 pub mod spec;
+pub mod thesis;

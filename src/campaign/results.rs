@@ -28,6 +28,9 @@ pub struct Results {
     /// `K/N` for a shard, `None` for a full run or a merge.
     pub shard: Option<String>,
     pub totals: serde_json::Value,
+    /// Analytic companions of the data set: linear stability criteria, stern-plane reversal
+    /// speed.
+    pub analytic: serde_json::Value,
     /// Manoeuvre names in campaign order (JUnit suites and report sections follow it).
     pub manoeuvres: Vec<String>,
     pub cases: Vec<serde_json::Value>,
@@ -66,6 +69,8 @@ impl Results {
             total_cases: campaign.cases.len(),
             shard,
             totals: serde_json::to_value(totals(results)).unwrap_or_default(),
+            analytic: serde_json::to_value(crate::metrics::analytic(&campaign.vessel.vessel))
+                .unwrap_or_default(),
             manoeuvres: campaign.manoeuvres.iter().map(|m| m.name.clone()).collect(),
             cases,
         }

@@ -222,6 +222,34 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
     result
 }
 
+/// A case run in memory (no files): its samples, summary and metrics.
+#[derive(Debug)]
+pub struct InMemoryRun {
+    pub samples: Vec<Sample>,
+    pub summary: crate::physics::simulate::RunSummary,
+    pub metrics: Metrics,
+}
+
+/// Runs one case without writing anything (for comparisons, the thesis table and tests).
+pub fn run_in_memory(campaign: &Campaign, case: &Case) -> Result<InMemoryRun, String> {
+    let vessel = &campaign.vessel.vessel;
+    let prepared = case
+        .spec
+        .prepare(vessel, &case.run_settings())
+        .map_err(|e| e.to_string())?;
+    let mut samples = Vec::with_capacity((case.duration_s / case.sample_s) as usize + 2);
+    let mut control = prepared.control;
+    let summary = simulate(vessel, &prepared.setup, control.as_mut(), &mut |s| {
+        samples.push(*s)
+    });
+    let metrics = case_metrics(vessel.length(), &prepared.metric_hints, &samples, &summary);
+    Ok(InMemoryRun {
+        samples,
+        summary,
+        metrics,
+    })
+}
+
 /// The verdicts of every requirement of the case's manoeuvre. A metric that was not reached
 /// (the run surfaced or reached the depth limit first, or errored) is `not_reached`, which fails
 /// a required criterion.

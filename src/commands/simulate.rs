@@ -487,7 +487,9 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
         samples: samples.len() as u64,
     };
     write_json_atomic(opts.out.join("run.json"), &record)?;
-    let metrics = case_metrics(vessel.length(), &hints, &samples, &summary);
+    let mut metrics = case_metrics(vessel.length(), &hints, &samples, &summary);
+    // The analytic companions of the data set, beside the simulated numbers.
+    metrics.extend(crate::metrics::analytic(&vessel));
     write_json_atomic(opts.out.join("metrics.json"), &metrics)?;
     Ok(SimulateReport {
         outcome: summary.outcome,

@@ -34,6 +34,7 @@
 pub mod analytic;
 pub mod excursion;
 pub mod extrema;
+pub mod named;
 pub mod series;
 pub mod steps;
 pub mod turning;
@@ -49,6 +50,7 @@ pub use analytic::{
 };
 pub use excursion::{AccelerationParams, FailureParams, acceleration, failure};
 pub use extrema::{Quantity, at_time, extrema, peak_metrics, peaks, value_at};
+pub use named::named;
 pub use series::{Interpolation, Peak, Series};
 pub use steps::{MeanderParams, StepParams, meander, steps};
 pub use turning::{TurningCircleParams, turning_circle};
