@@ -16,6 +16,7 @@ use super::spec::{CampaignSpec, DefaultsSpec, ManoeuvreEntrySpec, RUN_KEYS};
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
 use crate::manoeuvre::{Manoeuvre, ManoeuvreError, RunSettings};
 use crate::physics::dynamics::ModelOptions;
+use crate::physics::integrator::{Method, SolverOptions};
 use crate::physics::solver;
 use crate::yaml::{describe, nearest};
 
@@ -89,6 +90,8 @@ pub struct Case {
     pub sample_s: f64,
     /// Relative tolerance.
     pub rtol: f64,
+    /// Constant step [s] instead of the adaptive one.
+    pub fixed_step_s: Option<f64>,
     /// Cross-flow drag on.
     pub cross_flow: bool,
     /// Sail vortex on.
@@ -104,7 +107,13 @@ impl Case {
         RunSettings {
             duration_s: self.duration_s,
             sample_s: self.sample_s,
-            solver: solver::adaptive(self.rtol, solver::ATOL_SCALE, solver::H_MAX),
+            solver: match self.fixed_step_s {
+                Some(h) => SolverOptions {
+                    method: Method::Fixed { h },
+                    max_steps: solver::MAX_STEPS,
+                },
+                None => solver::adaptive(self.rtol, solver::ATOL_SCALE, solver::H_MAX),
+            },
             options: ModelOptions {
                 cross_flow: self.cross_flow,
                 vortex: self.vortex,
@@ -505,6 +514,7 @@ fn resolve_case(
                 _ => match v.as_f64().filter(|x| *x > 0.0 && x.is_finite()) {
                     Some(x) if k == "duration_s" => settings.duration_s = Some(x),
                     Some(x) if k == "sample_s" => settings.sample_s = Some(x),
+                    Some(x) if k == "fixed_step_s" => settings.fixed_step_s = Some(x),
                     Some(x) => settings.rtol = Some(x),
                     None => {
                         bad(p, "a positive number");
@@ -541,6 +551,7 @@ fn resolve_case(
         duration_s: settings.duration_s.unwrap_or(DEFAULT_DURATION_S),
         sample_s: settings.sample_s.unwrap_or(0.5),
         rtol: settings.rtol.unwrap_or(solver::RTOL),
+        fixed_step_s: settings.fixed_step_s,
         cross_flow: settings.cross_flow.unwrap_or(true),
         vortex: settings.vortex.unwrap_or(true),
         spec,

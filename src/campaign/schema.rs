@@ -131,7 +131,7 @@ pub fn campaign_schema() -> Value {
             "defaults": {
                 "type": "object", "additionalProperties": false,
                 "properties": {
-                    "duration_s": number, "sample_s": number, "rtol": number,
+                    "duration_s": number, "sample_s": number, "rtol": number, "fixed_step_s": number,
                     "cross_flow": {"type": "boolean"}, "vortex": {"type": "boolean"},
                     "depth_m": number, "heading_deg": number,
                     "start_trim": {"enum": ["zero", "neutral"]},

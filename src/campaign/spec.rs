@@ -21,7 +21,14 @@ use serde_saphyr::Spanned;
 use super::requirement::RequirementSpec;
 
 /// Keys of a case that are run settings, not manoeuvre keys.
-pub const RUN_KEYS: &[&str] = &["duration_s", "sample_s", "rtol", "cross_flow", "vortex"];
+pub const RUN_KEYS: &[&str] = &[
+    "duration_s",
+    "sample_s",
+    "rtol",
+    "fixed_step_s",
+    "cross_flow",
+    "vortex",
+];
 
 /// A YAML value with its position.
 pub type SpannedValue = Spanned<serde_json::Value>;
@@ -90,6 +97,8 @@ pub struct DefaultsSpec {
     pub sample_s: Option<f64>,
     /// Relative tolerance of the integrator.
     pub rtol: Option<f64>,
+    /// Constant integration step [s] instead of the adaptive one.
+    pub fixed_step_s: Option<f64>,
     /// Non-linear cross-flow drag on (default) or off.
     pub cross_flow: Option<bool>,
     /// Sail vortex on (default) or off.
@@ -135,6 +144,7 @@ impl DefaultsSpec {
             duration_s: self.duration_s.or(base.duration_s),
             sample_s: self.sample_s.or(base.sample_s),
             rtol: self.rtol.or(base.rtol),
+            fixed_step_s: self.fixed_step_s.or(base.fixed_step_s),
             cross_flow: self.cross_flow.or(base.cross_flow),
             vortex: self.vortex.or(base.vortex),
             depth_m: self.depth_m.or(base.depth_m),

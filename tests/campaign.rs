@@ -1,0 +1,435 @@
+//! `subsim run` as a user runs it: a valid campaign end to end, one small bad campaign per kind
+//! of error (each message must name file, line and key), determinism across `--jobs`, shard +
+//! merge equal to a single run, a diverging case, and a JUnit file whose counts match.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn subsim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_subsim"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("the subsim binary runs")
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("subsim-campaign-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Writes a campaign into `dir` whose vessel path points at the shipped data set.
+fn campaign(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let vessel = root().join("coefficients/flipper_topolino.yaml");
+    let text = format!("vessel: {}\n{body}", vessel.display());
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const SMALL: &str = r#"defaults: {depth_m: 200, duration_s: 200}
+manoeuvres:
+  - name: turn
+    kind: turning_circle
+    sweep: {speed_kn: [5, 8], rudder_deg: [-20, 20]}
+    requirements:
+      - {id: REQ-TD, metric: tactical_diameter_m, limit: "<= 5 L", source: "IMO MSC.137(76) 5.3.1.2"}
+      - {id: REQ-ADV, metric: advance_m, limit: "<= 100 m", severity: advisory}
+  - name: zz
+    kind: zigzag
+    with: {speed_kn: 5, plane: horizontal, deflection_deg: 10, switch_deg: 10, duration_s: 150}
+    requirements:
+      - {id: REQ-OS1, metric: first_overshoot_deg, limit: "<= clamp(5 + 0.5*L/V, 10, 20) deg"}
+"#;
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&read(path)).unwrap()
+}
+
+#[test]
+fn a_valid_campaign_runs_end_to_end() {
+    let dir = tempdir("valid");
+    let c = campaign(&dir, "small.yaml", SMALL);
+    let out = dir.join("out");
+    let o = subsim(&[
+        "run",
+        c.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let r = json(&out.join("results.json"));
+    assert_eq!(r["totals"]["cases"], 5);
+    let ids: Vec<&str> = r["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        ids,
+        [
+            "turn-speed_kn=5-rudder_deg=-20",
+            "turn-speed_kn=5-rudder_deg=20",
+            "turn-speed_kn=8-rudder_deg=-20",
+            "turn-speed_kn=8-rudder_deg=20",
+            "zz"
+        ]
+    );
+    let first = &r["cases"][0];
+    assert_eq!(first["verdicts"][0]["status"], "pass");
+    assert!((first["metrics"]["tactical_diameter_m"].as_f64().unwrap() - 152.7).abs() < 1.0);
+    // The advisory advance limit fails but does not change the exit code.
+    assert_eq!(first["verdicts"][1]["status"], "fail");
+    for id in &ids {
+        assert!(
+            out.join("cases").join(id).join("trace.csv").exists(),
+            "{id}"
+        );
+        assert!(
+            out.join("cases").join(id).join("trace.mcap").exists(),
+            "{id}"
+        );
+    }
+    assert!(json(&out.join("timings.json"))["wall_s"].as_f64().unwrap() > 0.0);
+    // --list prints the resolved cases and runs nothing.
+    let o = subsim(&[
+        "run",
+        c.to_str().unwrap(),
+        "--list",
+        "--out",
+        dir.join("none").to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let listing = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        listing.contains("turn-speed_kn=8-rudder_deg=-20"),
+        "{listing}"
+    );
+    assert!(!dir.join("none").exists());
+}
+
+#[test]
+fn a_failed_required_criterion_exits_1_and_junit_counts_match() {
+    let dir = tempdir("fail");
+    let body = SMALL.replace("<= 5 L", "<= 2 L");
+    let c = campaign(&dir, "strict.yaml", &body);
+    let out = dir.join("out");
+    let o = subsim(&["run", c.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let r = json(&out.join("results.json"));
+    let verdicts: Vec<&serde_json::Value> = r["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|c| c["verdicts"].as_array().unwrap())
+        .collect();
+    let failed_required = verdicts
+        .iter()
+        .filter(|v| v["severity"] == "required" && v["status"] != "pass")
+        .count();
+    let failed_advisory = verdicts
+        .iter()
+        .filter(|v| v["severity"] == "advisory" && v["status"] != "pass")
+        .count();
+    assert!(failed_required > 0);
+    // junit.xml: one testsuite per manoeuvre, one testcase per case x requirement.
+    let xml = read(&out.join("junit.xml"));
+    let mut reader = quick_xml::Reader::from_str(&xml);
+    let (mut suites, mut cases, mut failures, mut skipped) = (0, 0, 0, 0);
+    loop {
+        match reader.read_event().expect("junit.xml is well-formed XML") {
+            quick_xml::events::Event::Start(e) | quick_xml::events::Event::Empty(e) => {
+                match e.name().as_ref() {
+                    "testsuite" => suites += 1,
+                    "testcase" => cases += 1,
+                    "failure" => failures += 1,
+                    "skipped" => skipped += 1,
+                    _ => {}
+                }
+            }
+            quick_xml::events::Event::Eof => break,
+            _ => {}
+        }
+    }
+    assert_eq!(suites, 2);
+    assert_eq!(cases, verdicts.len());
+    assert_eq!(failures, failed_required);
+    assert_eq!(skipped, failed_advisory);
+    assert!(xml.contains(&format!("tests=\"{}\"", verdicts.len())));
+}
+
+#[test]
+fn results_are_byte_identical_for_any_number_of_jobs() {
+    let dir = tempdir("jobs");
+    let c = campaign(&dir, "small.yaml", SMALL);
+    let (a, b) = (dir.join("j1"), dir.join("j2"));
+    for (out, jobs) in [(&a, "1"), (&b, "2")] {
+        let o = subsim(&[
+            "run",
+            c.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--jobs",
+            jobs,
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    assert_eq!(read(&a.join("results.json")), read(&b.join("results.json")));
+    assert_eq!(read(&a.join("junit.xml")), read(&b.join("junit.xml")));
+    let id = "turn-speed_kn=8-rudder_deg=20";
+    assert_eq!(
+        read(&a.join("cases").join(id).join("trace.csv")),
+        read(&b.join("cases").join(id).join("trace.csv"))
+    );
+}
+
+#[test]
+fn shards_merge_into_exactly_a_single_run() {
+    let dir = tempdir("shard");
+    let c = campaign(&dir, "small.yaml", SMALL);
+    let single = dir.join("single");
+    let o = subsim(&[
+        "run",
+        c.to_str().unwrap(),
+        "--out",
+        single.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let mut shard_dirs = Vec::new();
+    for k in 0..3 {
+        let d = dir.join(format!("shard{k}"));
+        let o = subsim(&[
+            "run",
+            c.to_str().unwrap(),
+            "--out",
+            d.to_str().unwrap(),
+            "--shard",
+            &format!("{k}/3"),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        shard_dirs.push(d.to_str().unwrap().to_string());
+    }
+    let shard0 = json(&dir.join("shard0/results.json"));
+    assert_eq!(
+        shard0["cases"].as_array().unwrap().len(),
+        2,
+        "cases 0 and 3"
+    );
+    let merged = dir.join("merged");
+    let mut args = vec!["merge", "--out", merged.to_str().unwrap()];
+    args.extend(shard_dirs.iter().map(String::as_str));
+    let o = subsim(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        read(&single.join("results.json")),
+        read(&merged.join("results.json"))
+    );
+    assert_eq!(
+        read(&single.join("junit.xml")),
+        read(&merged.join("junit.xml"))
+    );
+    let names = |d: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d.join("cases"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(&single), names(&merged));
+    let id = "turn-speed_kn=5-rudder_deg=20";
+    assert_eq!(
+        read(&single.join("cases").join(id).join("trace.csv")),
+        read(&merged.join("cases").join(id).join("trace.csv"))
+    );
+    // --filter selects by id.
+    let f = dir.join("filtered");
+    let o = subsim(&[
+        "run",
+        c.to_str().unwrap(),
+        "--out",
+        f.to_str().unwrap(),
+        "--filter",
+        "turn-*rudder_deg=20",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        json(&f.join("results.json"))["cases"]
+            .as_array()
+            .unwrap()
+            .len(),
+        2
+    );
+}
+
+#[test]
+fn a_diverging_case_exits_3_and_the_others_complete() {
+    let dir = tempdir("diverge");
+    let body = r#"manoeuvres:
+  - name: ok
+    kind: turning_circle
+    with: {speed_kn: 5, rudder_deg: -20, duration_s: 100}
+    requirements:
+      - {id: REQ-1, metric: advance_m, limit: "<= 200 m"}
+  - name: blows-up
+    kind: turning_circle
+    with: {speed_kn: 20, rudder_deg: -35, duration_s: 100, fixed_step_s: 10}
+    requirements:
+      - {id: REQ-2, metric: advance_m, limit: "<= 200 m"}
+"#;
+    let c = campaign(&dir, "diverge.yaml", body);
+    let out = dir.join("out");
+    let o = subsim(&["run", c.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let r = json(&out.join("results.json"));
+    assert_eq!(r["totals"]["cases"], 2);
+    assert_eq!(r["totals"]["errors"], 1);
+    assert_eq!(r["cases"][0]["outcome"]["kind"], "completed");
+    assert_eq!(r["cases"][1]["outcome"]["kind"], "diverged");
+    assert!(r["cases"][1]["outcome"]["t"].as_f64().is_some());
+    assert_eq!(r["cases"][1]["verdicts"][0]["status"], "not_reached");
+    assert!(stderr(&o).contains("diverged at t = "), "{}", stderr(&o));
+    assert!(read(&out.join("junit.xml")).contains("<error"));
+}
+
+/// Runs a bad campaign and returns its error message; it must exit 2 and run nothing.
+fn bad(name: &str, body: &str) -> String {
+    let dir = tempdir(name);
+    let c = campaign(&dir, &format!("{name}.yaml"), body);
+    let out = dir.join("out");
+    let o = subsim(&["run", c.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+    assert!(!out.join("results.json").exists(), "{name}: nothing runs");
+    stderr(&o)
+}
+
+#[test]
+fn syntax_error_names_file_and_line() {
+    let e = bad(
+        "syntax",
+        "manoeuvres:\n  - name: a\n    kind: [turning_circle\n",
+    );
+    assert!(e.contains("syntax.yaml:"), "{e}");
+}
+
+#[test]
+fn unknown_key_names_file_line_key_and_suggestion() {
+    let e = bad(
+        "unknown",
+        "manoeuvres:\n  - name: a\n    kind: turning_circle\n    with: {speed_kn: 5, rudder_dg: -20}\n",
+    );
+    assert!(e.contains("unknown.yaml:5:"), "{e}");
+    assert!(e.contains("rudder_dg") && e.contains("rudder_deg"), "{e}");
+}
+
+#[test]
+fn wrong_unit_in_a_limit_is_reported() {
+    let e = bad(
+        "unit",
+        "manoeuvres:\n  - name: a\n    kind: turning_circle\n    with: {speed_kn: 5, rudder_deg: -20}\n    requirements:\n      - {id: R1, metric: advance_m, limit: \"<= 10 deg\"}\n",
+    );
+    assert!(
+        e.contains("unit.yaml:7:") && e.contains("requirements[0].limit"),
+        "{e}"
+    );
+    assert!(e.contains("deg") && e.contains("advance_m"), "{e}");
+}
+
+#[test]
+fn limit_without_unit_is_reported() {
+    let e = bad(
+        "nounit",
+        "manoeuvres:\n  - name: a\n    kind: turning_circle\n    with: {speed_kn: 5, rudder_deg: -20}\n    requirements:\n      - {id: R1, metric: advance_m, limit: \"<= 300\"}\n",
+    );
+    assert!(
+        e.contains("nounit.yaml:7:") && e.contains("requirements[0].limit"),
+        "{e}"
+    );
+    assert!(e.contains("without unit"), "{e}");
+}
+
+#[test]
+fn unknown_metric_is_reported_with_a_suggestion() {
+    let e = bad(
+        "metric",
+        "manoeuvres:\n  - name: a\n    kind: turning_circle\n    with: {speed_kn: 5, rudder_deg: -20}\n    requirements:\n      - {id: R1, metric: tactical_diametre_m, limit: \"<= 5 L\"}\n",
+    );
+    assert!(
+        e.contains("metric.yaml:7:") && e.contains("requirements[0].metric"),
+        "{e}"
+    );
+    assert!(e.contains("tactical_diameter_m"), "{e}");
+}
+
+#[test]
+fn missing_vessel_file_is_reported() {
+    let dir = tempdir("novessel");
+    let path = dir.join("novessel.yaml");
+    std::fs::write(&path, "vessel: does/not/exist.yaml\nmanoeuvres:\n  - name: a\n    kind: straight_line\n    with: {speed_kn: 5}\n").unwrap();
+    let o = subsim(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("novessel.yaml:1:") && e.contains("vessel") && e.contains("exist.yaml"),
+        "{e}"
+    );
+}
+
+#[test]
+fn every_problem_of_a_campaign_is_reported_at_once() {
+    let e = bad(
+        "many",
+        "manoeuvres:\n  - name: a\n    kind: turning_circel\n  - name: b\n    kind: turning_circle\n    with: {speed_kn: 5, rudder_deg: -20}\n    requirements:\n      - {id: R1, metric: advance_m, limit: \"<= 10 deg\"}\n      - {id: R2, metric: nope_m, limit: \"<= 1 m\"}\n",
+    );
+    assert!(
+        e.contains("many.yaml:4:") && e.contains("did you mean `turning_circle`"),
+        "{e}"
+    );
+    assert!(
+        e.contains("many.yaml:9:") && e.contains("many.yaml:10:"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_shipped_campaigns_are_valid_and_the_schema_is_json() {
+    for c in [
+        "campaigns/thesis.yaml",
+        "campaigns/nightly.yaml",
+        "campaigns/sweep1000.yaml",
+    ] {
+        let o = subsim(&["run", c, "--list"]);
+        assert!(o.status.success(), "{c}: {}", stderr(&o));
+    }
+    let o = subsim(&["schema"]);
+    assert!(o.status.success());
+    let schema: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(schema["title"], "subsim campaign");
+    let text = schema.to_string();
+    assert!(
+        text.contains("rudder_deg") && text.contains("tactical_diameter_m"),
+        "schema names kind keys and metrics"
+    );
+}
