@@ -9,9 +9,11 @@
 //! | model (forces), integrator, simulation loop | [`physics`] |
 //! | manoeuvres (command logic, start conditions) | [`manoeuvre`] |
 //! | output (CSV, MCAP, JSON; atomic writes) | [`output`] |
+//! | reference series: reading, comparison, discrepancy localisation | [`compare`] |
 //! | subcommands of the binary | [`commands`] |
 
 pub mod commands;
+pub mod compare;
 pub mod dataset;
 pub mod manoeuvre;
 pub mod output;
