@@ -25,10 +25,15 @@
 mod legacy;
 mod series;
 mod units;
+mod verdict;
 
 pub use legacy::{ReferenceError, parse_legacy, read_legacy, read_reference};
 pub use series::{ReferenceSeries, ResampleError, Resampler, interpolate, range_on};
 pub use units::{
     LEGACY_COLUMNS, LegacyColumn, LegacyUnits, Quantity, UNITS, Unit, UnitsError, UnknownUnit,
     legacy_column_index,
+};
+pub use verdict::{
+    ChannelCheck, ChannelComparison, CompareError, Comparison, MetricCheck, Tolerance, compare,
+    compare_channel, metric_check, user_unit,
 };
