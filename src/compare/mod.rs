@@ -23,11 +23,16 @@
 //! comparison errors name the channel; a failed run during localisation is an infinite residual.
 
 mod legacy;
+mod localise;
 mod series;
 mod units;
 mod verdict;
 
 pub use legacy::{ReferenceError, parse_legacy, read_legacy, read_reference};
+pub use localise::{
+    Candidate, FACTOR_RANGE, GOLDEN_EVALUATIONS, LocaliseError, Variant, VariantError, apply,
+    apply_to_vessel, coefficients_of_equation, localise,
+};
 pub use series::{ReferenceSeries, ResampleError, Resampler, interpolate, range_on};
 pub use units::{
     LEGACY_COLUMNS, LegacyColumn, LegacyUnits, Quantity, UNITS, Unit, UnitsError, UnknownUnit,
