@@ -9,11 +9,13 @@
 //! | model (forces), integrator, simulation loop | [`physics`] |
 //! | manoeuvres (command logic, start conditions) | [`manoeuvre`] |
 //! | output (CSV, MCAP, JSON; atomic writes) | [`output`] |
+//! | reference series: reading, comparison, discrepancy localisation | [`compare`] |
 //! | subcommands of the binary | [`commands`] |
 //! | SVG line charts (verification figures, report) | [`plot`] |
 
 pub mod campaign;
 pub mod commands;
+pub mod compare;
 pub mod dataset;
 pub mod manoeuvre;
 pub mod metrics;
