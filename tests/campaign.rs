@@ -433,3 +433,70 @@ fn the_shipped_campaigns_are_valid_and_the_schema_is_json() {
         "schema names kind keys and metrics"
     );
 }
+
+#[test]
+fn a_legacy_comparison_fails_the_campaign_and_localisation_finds_a_planted_factor() {
+    // The "legacy" reference is made by subsim itself with X_dsds x4 (the thesis's stern-plane
+    // discrepancy); the campaign runs the unmodified data set against it.
+    let dir = tempdir("localise");
+    let text = read(&root().join("coefficients/flipper_topolino.yaml"));
+    assert!(text.contains("  X_dsds: -0.0015181\n"));
+    let planted = dir.join("x4.yaml");
+    std::fs::write(
+        &planted,
+        text.replace("  X_dsds: -0.0015181\n", "  X_dsds: -0.0060724\n"),
+    )
+    .unwrap();
+    let legacy = dir.join("legacy");
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        planted.to_str().unwrap(),
+        "--speed-kn",
+        "5",
+        "--duration-s",
+        "200",
+        "--stern-deg",
+        "10",
+        "--out",
+        legacy.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let body = format!(
+        r#"manoeuvres:
+  - name: sternplane
+    kind: stern_plane_deflection
+    with: {{speed_kn: 5, stern_deg: 10, duration_s: 200}}
+    reference:
+      file: {}
+      channels: {{u_mps: {{band: 0.01}}, theta_deg: {{tube: {{dy: 0.25, dt: 1.0}}}}, z0_m: {{band: 1.0}}}}
+      metrics: {{min_theta_deg: {{tol: 0.1}}}}
+      localise: {{coefficients: [X_dsds, M_ds, Z_ds, X_uu], switches: true}}
+"#,
+        legacy.join("trace.csv").display()
+    );
+    let c = campaign(&dir, "verify.yaml", &body);
+    let out = dir.join("out");
+    let o = subsim(&["run", c.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "a failed comparison fails the campaign: {}",
+        stderr(&o)
+    );
+    let r = json(&out.join("results.json"));
+    let case = &r["cases"][0];
+    assert_eq!(case["comparison"]["pass"], false);
+    let u = &case["comparison"]["channels"][0];
+    assert_eq!(u["channel"], "u_mps");
+    assert!(u["max_abs_error"].as_f64().unwrap() > 0.01, "{u}");
+    let top = &case["localisation"]["candidates"][0];
+    assert_eq!(top["variant"]["key"], "X_dsds", "{top}");
+    let factor = top["best_factor"].as_f64().unwrap();
+    assert!((factor - 4.0).abs() < 0.2, "best factor {factor}");
+    assert!(top["explained"].as_f64().unwrap() > 0.9, "{top}");
+    assert!(
+        read(&out.join("junit.xml")).contains("reference"),
+        "the comparison is a JUnit testcase"
+    );
+}

@@ -13,6 +13,7 @@
 pub mod evaluate;
 pub mod limit;
 pub mod plan;
+pub mod reference;
 pub mod requirement;
 pub mod results;
 pub mod runner;

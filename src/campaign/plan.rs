@@ -11,6 +11,7 @@ use serde_json::{Map, Value};
 use sha2::{Digest, Sha256};
 
 use super::evaluate::metric_names;
+use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
 use super::spec::{CampaignSpec, DefaultsSpec, ManoeuvreEntrySpec, RUN_KEYS};
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
@@ -71,6 +72,9 @@ pub struct ManoeuvrePlan {
     pub name: String,
     pub kind: String,
     pub requirements: Vec<Requirement>,
+    /// The legacy reference of the manoeuvre's single case, if any.
+    #[serde(skip)]
+    pub reference: Option<ReferencePlan>,
 }
 
 /// One fully resolved case.
@@ -258,11 +262,30 @@ fn plan(
             continue;
         };
         let requirements = check_requirements(&mut p, &at, e, kind, &mut requirement_ids);
+        let reference = e.reference.as_ref().and_then(|r| {
+            let known = metric_names(kind);
+            match plan_reference(
+                &r.value,
+                base_dir,
+                vessel.as_ref().map(|v| &v.vessel),
+                &known,
+            ) {
+                Ok(plan) => Some(plan),
+                Err(problems) => {
+                    for (loc, key, message) in problems {
+                        p.at(&loc, format!("{at}.reference.{key}"), message);
+                    }
+                    None
+                }
+            }
+        });
         manoeuvres.push(ManoeuvrePlan {
             name: e.name.value.clone(),
             kind: kind.to_string(),
             requirements,
+            reference,
         });
+        let first_case = cases.len();
         for resolved in expand(&mut p, &at, e, &defaults) {
             let index = cases.len();
             let Some(case) = resolve_case(
@@ -293,6 +316,18 @@ fn plan(
                 );
             }
             cases.push(case);
+        }
+        if let Some(r) = &e.reference
+            && cases.len() - first_case > 1
+        {
+            p.at(
+                &r.referenced,
+                format!("{at}.reference"),
+                format!(
+                    "a reference belongs to one case, but this manoeuvre has {}: give it no sweep (or one case)",
+                    cases.len() - first_case
+                ),
+            );
         }
     }
     let mut list = p.list;

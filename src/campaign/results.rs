@@ -115,6 +115,9 @@ pub fn case_status(c: &serde_json::Value) -> &'static str {
     ) {
         return "error";
     }
+    if c.get("comparison").is_some_and(|r| r["pass"] != true) {
+        return "fail";
+    }
     let failed = c["verdicts"].as_array().into_iter().flatten().any(|v| {
         v["severity"] == "required"
             && matches!(v["status"].as_str(), Some("fail") | Some("not_reached"))
@@ -162,6 +165,33 @@ pub fn junit_report(results: &Results) -> JunitReport {
                 },
             );
         }
+        if let Some(cmp) = c.get("comparison") {
+            let file = cmp["reference_file"].as_str().unwrap_or("");
+            let name = format!("{id}: reference {file}");
+            let text = comparison_text(cmp);
+            let outcome = if errored {
+                JunitOutcome::Error {
+                    message: outcome_text(c),
+                }
+            } else if cmp["pass"] == true {
+                JunitOutcome::Passed
+            } else {
+                JunitOutcome::Failed {
+                    message: format!("does not match {file}"),
+                    text: text.clone(),
+                }
+            };
+            report.push(
+                m,
+                JunitCase {
+                    name,
+                    classname: m.to_string(),
+                    time_s: 0.0,
+                    outcome,
+                    system_out: Some(text),
+                },
+            );
+        }
         for v in &verdicts {
             let case = if errored {
                 JunitCase::errored(id, m, &v.id, &outcome_text(c), 0.0)
@@ -172,6 +202,38 @@ pub fn junit_report(results: &Results) -> JunitReport {
         }
     }
     report
+}
+
+/// One line per compared channel and metric.
+fn comparison_text(cmp: &serde_json::Value) -> String {
+    if let Some(e) = cmp["error"].as_str() {
+        return format!("comparison failed: {e}");
+    }
+    let mut lines = Vec::new();
+    for ch in cmp["channels"].as_array().into_iter().flatten() {
+        lines.push(format!(
+            "{} {}: max error {} {} at t = {} s, rms {}, {} point(s) outside {}",
+            ch["channel"].as_str().unwrap_or(""),
+            if ch["pass"] == true { "pass" } else { "FAIL" },
+            ch["max_abs_error"],
+            ch["unit"].as_str().unwrap_or(""),
+            ch["worst_t_s"],
+            ch["rms_error"],
+            ch["points_outside"],
+            ch["tolerance"]
+        ));
+    }
+    for mc in cmp["metrics"].as_array().into_iter().flatten() {
+        lines.push(format!(
+            "{} {}: subsim {} vs reference {} (tolerance {})",
+            mc["name"].as_str().unwrap_or(""),
+            if mc["pass"] == true { "pass" } else { "FAIL" },
+            mc["subsim"],
+            mc["reference"],
+            mc["tolerance"]
+        ));
+    }
+    lines.join("\n")
 }
 
 fn outcome_text(c: &serde_json::Value) -> String {

@@ -16,7 +16,9 @@ use serde_json::{Map, Value};
 use super::evaluate::case_metrics;
 use super::limit::Context;
 use super::plan::{Campaign, Case};
+use super::reference::{LocalisationReport, ReferencePlan, reference_samples};
 use super::requirement::{Status, Verdict, evaluate};
+use crate::compare::{Variant, apply_to_vessel, compare, localise, metric_check};
 use crate::metrics::Metrics;
 use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError};
 use crate::physics::integrator::Counters;
@@ -38,6 +40,12 @@ pub struct CaseResult {
     pub counters: Counters,
     /// Neutral trim the case started from, when it did.
     pub trim: Option<Value>,
+    /// Comparison with the manoeuvre's legacy reference, when it has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub comparison: Option<Value>,
+    /// Discrepancy localisation, when requested.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub localisation: Option<Value>,
     /// Wall time [s] (written to timings.json, not results.json).
     #[serde(skip)]
     pub wall_s: f64,
@@ -95,6 +103,10 @@ impl CaseResult {
     /// Whether a required verdict failed (or was not reached).
     pub fn fails_required(&self) -> bool {
         self.verdicts.iter().any(Verdict::fails_campaign)
+            || self
+                .comparison
+                .as_ref()
+                .is_some_and(|c| c["pass"] != Value::Bool(true))
     }
 
     /// pass / fail / error, as the summary prints it.
@@ -158,6 +170,8 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
         verdicts: Vec::new(),
         counters: Counters::default(),
         trim: None,
+        comparison: None,
+        localisation: None,
         wall_s: 0.0,
     };
     let prepared = match case.spec.prepare(vessel, &case.run_settings()) {
@@ -208,6 +222,19 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
             result.metrics =
                 case_metrics(vessel.length(), &prepared.metric_hints, &samples, &summary);
             let errored = matches!(summary.outcome, Outcome::Diverged { .. });
+            if let Some(r) = &plan.reference {
+                let (comparison, localisation) = verify(
+                    campaign,
+                    case,
+                    r,
+                    &prepared.metric_hints,
+                    &samples,
+                    &summary,
+                    &result.metrics,
+                );
+                result.comparison = Some(comparison);
+                result.localisation = localisation;
+            }
             result.outcome = summary.outcome.into();
             result.verdicts = judge(campaign, case, &result.metrics, errored);
         }
@@ -220,6 +247,72 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
     }
     result.wall_s = t0.elapsed().as_secs_f64();
     result
+}
+
+/// Compares a finished case with its legacy reference, and localises the discrepancy when asked.
+fn verify(
+    campaign: &Campaign,
+    case: &Case,
+    r: &ReferencePlan,
+    hints: &crate::manoeuvre::MetricHints,
+    samples: &[Sample],
+    summary: &crate::physics::simulate::RunSummary,
+    metrics: &Metrics,
+) -> (Value, Option<Value>) {
+    let vessel = &campaign.vessel.vessel;
+    let mut comparison = match compare(&r.file, samples, &r.series, &r.checks) {
+        Ok(c) => c,
+        Err(e) => {
+            let v = serde_json::json!({"reference_file": r.file, "pass": false, "error": e.to_string()});
+            return (v, None);
+        }
+    };
+    if !r.metrics.is_empty() {
+        let reference_metrics = case_metrics(
+            vessel.length(),
+            hints,
+            &reference_samples(&r.series),
+            summary,
+        );
+        for (name, tol, value) in &r.metrics {
+            let ours = metrics.number(name).unwrap_or(f64::NAN);
+            let theirs = value
+                .or_else(|| reference_metrics.number(name))
+                .unwrap_or(f64::NAN);
+            comparison.push_metric(metric_check(name, ours, theirs, *tol));
+        }
+    }
+    let localisation = r.localise.as_ref().map(|candidates| {
+        let channels: Vec<String> = r.checks.iter().map(|c| c.channel.clone()).collect();
+        let run = |variant: &Variant| -> Result<Vec<Sample>, String> {
+            let mut settings = case.run_settings();
+            let v = apply_to_vessel(variant, vessel, &mut settings.options)
+                .map_err(|e| e.to_string())?;
+            let prepared = case
+                .spec
+                .prepare(&v, &settings)
+                .map_err(|e| e.to_string())?;
+            let mut out = Vec::new();
+            let mut control = prepared.control;
+            let s = simulate(&v, &prepared.setup, control.as_mut(), &mut |x| out.push(*x));
+            match s.outcome {
+                Outcome::Diverged { t, reason } => Err(format!("diverged at t = {t} s: {reason}")),
+                _ => Ok(out),
+            }
+        };
+        match localise(&run, &r.series, &channels, candidates) {
+            Ok(ranked) => serde_json::to_value(LocalisationReport {
+                channels,
+                candidates: ranked,
+            })
+            .unwrap_or(Value::Null),
+            Err(e) => serde_json::json!({"error": e.to_string()}),
+        }
+    });
+    (
+        serde_json::to_value(&comparison).unwrap_or(Value::Null),
+        localisation,
+    )
 }
 
 /// A case run in memory (no files): its samples, summary and metrics.

@@ -18,6 +18,7 @@ use serde::de::{Deserializer, MapAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use serde_saphyr::Spanned;
 
+use super::reference::ReferenceSpec;
 use super::requirement::RequirementSpec;
 
 /// Keys of a case that are run settings, not manoeuvre keys.
@@ -177,4 +178,6 @@ pub struct ManoeuvreEntrySpec {
     /// Requirement criteria checked on every case.
     #[serde(default)]
     pub requirements: Vec<Spanned<RequirementSpec>>,
+    /// A legacy simulator's output to compare the (single) case with.
+    pub reference: Option<Spanned<ReferenceSpec>>,
 }
