@@ -83,7 +83,89 @@ fn simulate_writes_trace_mcap_and_run_record() {
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(names.len(), 3, "{names:?}");
+    assert_eq!(names.len(), 4, "{names:?}");
+    // metrics.json: every metric of the manoeuvre with units in the names, and the analytic
+    // companions of the data set beside them.
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert!(
+        (m["min_depth_m"].as_f64().unwrap() - 197.7).abs() < 0.1,
+        "{m}"
+    );
+    assert!(m["horizontal_stability_criterion"].as_f64().unwrap() < 0.0);
+}
+
+#[test]
+fn simulate_runs_a_manoeuvre_of_the_library() {
+    let out = tempdir("manoeuvre");
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        &vessel(),
+        "--manoeuvre",
+        "turning_circle",
+        "--set",
+        "rudder_deg=-20",
+        "--speed-kn",
+        "5",
+        "--duration-s",
+        "300",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    // thesis_reported.yaml: tactical diameter 152.729 m, advance 123.071 m (tol 0.5 m).
+    assert!(
+        (m["tactical_diameter_m"].as_f64().unwrap() - 152.729).abs() < 0.5,
+        "{m}"
+    );
+    assert!(
+        (m["advance_m"].as_f64().unwrap() - 123.071).abs() < 0.5,
+        "{m}"
+    );
+    // --speed-kn and --set speed_kn are the same start key: conflicting values are an error.
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        &vessel(),
+        "--manoeuvre",
+        "turning_circle",
+        "--set",
+        "rudder_deg=-20",
+        "--set",
+        "speed_kn=6",
+        "--speed-kn",
+        "5",
+        "--duration-s",
+        "10",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("disagree"), "{}", stderr(&o));
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        &vessel(),
+        "--manoeuvre",
+        "turning_circle",
+        "--set",
+        "rudder_dg=-20",
+        "--speed-kn",
+        "5",
+        "--duration-s",
+        "10",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("did you mean `rudder_deg`"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
