@@ -182,12 +182,14 @@ pub struct Num(pub f64);
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let x = self.0;
-        let a = x.abs();
-        if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&a) {
-            write!(f, "{x}")
-        } else {
-            write!(f, "{x:e}")
+        if !x.is_finite() {
+            return write!(f, "{x}");
         }
+        // ryu gives the same shortest round-trip digits as Rust's `{}` several times faster (float
+        // formatting dominates writing large campaigns), positional for 1e-5 <= |x| < 1e16.
+        let mut buf = ryu::Buffer::new();
+        let text = buf.format_finite(x);
+        f.write_str(text.strip_suffix(".0").unwrap_or(text))
     }
 }
 

@@ -208,6 +208,7 @@ impl McapTraceWriter {
         };
         let mut writer = WriteOptions::new()
             .compression(Some(Compression::Zstd))
+            .compression_level(1)
             .compression_threads(0)
             .library(concat!("subsim ", env!("CARGO_PKG_VERSION")))
             .create(file)
