@@ -41,41 +41,46 @@ pub fn with_suggestion(message: &str) -> String {
     }
 }
 
-/// The candidate closest to `word` by edit distance, if it is close enough to be a likely typo.
-pub fn nearest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
-    let limit = (word.chars().count() / 3).max(2);
+/// The candidate closest to `word`, if it is close enough to be a likely misspelling: at most
+/// max(1, len/3) edits, ignoring case (a pure case difference counts as the smallest distance).
+pub fn nearest<'k>(word: &str, candidates: &[&'k str]) -> Option<&'k str> {
+    let lower = word.to_lowercase();
+    let limit = (word.chars().count() / 3).max(1);
     candidates
         .iter()
-        .map(|c| (edit_distance(&word.to_lowercase(), &c.to_lowercase()), *c))
-        .filter(|(d, _)| *d <= limit)
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
+        .map(|c| {
+            let d = edit_distance(&lower, &c.to_lowercase());
+            // Break ties towards the candidate that also matches the case.
+            (d, edit_distance(word, c), *c)
+        })
+        .filter(|(d, _, _)| *d <= limit)
+        .min_by_key(|(d, exact, _)| (*d, *exact))
+        .map(|(_, _, c)| c)
 }
 
-/// Levenshtein distance with adjacent transpositions counted as one edit.
+/// Optimal-string-alignment distance: insertions, deletions, substitutions and transpositions of
+/// adjacent characters each cost 1 (`kxz` -> `kzx` is one edit).
 pub fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in d[0].iter_mut().enumerate() {
-        *cell = j;
-    }
+    // rows[i][j] = distance between a[..i] and b[..j]; three rows are enough.
+    let mut before = vec![0usize; b.len() + 1];
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0usize; b.len() + 1];
     for i in 1..=a.len() {
+        cur[0] = i;
         for j in 1..=b.len() {
             let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut v = (d[i - 1][j] + 1)
-                .min(d[i][j - 1] + 1)
-                .min(d[i - 1][j - 1] + cost);
+            let mut d = (prev[j] + 1).min(cur[j - 1] + 1).min(prev[j - 1] + cost);
             if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                v = v.min(d[i - 2][j - 2] + 1);
+                d = d.min(before[j - 2] + 1);
             }
-            d[i][j] = v;
+            cur[j] = d;
         }
+        std::mem::swap(&mut before, &mut prev);
+        std::mem::swap(&mut prev, &mut cur);
     }
-    d[a.len()][b.len()]
+    prev[b.len()]
 }
 
 #[cfg(test)]

@@ -2,31 +2,11 @@
 //! of error (each message must name file, line and key), determinism across `--jobs`, shard +
 //! merge equal to a single run, a diverging case, and a JUnit file whose counts match.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn subsim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_subsim"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("the subsim binary runs")
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("subsim-campaign-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{root, stderr, subsim, tempdir};
 
 /// Writes a campaign into `dir` whose vessel path points at the shipped data set.
 fn campaign(dir: &Path, name: &str, body: &str) -> PathBuf {

@@ -1,36 +1,16 @@
 //! The `subsim` binary as a user runs it: outputs, exit codes and error messages.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+use std::path::Path;
+
+use common::{root, stderr, subsim, tempdir};
 
 fn vessel() -> String {
     root()
         .join("coefficients/flipper_topolino.yaml")
         .display()
         .to_string()
-}
-
-fn subsim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_subsim"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("the subsim binary runs")
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("subsim-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn read_csv(path: &Path) -> (String, Vec<Vec<f64>>) {

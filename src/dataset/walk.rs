@@ -184,47 +184,7 @@ fn unknown_key_message(name: &str, known: &[&str]) -> String {
     }
 }
 
-/// The candidate closest to `word`, if it is close enough to be a likely misspelling: at most
-/// max(1, len/3) edits, ignoring case (a pure case difference counts as the smallest distance).
-pub(crate) fn nearest<'k>(word: &str, candidates: &[&'k str]) -> Option<&'k str> {
-    let lower = word.to_lowercase();
-    let limit = (word.chars().count() / 3).max(1);
-    candidates
-        .iter()
-        .map(|c| {
-            let d = edit_distance(&lower, &c.to_lowercase());
-            // Break ties towards the candidate that also matches the case.
-            (d, edit_distance(word, c), *c)
-        })
-        .filter(|(d, _, _)| *d <= limit)
-        .min_by_key(|(d, exact, _)| (*d, *exact))
-        .map(|(_, _, c)| c)
-}
-
-/// Optimal-string-alignment distance: insertions, deletions, substitutions and transpositions of
-/// adjacent characters each cost 1 (`kxz` -> `kzx` is one edit).
-pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    // rows[i][j] = distance between a[..i] and b[..j]; three rows are enough.
-    let mut before = vec![0usize; b.len() + 1];
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    let mut cur = vec![0usize; b.len() + 1];
-    for i in 1..=a.len() {
-        cur[0] = i;
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut d = (prev[j] + 1).min(cur[j - 1] + 1).min(prev[j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                d = d.min(before[j - 2] + 1);
-            }
-            cur[j] = d;
-        }
-        std::mem::swap(&mut before, &mut prev);
-        std::mem::swap(&mut prev, &mut cur);
-    }
-    prev[b.len()]
-}
+pub(crate) use crate::yaml::nearest;
 
 /// A finite number (YAML integer or float; not a quoted string, not `.nan` or `.inf`).
 pub(crate) fn finite(node: &SpannedNode, path: &str, out: &mut Diagnostics) -> Option<f64> {
@@ -307,6 +267,7 @@ mod tests {
 
     #[test]
     fn edit_distance_counts_single_edits() {
+        use crate::yaml::edit_distance;
         assert_eq!(edit_distance("X_qabq", "X_qabsq"), 1);
         assert_eq!(edit_distance("kxz", "kzx"), 1);
         assert_eq!(edit_distance("", "abc"), 3);

@@ -89,3 +89,24 @@ pub fn flipper_data() -> VesselData {
 pub fn flipper() -> Vessel {
     Vessel::new(flipper_data()).expect("shipped data set derives")
 }
+
+/// The general state of the MODEL.md check values C2/C3.
+pub fn c2_state() -> super::state::State {
+    super::state::State {
+        u: 2.0,
+        v: 0.5,
+        w: -0.08,
+        p: 0.004,
+        q: -0.003,
+        r: 0.012,
+        phi: 0.03,
+        theta: -0.05,
+        psi: 0.7,
+        x0: 100.0,
+        y0: -20.0,
+        z0: 210.0,
+        delta: [-0.1, 0.05, -0.08, 0.12],
+        delta_b: 0.06,
+        n: 60.0,
+    }
+}

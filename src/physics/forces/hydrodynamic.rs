@@ -119,28 +119,8 @@ pub fn hydrodynamic(vessel: &Vessel, s: &State) -> Wrench {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::testing::flipper;
+    use crate::physics::testing::{c2_state, flipper};
     use approx::assert_relative_eq;
-
-    fn c2_state() -> State {
-        State {
-            u: 2.0,
-            v: 0.5,
-            w: -0.08,
-            p: 0.004,
-            q: -0.003,
-            r: 0.012,
-            phi: 0.03,
-            theta: -0.05,
-            psi: 0.7,
-            x0: 100.0,
-            y0: -20.0,
-            z0: 210.0,
-            delta: [-0.1, 0.05, -0.08, 0.12],
-            delta_b: 0.06,
-            n: 60.0,
-        }
-    }
 
     #[test]
     fn eta_term_at_c2() {

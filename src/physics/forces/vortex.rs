@@ -198,22 +198,8 @@ pub fn vortex(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::testing::flipper;
+    use crate::physics::testing::{c2_state, flipper};
     use approx::assert_relative_eq;
-
-    fn c2_state() -> State {
-        State {
-            u: 2.0,
-            v: 0.5,
-            w: -0.08,
-            p: 0.004,
-            q: -0.003,
-            r: 0.012,
-            phi: 0.03,
-            theta: -0.05,
-            ..State::default()
-        }
-    }
 
     #[test]
     fn history_query_follows_the_four_rules() {
