@@ -480,3 +480,78 @@ fn a_legacy_comparison_fails_the_campaign_and_localisation_finds_a_planted_facto
         "the comparison is a JUnit testcase"
     );
 }
+
+#[test]
+fn an_invalid_limit_fails_the_campaign_also_after_a_merge() {
+    // L/V with V = 0 (acceleration from rest) cannot be evaluated: exit 1, in a single run and
+    // in a merged one alike.
+    let dir = tempdir("invalid-limit");
+    let body = r#"manoeuvres:
+  - name: acc
+    kind: acceleration
+    with: {speed_kn: 0, rpm: 100, duration_s: 60}
+    requirements:
+      - {id: R1, metric: time_to_90pct_speed_s, limit: "<= 2*L/V s", severity: advisory}
+  - name: turn
+    kind: turning_circle
+    with: {speed_kn: 5, rudder_deg: -20, duration_s: 60}
+"#;
+    let c = campaign(&dir, "v0.yaml", body);
+    let single = dir.join("single");
+    let o = subsim(&[
+        "run",
+        c.to_str().unwrap(),
+        "--out",
+        single.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let r = json(&single.join("results.json"));
+    assert_eq!(r["cases"][0]["verdicts"][0]["status"], "invalid_limit");
+    let (s0, s1) = (dir.join("s0"), dir.join("s1"));
+    for (k, d) in [("0/2", &s0), ("1/2", &s1)] {
+        subsim(&[
+            "run",
+            c.to_str().unwrap(),
+            "--out",
+            d.to_str().unwrap(),
+            "--shard",
+            k,
+        ]);
+    }
+    let merged = dir.join("merged");
+    let o = subsim(&[
+        "merge",
+        "--out",
+        merged.to_str().unwrap(),
+        s0.to_str().unwrap(),
+        s1.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(
+        read(&single.join("results.json")),
+        read(&merged.join("results.json"))
+    );
+    // A missing shard is an error, not a smaller campaign.
+    let o = subsim(&[
+        "merge",
+        "--out",
+        dir.join("partial").to_str().unwrap(),
+        s0.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("missing case indices [1]"),
+        "{}",
+        stderr(&o)
+    );
+    // A filter that selects nothing is an error too.
+    let o = subsim(&[
+        "run",
+        c.to_str().unwrap(),
+        "--out",
+        dir.join("none").to_str().unwrap(),
+        "--filter",
+        "nothing",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -223,6 +223,31 @@ fn plan(
         .as_ref()
         .map(|d| d.value.clone())
         .unwrap_or_default();
+    if let Some(d) = &spec.defaults {
+        for (key, v) in [
+            ("duration_s", d.value.duration_s),
+            ("sample_s", d.value.sample_s),
+            ("rtol", d.value.rtol),
+            ("fixed_step_s", d.value.fixed_step_s),
+        ] {
+            if let Some(v) = v
+                && !(v > 0.0 && v.is_finite())
+            {
+                p.at(
+                    &d.referenced,
+                    format!("defaults.{key}"),
+                    format!("expected a positive number, found {v}"),
+                );
+            }
+        }
+    }
+    if spec.manoeuvres.is_empty() {
+        p.at(
+            &spec.vessel.referenced,
+            "manoeuvres".into(),
+            "expected at least one manoeuvre".into(),
+        );
+    }
 
     let mut manoeuvres = Vec::new();
     let mut cases: Vec<Case> = Vec::new();

@@ -118,9 +118,11 @@ pub fn case_status(c: &serde_json::Value) -> &'static str {
     if c.get("comparison").is_some_and(|r| r["pass"] != true) {
         return "fail";
     }
+    // The same rule as `Verdict::fails_campaign`: an invalid limit fails whatever the severity.
     let failed = c["verdicts"].as_array().into_iter().flatten().any(|v| {
-        v["severity"] == "required"
-            && matches!(v["status"].as_str(), Some("fail") | Some("not_reached"))
+        v["status"] == "invalid_limit"
+            || (v["severity"] == "required"
+                && matches!(v["status"].as_str(), Some("fail") | Some("not_reached")))
     });
     if failed { "fail" } else { "pass" }
 }

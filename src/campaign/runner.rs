@@ -190,7 +190,7 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
         .and_then(|t| serde_json::to_value(t).ok());
     let dir = out.join("cases").join(&case.id);
     let mut samples: Vec<Sample> =
-        Vec::with_capacity((case.duration_s / case.sample_s) as usize + 2);
+        Vec::with_capacity(((case.duration_s / case.sample_s) as usize).min(1 << 16) + 2);
     let run = (|| -> Result<_, OutputError> {
         std::fs::create_dir_all(&dir).map_err(|source| OutputError::Io {
             path: dir.clone(),
@@ -330,7 +330,8 @@ pub fn run_in_memory(campaign: &Campaign, case: &Case) -> Result<InMemoryRun, St
         .spec
         .prepare(vessel, &case.run_settings())
         .map_err(|e| e.to_string())?;
-    let mut samples = Vec::with_capacity((case.duration_s / case.sample_s) as usize + 2);
+    let mut samples =
+        Vec::with_capacity(((case.duration_s / case.sample_s) as usize).min(1 << 16) + 2);
     let mut control = prepared.control;
     let summary = simulate(vessel, &prepared.setup, control.as_mut(), &mut |s| {
         samples.push(*s)

@@ -97,6 +97,16 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         eprintln!("warning: {w}");
     }
     let cases = select(&campaign, opts.filter.as_deref(), shard);
+    if cases.is_empty() && !(shard.is_some() && opts.filter.is_none()) {
+        return Err(CommandError::Input(format!(
+            "{}: no case selected{}",
+            opts.campaign.display(),
+            opts.filter
+                .as_deref()
+                .map(|f| format!(" by --filter {f}"))
+                .unwrap_or_default()
+        )));
+    }
     let out = opts.out.clone().unwrap_or_else(|| {
         let stem = opts
             .campaign
@@ -233,13 +243,22 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
     }
     let mut merged: Option<Results> = None;
     let mut timings = Timings::default();
+    let out_abs = std::fs::canonicalize(out).ok();
     for dir in shards {
+        if out_abs.is_some() && std::fs::canonicalize(dir).ok() == out_abs {
+            return Err(CommandError::Input(format!(
+                "merge: --out {} is one of the shard folders",
+                out.display()
+            )));
+        }
         let r = Results::read(&dir.join("results.json")).map_err(CommandError::Input)?;
         if let Some(m) = &merged
-            && (m.campaign_sha256 != r.campaign_sha256 || m.vessel_sha256 != r.vessel_sha256)
+            && (m.campaign_sha256 != r.campaign_sha256
+                || m.vessel_sha256 != r.vessel_sha256
+                || m.subsim_version != r.subsim_version)
         {
             return Err(CommandError::Input(format!(
-                "{}: this shard ran another campaign or vessel (hashes differ)",
+                "{}: this shard ran another campaign, vessel or subsim version",
                 dir.display()
             )));
         }
@@ -256,10 +275,43 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
             Some(m) => m.cases.extend(r.cases),
         }
     }
-    let mut m = merged.expect("at least one shard");
+    let Some(mut m) = merged else {
+        return Err(CommandError::Input(
+            "merge: give at least one shard folder".into(),
+        ));
+    };
     m.cases
         .sort_by_key(|c| c["index"].as_u64().unwrap_or(u64::MAX));
-    m.cases.dedup_by(|a, b| a["index"] == b["index"]);
+    // Exactly the cases 0..total_cases, each once: a missing or doubled shard is an error, not a
+    // silently smaller campaign.
+    let indices: Vec<u64> = m
+        .cases
+        .iter()
+        .map(|c| c["index"].as_u64().unwrap_or(u64::MAX))
+        .collect();
+    let expected: Vec<u64> = (0..m.total_cases as u64).collect();
+    if indices != expected {
+        let missing: Vec<u64> = expected
+            .iter()
+            .filter(|i| !indices.contains(i))
+            .copied()
+            .collect();
+        return Err(CommandError::Input(format!(
+            "merge: the shards hold {} case(s) for a campaign of {}{}{}",
+            indices.len(),
+            m.total_cases,
+            if missing.is_empty() {
+                String::new()
+            } else {
+                format!("; missing case indices {missing:?}")
+            },
+            if indices.windows(2).any(|w| w[0] == w[1]) {
+                "; some cases appear twice"
+            } else {
+                ""
+            }
+        )));
+    }
     m.shard = None;
     m.retotal();
     std::fs::create_dir_all(out).map_err(|source| {

@@ -328,6 +328,24 @@ fn plan_open_loop(
     if !opts.set.is_empty() {
         return Err(input("--set needs --manoeuvre KIND".into()));
     }
+    for (key, v) in [
+        ("--rudder-deg", opts.rudder_deg),
+        ("--stern-deg", opts.stern_deg),
+        ("--bow-deg", opts.bow_deg),
+        ("--rpm", opts.rpm),
+    ] {
+        if let Some(v) = v
+            && !v.is_finite()
+        {
+            return Err(input(format!("{key}: expected a finite number, found {v}")));
+        }
+    }
+    if opts.duration_s / opts.sample_s > crate::manoeuvre::MAX_SAMPLES {
+        return Err(input(format!(
+            "--duration-s / --sample-s gives more than {} samples: use a longer --sample-s",
+            crate::manoeuvre::MAX_SAMPLES
+        )));
+    }
     let u0 = speed_kn * KNOT;
     let initial = straight_and_level(vessel, u0, depth_m, None);
     let n0 = initial[17];

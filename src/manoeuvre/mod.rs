@@ -52,7 +52,7 @@ pub use error::{ManoeuvreError, TrimFailure};
 pub use hydroplane_failure::HydroplaneFailure;
 pub use meander::Meander;
 pub use neutral_level_flight::NeutralLevelFlight;
-pub use prepare::{KindSeed, Manoeuvre, MetricHints, Plane, PreparedRun, RunSettings};
+pub use prepare::{KindSeed, MAX_SAMPLES, Manoeuvre, MetricHints, Plane, PreparedRun, RunSettings};
 pub use pull_out::PullOut;
 pub use start::{StartConditions, StartTrim};
 pub use step_response::StepResponse;

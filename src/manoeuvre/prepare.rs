@@ -297,9 +297,18 @@ impl RunSettings {
                 self.sample_s
             )));
         }
+        if self.duration_s / self.sample_s > MAX_SAMPLES {
+            return Err(bad(format!(
+                "duration_s / sample_s = {:.0} samples, more than the {MAX_SAMPLES:.0} one run may keep: use a longer sample_s",
+                self.duration_s / self.sample_s
+            )));
+        }
         self.solver.check().map_err(|m| bad(format!("solver: {m}")))
     }
 }
+
+/// The most output samples one run may produce (each is kept in memory while its case runs).
+pub const MAX_SAMPLES: f64 = 1e6;
 
 /// A run ready for [`simulate`](crate::physics::simulate::simulate).
 pub struct PreparedRun {

@@ -125,6 +125,18 @@ pub struct RunSummary {
     pub t_end: f64,
 }
 
+/// The outcome when state `y` at `t` is already beyond a validity limit.
+fn beyond_limits(limits: &ValidityLimits, t: f64, y: &StateVector) -> Option<Outcome> {
+    let z = y[idx::Z0];
+    if limits.surface_m.is_some_and(|zs| z < zs) {
+        Some(Outcome::Surfaced { t })
+    } else if limits.depth_m.is_some_and(|zd| z > zd) {
+        Some(Outcome::DepthLimit { t })
+    } else {
+        None
+    }
+}
+
 /// Event-location tolerance [s] (MODEL.md Sec. 13.4).
 const EVENT_TOL: f64 = 1e-7;
 
@@ -162,7 +174,7 @@ pub fn simulate(
     let mut y = setup.initial;
     sink(&Sample::from_state(vessel, 0.0, &y));
     // Samples at k dt for k = 0 .. n_samples - 1, the last one clipped to the end time.
-    let n_samples = (t_end / dt - 1e-9).ceil().max(0.0) as usize + 1;
+    let n_samples = ((t_end / dt - 1e-9).ceil().max(0.0) as usize).saturating_add(1);
     let sample_time = |k: usize| (k as f64 * dt).min(t_end);
     let mut next_sample = 1usize;
 
@@ -245,6 +257,19 @@ pub fn simulate(
                     Crossing::Control => {
                         control.on_event(tc, &State::from_vector(&y));
                         switches.push(SwitchRecord { t: tc, event: true });
+                        // An event located on the scheduled switch time must not swallow it.
+                        if Some(tc) == t_switch {
+                            control.on_switch(tc, &State::from_vector(&y));
+                            switches.push(SwitchRecord {
+                                t: tc,
+                                event: false,
+                            });
+                        }
+                        // The restart point may lie within the location tolerance beyond a
+                        // validity limit crossed at the same instant: end the run there.
+                        if let Some(o) = beyond_limits(&setup.limits, tc, &y) {
+                            break o;
+                        }
                         model.commands = control.commands();
                         stepper.start(&model, t, y);
                     }
