@@ -11,6 +11,7 @@
 //! | output (CSV, MCAP, JSON; atomic writes) | [`output`] |
 //! | subcommands of the binary | [`commands`] |
 //! | SVG line charts (verification figures, report) | [`plot`] |
+//! | HTML campaign report from results.json and traces | [`report`] |
 
 pub mod campaign;
 pub mod commands;
@@ -20,4 +21,5 @@ pub mod metrics;
 pub mod output;
 pub mod physics;
 pub mod plot;
+pub mod report;
 pub mod yaml;

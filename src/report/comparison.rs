@@ -1,0 +1,227 @@
+//! The hook for reference comparisons: a case of `results.json` may carry a `comparison` field,
+//! written by the comparison stage (`src/compare/`):
+//!
+//! ```json
+//! {"reference_file": "reference/turn.csv", "pass": true,
+//!  "channels": [{"channel": "psi_deg", "unit": "deg", "max_abs_error": 0.1, "rms_error": 0.05,
+//!                "worst_t_s": 120.0, "tolerance": 0.5, "pass": true}],
+//!  "overlays": [{"channel": "psi_deg"}]}
+//! ```
+//!
+//! Every compared case becomes a [`ComparisonView`] in [`Report::comparisons`]: a table of the
+//! channel errors, and per overlay channel a plot of the case trace against the reference file
+//! (a trace CSV; a relative path is tried from the working folder, then from the output folder).
+//! A record that does not parse or a reference that cannot be read is a note, not a failure.
+//!
+//! [`Report::comparisons`]: super::model::Report::comparisons
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use super::figures::{Figure, MAX_POINTS, render};
+use super::record::{CaseRecord, num};
+use crate::output::{CHANNELS, Channel, read_trace_csv};
+use crate::physics::sample::Sample;
+use crate::plot::{LineChart, LineStyle, Series, decimate};
+
+/// A case's `comparison` field.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default)]
+pub struct ComparisonRecord {
+    pub reference_file: String,
+    pub pass: Option<bool>,
+    pub channels: Vec<ChannelRecord>,
+    pub overlays: Vec<OverlayRecord>,
+}
+
+/// The error of one channel against the reference.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default)]
+pub struct ChannelRecord {
+    pub channel: String,
+    pub unit: String,
+    pub max_abs_error: Option<f64>,
+    pub rms_error: Option<f64>,
+    pub worst_t_s: Option<f64>,
+    pub tolerance: Option<f64>,
+    pub pass: Option<bool>,
+}
+
+/// A channel to overlay (other fields are ignored).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default)]
+pub struct OverlayRecord {
+    pub channel: String,
+}
+
+/// One compared case, as the template shows it.
+#[derive(Debug, Clone, Serialize)]
+pub struct ComparisonView {
+    pub case: String,
+    pub manoeuvre: String,
+    pub reference_file: String,
+    pub verdict: String,
+    pub class: String,
+    pub channels: Vec<ChannelRow>,
+    pub figures: Vec<Figure>,
+    pub notes: Vec<String>,
+}
+
+/// One row of the channel table.
+#[derive(Debug, Clone, Serialize)]
+pub struct ChannelRow {
+    pub channel: String,
+    pub unit: String,
+    pub max_abs_error: String,
+    pub rms_error: String,
+    pub worst_t_s: String,
+    pub tolerance: String,
+    pub verdict: String,
+    pub class: String,
+}
+
+fn verdict(pass: Option<bool>) -> (String, String) {
+    match pass {
+        Some(true) => ("PASS".into(), "pass".into()),
+        Some(false) => ("FAIL".into(), "fail".into()),
+        None => ("-".into(), "advisory".into()),
+    }
+}
+
+/// The comparison view of `case`, if it was compared.
+pub fn view(dir: &Path, case: &CaseRecord, raw: &Value) -> Option<ComparisonView> {
+    let field = raw.get("comparison").filter(|v| !v.is_null())?;
+    let mut notes = Vec::new();
+    let record: ComparisonRecord = match serde_json::from_value(field.clone()) {
+        Ok(r) => r,
+        Err(e) => {
+            notes.push(format!("{}: comparison record unreadable: {e}", case.id));
+            ComparisonRecord::default()
+        }
+    };
+    let (v, class) = verdict(record.pass);
+    let channels = record
+        .channels
+        .iter()
+        .map(|c| {
+            let (v, class) = verdict(c.pass);
+            let n = |x: Option<f64>| x.map_or("-".to_string(), num);
+            ChannelRow {
+                channel: c.channel.clone(),
+                unit: c.unit.clone(),
+                max_abs_error: n(c.max_abs_error),
+                rms_error: n(c.rms_error),
+                worst_t_s: n(c.worst_t_s),
+                tolerance: n(c.tolerance),
+                verdict: v,
+                class,
+            }
+        })
+        .collect();
+    let mut figures = Vec::new();
+    if !record.overlays.is_empty() {
+        match overlays(dir, case, &record) {
+            Ok(f) => figures = f,
+            Err(e) => notes.push(e),
+        }
+    }
+    Some(ComparisonView {
+        case: case.id.clone(),
+        manoeuvre: case.manoeuvre.clone(),
+        reference_file: record.reference_file.clone(),
+        verdict: v,
+        class,
+        channels,
+        figures,
+        notes,
+    })
+}
+
+/// The trace channel named `name` (`psi_deg`, or just `psi`).
+fn channel(name: &str) -> Option<&'static Channel> {
+    Channel::by_name(name).or_else(|| {
+        CHANNELS
+            .iter()
+            .find(|c| c.name.split('_').next() == Some(name))
+    })
+}
+
+fn resolve(dir: &Path, file: &str) -> PathBuf {
+    let p = PathBuf::from(file);
+    if p.is_absolute() || p.exists() {
+        p
+    } else {
+        dir.join(p)
+    }
+}
+
+fn overlays(
+    dir: &Path,
+    case: &CaseRecord,
+    record: &ComparisonRecord,
+) -> Result<Vec<Figure>, String> {
+    let ours = case.trace(dir)?;
+    let path = resolve(dir, &record.reference_file);
+    let reference =
+        read_trace_csv(&path).map_err(|e| format!("{}: reference unreadable: {e}", case.id))?;
+    let mut figures = Vec::new();
+    for o in &record.overlays {
+        let Some(ch) = channel(&o.channel) else {
+            return Err(format!("{}: no trace channel `{}`", case.id, o.channel));
+        };
+        let pts = |s: &[Sample]| {
+            let p: Vec<(f64, f64)> = s.iter().map(|s| (s.t, ch.value(s))).collect();
+            decimate(&p, MAX_POINTS)
+        };
+        let chart = LineChart::new(
+            format!("{}: {} against the reference", case.id, ch.name),
+            "t [s]",
+            ch.description,
+        )
+        .with_series(Series::new("subsim", pts(&ours)))
+        .with_series(
+            Series::new("reference", pts(&reference))
+                .with_style(LineStyle::Dashed)
+                .with_colour(1),
+        );
+        figures.push(render(
+            &chart,
+            super::figures::TIME_H,
+            format!(
+                "{} of {} (solid) and of {} (dashed).",
+                ch.name,
+                case.id,
+                path.display()
+            ),
+        )?);
+    }
+    Ok(figures)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn channel_names_resolve_with_or_without_unit() {
+        assert_eq!(channel("psi_deg").map(|c| c.name), Some("psi_deg"));
+        assert_eq!(channel("z0").map(|c| c.name), Some("z0_m"));
+        assert!(channel("nope").is_none());
+    }
+
+    #[test]
+    fn a_comparison_field_becomes_a_table() {
+        let raw = serde_json::json!({"id": "c", "comparison": {"reference_file": "r.csv",
+            "pass": false, "channels": [{"channel": "psi_deg", "unit": "deg",
+            "max_abs_error": 1.5, "rms_error": 0.5, "worst_t_s": 10, "tolerance": 1, "pass": false}]}});
+        let case = CaseRecord::from_value(&raw).unwrap();
+        let v = view(Path::new("/nonexistent"), &case, &raw).unwrap();
+        assert_eq!(v.verdict, "FAIL");
+        assert_eq!(v.channels[0].max_abs_error, "1.5");
+        assert!(v.notes.is_empty());
+        let plain = serde_json::json!({"id": "c"});
+        assert!(view(Path::new("."), &case, &plain).is_none());
+    }
+}

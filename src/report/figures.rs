@@ -1,0 +1,635 @@
+//! The time-series figures of a manoeuvre section, chosen by manoeuvre family, from the traces
+//! of its representative cases (at most a few, overlaid).
+//!
+//! | family (kinds) | figures |
+//! |---|---|
+//! | turning (`turning_circle`) | track with hull outlines and limits, depth, heel |
+//! | horizontal zig-zag (`zigzag`, plane horizontal) | heading change and rudder per case with the overshoots marked, track |
+//! | vertical zig-zag (`zigzag`, plane vertical) | pitch and stern planes per case with the overshoots marked, depth |
+//! | horizontal (`pull_out`, `step_response` on the rudder) | track, heading change and rudder, yaw rate |
+//! | failure (`control_system_failure`, `hydroplane_failure`) | depth, pitch, planes (and the four stern planes and heel for a jammed plane) |
+//! | acceleration (`acceleration`) | speed, shaft speed, torque |
+//! | vertical (everything else) | depth, pitch, planes |
+//!
+//! Depth plots show the case's surface and depth limits; a requirement on a plotted quantity
+//! (depth change, pitch, heel, overshoot) is drawn as a limit line. Angles are shown in degrees
+//! (the traces are read in SI units).
+
+use serde::Serialize;
+
+use super::record::{CaseRecord, num};
+use super::track::{Hull, track_figure};
+use crate::manoeuvre::start::KNOT;
+use crate::physics::sample::Sample;
+use crate::plot::{LimitLine, LineChart, LineStyle, Series, decimate};
+
+/// Points per plotted series: a few per pixel column of a figure.
+pub const MAX_POINTS: usize = 600;
+/// Figure width [px] (the print column is about 700 px; figures scale down to it).
+pub const WIDTH: u32 = 760;
+/// Height of a time-series figure [px].
+pub const TIME_H: u32 = 290;
+/// Height of a track figure [px].
+pub const TRACK_H: u32 = 620;
+/// Height of a sweep figure [px].
+pub const SWEEP_H: u32 = 380;
+/// Most limit lines drawn on one figure.
+const MAX_LIMIT_LINES: usize = 6;
+
+/// One figure: an inline SVG with its caption.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Figure {
+    pub title: String,
+    pub caption: String,
+    pub svg: String,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// Renders `chart` at [`WIDTH`] x `height`.
+pub fn render(chart: &LineChart, height: u32, caption: String) -> Result<Figure, String> {
+    let svg = chart
+        .to_svg(WIDTH, height)
+        .map_err(|e| format!("figure `{}`: {e}", chart.title))?;
+    Ok(Figure {
+        title: chart.title.clone(),
+        caption,
+        svg,
+        width: WIDTH,
+        height,
+    })
+}
+
+/// A representative case with its trace.
+#[derive(Debug, Clone)]
+pub struct Shown<'a> {
+    pub case: &'a CaseRecord,
+    pub samples: Vec<Sample>,
+    /// Legend text: the swept values (or the case id).
+    pub label: String,
+    /// Palette index.
+    pub colour: usize,
+}
+
+/// `f` over the trace, decimated.
+pub fn pts(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
+    let p: Vec<(f64, f64)> = samples.iter().map(|s| (s.t, f(s))).collect();
+    decimate(&p, MAX_POINTS)
+}
+
+/// Closed diamonds of half-size `half` (x, y) around `at`, separated by gaps: markers.
+pub fn diamonds(at: &[(f64, f64)], half: (f64, f64)) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(at.len() * 6);
+    for &(x, y) in at {
+        out.extend([
+            (x - half.0, y),
+            (x, y + half.1),
+            (x + half.0, y),
+            (x, y - half.1),
+            (x - half.0, y),
+            (f64::NAN, f64::NAN),
+        ]);
+    }
+    out
+}
+
+/// (min, max) of finite values.
+pub fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if lo <= hi { (lo, hi) } else { (0.0, 1.0) }
+}
+
+/// The manoeuvre family that decides the figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Family {
+    Turning,
+    ZigzagHorizontal,
+    ZigzagVertical,
+    Horizontal,
+    Failure,
+    Acceleration,
+    Vertical,
+}
+
+impl Family {
+    /// The family of a case (its kind and, for zig-zags and steps, its plane).
+    pub fn of(case: &CaseRecord) -> Family {
+        let plane = case.params.get("plane").and_then(|v| v.as_str());
+        match case.kind.as_str() {
+            "turning_circle" => Family::Turning,
+            "zigzag" if plane == Some("vertical") => Family::ZigzagVertical,
+            "zigzag" => Family::ZigzagHorizontal,
+            "pull_out" => Family::Horizontal,
+            "step_response" if plane == Some("rudder") => Family::Horizontal,
+            "control_system_failure" | "hydroplane_failure" => Family::Failure,
+            "acceleration" => Family::Acceleration,
+            _ => Family::Vertical,
+        }
+    }
+}
+
+/// The trace figures of a section's shown cases; figures that cannot be drawn become notes.
+pub fn trace_figures(shown: &[Shown<'_>], hull: Hull) -> (Vec<Figure>, Vec<String>) {
+    let mut figures = Vec::new();
+    let mut notes = Vec::new();
+    let Some(first) = shown.first() else {
+        return (figures, notes);
+    };
+    let mut add = |f: Result<Figure, String>| match f {
+        Ok(f) => figures.push(f),
+        Err(e) => notes.push(e),
+    };
+    let kind = first.case.kind.as_str();
+    match Family::of(first.case) {
+        Family::Turning => {
+            add(track_figure(shown, hull, true));
+            add(depth_figure(shown));
+            add(roll_figure(shown));
+        }
+        Family::ZigzagHorizontal => {
+            for s in shown {
+                add(zigzag_figure(s, false));
+            }
+            add(track_figure(shown, hull, false));
+        }
+        Family::ZigzagVertical => {
+            for s in shown {
+                add(zigzag_figure(s, true));
+            }
+            add(depth_figure(shown));
+        }
+        Family::Horizontal => {
+            add(track_figure(shown, hull, false));
+            add(heading_figure(shown));
+            add(time_figure(
+                shown,
+                "yaw rate",
+                "r [deg/s]",
+                |s| s.r.to_degrees(),
+                &[],
+            ));
+        }
+        Family::Acceleration => {
+            add(time_figure(
+                shown,
+                "speed",
+                "V [kn]",
+                |s| s.speed / KNOT,
+                &[],
+            ));
+            add(time_figure(shown, "shaft speed", "n [rpm]", |s| s.n, &[]));
+            add(time_figure(
+                shown,
+                "propeller torque",
+                "Q [kN m]",
+                |s| s.torque / 1000.0,
+                &torque_limits(shown),
+            ));
+        }
+        Family::Failure | Family::Vertical => {
+            add(depth_figure(shown));
+            add(time_figure(
+                shown,
+                "pitch",
+                "theta [deg]",
+                |s| s.theta.to_degrees(),
+                &symmetric_limits(shown, &["max_abs_theta_deg", "max_theta_deg"]),
+            ));
+            add(planes_figure(shown));
+            if kind == "hydroplane_failure" {
+                add(stern_planes_figure(first));
+                add(roll_figure(shown));
+            }
+        }
+    }
+    (figures, notes)
+}
+
+/// Limit lines of requirements on `metrics` over the shown cases: `at(case, start, limit)`
+/// gives the chart values of one limit; labels name the requirement. Deduplicated, at most
+/// [`MAX_LIMIT_LINES`].
+fn limit_lines(
+    shown: &[Shown<'_>],
+    metrics: &[&str],
+    at: impl Fn(&Shown<'_>, f64) -> Vec<(f64, String)>,
+) -> Vec<LimitLine> {
+    let mut lines: Vec<LimitLine> = Vec::new();
+    for s in shown {
+        for v in s
+            .case
+            .verdicts
+            .iter()
+            .filter(|v| metrics.contains(&v.metric.as_str()))
+        {
+            for lim in v.limit_values() {
+                for (value, extra) in at(s, lim) {
+                    let label = format!("{} {}{extra}", v.id, v.limit_text);
+                    let dup = lines
+                        .iter()
+                        .any(|l| (l.value - value).abs() <= 1e-9 * value.abs().max(1.0));
+                    if value.is_finite() && !dup && lines.len() < MAX_LIMIT_LINES {
+                        lines.push(LimitLine::new(value, label));
+                    }
+                }
+            }
+        }
+    }
+    lines
+}
+
+/// +-limit lines of requirements on absolute-value metrics (the `max_` ones are drawn at +limit
+/// only, the `max_abs_` ones at both signs).
+fn symmetric_limits(shown: &[Shown<'_>], metrics: &[&str]) -> Vec<LimitLine> {
+    let mut out = Vec::new();
+    for m in metrics {
+        let both = m.starts_with("max_abs_") || *m == "max_heel_deg";
+        out.extend(limit_lines(shown, &[m], |_, lim| {
+            if both {
+                vec![(lim, String::new()), (-lim, String::new())]
+            } else {
+                vec![(lim, String::new())]
+            }
+        }));
+    }
+    out
+}
+
+fn torque_limits(shown: &[Shown<'_>]) -> Vec<LimitLine> {
+    let mut out = limit_lines(shown, &["max_torque_kNm"], |_, lim| {
+        vec![(lim, String::new())]
+    });
+    if let Some(q) = shown.iter().find_map(|s| s.case.param("max_torque_knm")) {
+        out.push(LimitLine::new(q, format!("torque limit {} kN m", num(q))));
+    }
+    out
+}
+
+/// One series per shown case of `f` against time.
+fn time_figure(
+    shown: &[Shown<'_>],
+    what: &str,
+    y_label: &str,
+    f: impl Fn(&Sample) -> f64,
+    limits: &[LimitLine],
+) -> Result<Figure, String> {
+    let mut chart = LineChart::new(title(shown, what), "t [s]", y_label);
+    for s in shown {
+        chart = chart
+            .with_series(Series::new(s.label.clone(), pts(&s.samples, &f)).with_colour(s.colour));
+    }
+    chart.y_limits = limits.to_vec();
+    render(&chart, TIME_H, caption(shown, what))
+}
+
+fn title(shown: &[Shown<'_>], what: &str) -> String {
+    match shown {
+        [one] => format!("{}: {what}", one.case.id),
+        _ => format!("{}: {what}", shown[0].case.manoeuvre),
+    }
+}
+
+fn caption(shown: &[Shown<'_>], what: &str) -> String {
+    let cases: Vec<&str> = shown.iter().map(|s| s.case.id.as_str()).collect();
+    format!("{} against time of {}.", capital(what), cases.join(", "))
+}
+
+fn capital(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+        .unwrap_or_default()
+}
+
+/// Depth z0 (down) with the surface and depth limits of the cases and the depth requirements.
+fn depth_figure(shown: &[Shown<'_>]) -> Result<Figure, String> {
+    let mut chart = LineChart::new(title(shown, "depth"), "t [s]", "z0 [m]");
+    chart.invert_y = true;
+    for s in shown {
+        chart = chart.with_series(
+            Series::new(s.label.clone(), pts(&s.samples, |x| x.z0)).with_colour(s.colour),
+        );
+    }
+    let starts: Vec<f64> = shown.iter().map(|s| s.samples[0].z0).collect();
+    let many = starts.iter().any(|z| (z - starts[0]).abs() > 1e-6);
+    let from = |s: &Shown<'_>| {
+        if many {
+            format!(" (from {} m)", num(s.samples[0].z0))
+        } else {
+            String::new()
+        }
+    };
+    let mut lines = limit_lines(shown, &["max_depth_change_m"], |s, lim| {
+        let z = s.samples[0].z0;
+        vec![(z + lim, from(s)), (z - lim, from(s))]
+    });
+    lines.extend(limit_lines(shown, &["max_depth_excursion_m"], |s, lim| {
+        vec![(s.samples[0].z0 + lim, from(s))]
+    }));
+    lines.extend(limit_lines(
+        shown,
+        &["max_depth_m", "min_depth_m"],
+        |_, lim| vec![(lim, String::new())],
+    ));
+    for (key, what) in [
+        ("surface_limit_m", "surface limit"),
+        ("depth_limit_m", "depth limit"),
+    ] {
+        if let Some(z) = shown.iter().find_map(|s| s.case.param(key)) {
+            lines.push(LimitLine::new(z, format!("{what} {} m", num(z))));
+        }
+    }
+    let mut text = format!("{} Depth grows downwards.", caption(shown, "depth"));
+    if !lines.is_empty() {
+        text.push_str(
+            " Red dashed: the run's surface and depth limits and the depth requirements.",
+        );
+    }
+    chart.y_limits = lines;
+    render(&chart, TIME_H, text)
+}
+
+fn roll_figure(shown: &[Shown<'_>]) -> Result<Figure, String> {
+    time_figure(
+        shown,
+        "heel",
+        "phi [deg]",
+        |s| s.phi.to_degrees(),
+        &symmetric_limits(shown, &["max_heel_deg", "max_abs_phi_deg"]),
+    )
+}
+
+/// Mixed stern plane delta_s (solid) and bow plane delta_b (dashed, when used).
+fn planes_figure(shown: &[Shown<'_>]) -> Result<Figure, String> {
+    let mut chart = LineChart::new(title(shown, "planes"), "t [s]", "deflection [deg]");
+    let bow = shown
+        .iter()
+        .any(|s| s.samples.iter().any(|x| x.delta_b.abs() > 1e-9));
+    let single = shown.len() == 1;
+    for s in shown {
+        let name = |p: &str| {
+            if single {
+                p.to_string()
+            } else {
+                format!("{p} {}", s.label)
+            }
+        };
+        chart = chart.with_series(
+            Series::new(name("delta_s"), pts(&s.samples, |x| x.ds.to_degrees()))
+                .with_colour(s.colour),
+        );
+        if bow {
+            let colour = if single { 1 } else { s.colour };
+            chart = chart.with_series(
+                Series::new(name("delta_b"), pts(&s.samples, |x| x.delta_b.to_degrees()))
+                    .with_colour(colour)
+                    .with_style(LineStyle::Dashed),
+            );
+        }
+    }
+    render(
+        &chart,
+        TIME_H,
+        format!(
+            "Plane angles against time: mixed stern planes delta_s (solid){}.",
+            if bow {
+                " and bow planes delta_b (dashed)"
+            } else {
+                ""
+            }
+        ),
+    )
+}
+
+/// The four stern planes of one case (a jammed plane stands out).
+fn stern_planes_figure(s: &Shown<'_>) -> Result<Figure, String> {
+    let mut chart = LineChart::new(
+        format!("{}: stern planes delta1..delta4", s.case.id),
+        "t [s]",
+        "deflection [deg]",
+    );
+    for k in 0..4 {
+        chart = chart.with_series(
+            Series::new(
+                format!("delta{}", k + 1),
+                pts(&s.samples, |x| x.delta[k].to_degrees()),
+            )
+            .with_colour(k),
+        );
+    }
+    render(
+        &chart,
+        TIME_H,
+        format!("The four stern planes of {}.", s.case.id),
+    )
+}
+
+/// Heading change (solid) and rudder (dashed) for horizontal manoeuvres.
+fn heading_figure(shown: &[Shown<'_>]) -> Result<Figure, String> {
+    let mut chart = LineChart::new(title(shown, "heading and rudder"), "t [s]", "[deg]");
+    let single = shown.len() == 1;
+    for s in shown {
+        let psi0 = s.samples[0].psi;
+        let name = |p: &str| {
+            if single {
+                p.to_string()
+            } else {
+                format!("{p} {}", s.label)
+            }
+        };
+        chart = chart.with_series(
+            Series::new(
+                name("psi - psi0"),
+                pts(&s.samples, |x| (x.psi - psi0).to_degrees()),
+            )
+            .with_colour(s.colour),
+        );
+        chart = chart.with_series(
+            Series::new(name("delta_r"), pts(&s.samples, |x| x.dr.to_degrees()))
+                .with_colour(if single { 1 } else { s.colour })
+                .with_style(LineStyle::Dashed),
+        );
+    }
+    render(
+        &chart,
+        TIME_H,
+        "Heading change psi - psi(0) (solid) and mixed rudder delta_r (dashed) against time."
+            .into(),
+    )
+}
+
+/// The peaks of a zig-zag angle: after execute k (at `executes[k]`) the extreme of
+/// d * angle until the next execute (or the end), d the sign of the angle at the execute
+/// (as in `metrics::zigzag`). Returns (t, angle).
+pub fn zigzag_peaks(t: &[f64], angle: &[f64], executes: &[f64]) -> Vec<(f64, f64)> {
+    let mut peaks = Vec::new();
+    for (k, &tk) in executes.iter().enumerate() {
+        let end = executes.get(k + 1).copied().unwrap_or(f64::INFINITY);
+        let window: Vec<usize> = (0..t.len())
+            .filter(|&i| t[i] >= tk && t[i] <= end)
+            .collect();
+        let Some(&i0) = window.first() else {
+            continue;
+        };
+        let d = if angle[i0] < 0.0 { -1.0 } else { 1.0 };
+        if let Some(&i) = window
+            .iter()
+            .max_by(|&&a, &&b| (d * angle[a]).total_cmp(&(d * angle[b])))
+            && i + 1 < t.len()
+        {
+            // A peak at the last sample of the run is not reached.
+            peaks.push((t[i], angle[i]));
+        }
+    }
+    peaks
+}
+
+/// Zig-zag angle and order of one case, check angles, peaks marked, overshoot limits drawn
+/// on the side of their peak.
+fn zigzag_figure(s: &Shown<'_>, vertical: bool) -> Result<Figure, String> {
+    let c = s.case;
+    let psi0 = s.samples[0].psi;
+    let angle = |x: &Sample| if vertical { x.theta } else { x.psi - psi0 }.to_degrees();
+    let (a_name, o_name, what) = if vertical {
+        ("theta", "delta_s", "pitch and stern planes")
+    } else {
+        ("psi - psi0", "delta_r", "heading change and rudder")
+    };
+    let check = c
+        .param("switch_deg")
+        .or(c.param("deflection_deg"))
+        .unwrap_or(0.0);
+    let executes = c.metric_list("execute_times_s");
+    let all_t: Vec<f64> = s.samples.iter().map(|x| x.t).collect();
+    let all_a: Vec<f64> = s.samples.iter().map(angle).collect();
+    let peaks = zigzag_peaks(&all_t, &all_a, &executes);
+    // After its last execute the order stands and the boat keeps turning: show the zig-zag
+    // up to a little after the last peak.
+    let cut = match (executes.last(), peaks.last()) {
+        (Some(&te), Some(&(tp, _))) if tp >= te => (tp + 2.0 * (tp - te)).max(tp + 10.0),
+        _ => f64::INFINITY,
+    };
+    let t1_all = all_t.last().copied().unwrap_or(0.0);
+    let samples: Vec<Sample> = s.samples.iter().filter(|x| x.t <= cut).copied().collect();
+    let t: Vec<f64> = samples.iter().map(|x| x.t).collect();
+    let a: Vec<f64> = samples.iter().map(angle).collect();
+    let (t0, t1) = span(t.iter().copied());
+    let (y0, y1) = span(a.iter().copied().chain([check, -check]));
+    let mut chart = LineChart::new(format!("{}: zig-zag {what}", c.id), "t [s]", "[deg]")
+        .with_series(Series::new(a_name, pts(&samples, angle)))
+        .with_series(
+            Series::new(
+                o_name,
+                pts(&samples, |x| {
+                    if vertical { x.ds } else { x.dr }.to_degrees()
+                }),
+            )
+            .with_colour(1),
+        )
+        .with_series(
+            Series::new(
+                format!("check +-{} deg", num(check)),
+                vec![
+                    (t0, check),
+                    (t1, check),
+                    (f64::NAN, f64::NAN),
+                    (t0, -check),
+                    (t1, -check),
+                ],
+            )
+            .with_colour(6)
+            .with_style(LineStyle::Dashed),
+        );
+    if !peaks.is_empty() {
+        let half = (0.006 * (t1 - t0), 0.025 * (y1 - y0));
+        chart = chart.with_series(Series::new("peaks", diamonds(&peaks, half)).with_colour(4));
+    }
+    let mut lines = Vec::new();
+    for v in &c.verdicts {
+        let k = match v.metric.as_str() {
+            "first_overshoot_deg" => 0,
+            "second_overshoot_deg" => 1,
+            _ => continue,
+        };
+        let (Some(&(_, peak)), Some(&lim)) = (peaks.get(k), v.limit_values().last()) else {
+            continue;
+        };
+        let value = peak.signum() * (check + lim);
+        lines.push(LimitLine::new(value, format!("{} {}", v.id, v.limit_text)));
+    }
+    chart.y_limits = lines;
+    let overshoots: Vec<String> = c
+        .metric_list("overshoots_deg")
+        .into_iter()
+        .map(num)
+        .collect();
+    render(
+        &chart,
+        TIME_H,
+        format!(
+            "{}: {a_name} (blue) and {o_name} (vermillion) against time{}; peaks marked; overshoots beyond the check angle: {} deg. Overshoot limits are drawn at check angle + limit on the side of their peak.",
+            s.label,
+            if cut.is_finite() && cut < t1_all {
+                format!(
+                    " up to t = {} s (after the last execute the order stands)",
+                    num(cut)
+                )
+            } else {
+                String::new()
+            },
+            if overshoots.is_empty() {
+                "-".to_string()
+            } else {
+                overshoots.join(", ")
+            }
+        ),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn peaks_follow_the_executes() {
+        // A zig-zag sampled at 1 s: executes at 2 (going negative) and 6 (going positive).
+        let t: Vec<f64> = (0..12).map(f64::from).collect();
+        let a = [
+            0.0, -5.0, -10.0, -14.0, -12.0, -6.0, 10.0, 16.0, 17.0, 15.0, 11.0, 9.0,
+        ];
+        let p = zigzag_peaks(&t, &a, &[2.0, 6.0]);
+        assert_eq!(p, vec![(3.0, -14.0), (8.0, 17.0)]);
+        assert!(zigzag_peaks(&t, &a, &[]).is_empty());
+    }
+
+    #[test]
+    fn diamonds_are_closed_and_separated() {
+        let d = diamonds(&[(1.0, 2.0), (3.0, 4.0)], (0.5, 1.0));
+        assert_eq!(d.len(), 12);
+        assert_eq!(d[0], d[4]);
+        assert!(d[5].0.is_nan());
+    }
+
+    #[test]
+    fn families_follow_kind_and_plane() {
+        let case = |kind: &str, plane: Option<&str>| {
+            let mut c = CaseRecord {
+                kind: kind.into(),
+                ..CaseRecord::default()
+            };
+            if let Some(p) = plane {
+                c.params.insert("plane".into(), p.into());
+            }
+            Family::of(&c)
+        };
+        assert_eq!(case("zigzag", Some("vertical")), Family::ZigzagVertical);
+        assert_eq!(case("zigzag", Some("horizontal")), Family::ZigzagHorizontal);
+        assert_eq!(case("step_response", Some("rudder")), Family::Horizontal);
+        assert_eq!(case("step_response", Some("bow")), Family::Vertical);
+        assert_eq!(case("meander", None), Family::Vertical);
+        assert_eq!(case("turning_circle", None), Family::Turning);
+    }
+}

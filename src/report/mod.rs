@@ -1,0 +1,162 @@
+//! The campaign report: one self-contained `report.html` per output folder, rendered from
+//! `results.json` and the case traces (`cases/<id>/trace.csv`), never from live solver state.
+//! `subsim run` writes it after `results.json`; `subsim report DIR [--baseline OLD_DIR]`
+//! renders it again from the files alone.
+//!
+//! Data flows in three steps:
+//!
+//! 1. [`model`]: `results.json` is read into tolerant case records ([`record`]) and turned into
+//!    a report model of plain, serialisable view types, every number already formatted for
+//!    people: the cover, the requirement table (case x requirement), one section per manoeuvre
+//!    in campaign order, the reference comparisons ([`model::Report::comparisons`], filled from
+//!    a case's `comparison` field when the comparison stage wrote one; see [`comparison`]) and
+//!    the appendix (data set summary, solver counters per case).
+//! 2. [`figures`], [`track`] and [`sweep`]: the plots a naval architect expects per manoeuvre
+//!    kind, as inline SVG from [`crate::plot`]: the horizontal track with hull outlines and the
+//!    advance / transfer / tactical-diameter limits, zig-zag angle and rudder with the overshoots
+//!    marked, depth / pitch / planes with the depth limits, speed / rpm / torque, and for a swept
+//!    manoeuvre each required metric against speed (one series per other swept value). Traces
+//!    are read for at most [`ReportOptions::max_traces`] representative cases per manoeuvre and
+//!    every series is decimated to [`figures::MAX_POINTS`] points. A trace that is missing or
+//!    unreadable becomes a note in the report, not a failure.
+//! 3. [`template`]: the model is the context of the Tera templates in `templates/`, compiled
+//!    into the binary with `include_str!`, so the report needs nothing at run time. The page has
+//!    no external asset and no network access; the only script is a small inline table sorter.
+//!    Print CSS lays it out on A4 (`@page { size: A4; margin: 12mm }`), every manoeuvre section
+//!    starts a new page and no figure is split by a page break.
+//!
+//! With a baseline ([`baseline`]), the report starts with the design iteration: changed inputs
+//! (campaign and vessel hashes), requirements that newly fail or newly pass, and the metric
+//! deltas sorted by relative change.
+//!
+//! The output is deterministic: the same folder and date give the same bytes. The date is
+//! [`ReportOptions::date`], else `SOURCE_DATE_EPOCH` (seconds since 1970, UTC), else the clock.
+
+pub mod baseline;
+pub mod comparison;
+pub mod figures;
+pub mod model;
+pub mod record;
+pub mod sweep;
+pub mod template;
+pub mod track;
+
+use std::path::{Path, PathBuf};
+
+use crate::campaign::results::{Results, exit_flags};
+use crate::commands::CommandError;
+use crate::output::{OutputError, write_atomic};
+
+pub use template::report_date;
+
+/// What a report is rendered with besides the output folder.
+#[derive(Debug, Clone)]
+pub struct ReportOptions {
+    /// A previous run's output folder to compare with (design iteration).
+    pub baseline: Option<PathBuf>,
+    /// The date printed on the cover; `None`: [`report_date`] of the environment.
+    pub date: Option<String>,
+    /// Representative cases whose traces are overlaid per manoeuvre.
+    pub max_traces: usize,
+}
+
+impl Default for ReportOptions {
+    fn default() -> Self {
+        ReportOptions {
+            baseline: None,
+            date: None,
+            max_traces: 4,
+        }
+    }
+}
+
+/// Why a report could not be rendered or written.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// `results.json` (of the run or of the baseline) is missing or not a subsim results file.
+    #[error("{0}")]
+    Input(String),
+    /// A template did not render (a bug of subsim, not of the data).
+    #[error("report template: {0}")]
+    Template(String),
+    /// `report.html` could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// A rendered report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rendered {
+    /// The page.
+    pub html: String,
+    /// Manoeuvre sections.
+    pub sections: usize,
+    /// Figures (inline SVGs).
+    pub figures: usize,
+    /// Notes shown in the report about missing or unreadable inputs (e.g. a trace).
+    pub notes: Vec<String>,
+    /// Whether a case errored, and whether a required criterion failed (for the exit code).
+    pub errored: bool,
+    pub failed: bool,
+}
+
+/// Reads `dir/results.json` (a file is taken as the results file itself).
+pub fn read_results(dir: &Path) -> Result<Results, ReportError> {
+    let file = if dir.is_file() {
+        dir.to_path_buf()
+    } else {
+        dir.join("results.json")
+    };
+    Results::read(&file).map_err(ReportError::Input)
+}
+
+/// Renders the report of the output folder `dir`.
+pub fn render_report(dir: &Path, opts: &ReportOptions) -> Result<Rendered, ReportError> {
+    let results = read_results(dir)?;
+    let baseline = match &opts.baseline {
+        Some(old) => Some((old.as_path(), read_results(old)?)),
+        None => None,
+    };
+    let date = opts.date.clone().unwrap_or_else(report_date);
+    let report = model::build(
+        dir,
+        &results,
+        baseline.as_ref().map(|(p, r)| (*p, r)),
+        &date,
+        opts.max_traces,
+    );
+    let (errored, failed) = exit_flags(&results);
+    Ok(Rendered {
+        html: template::render(&report)?,
+        errored,
+        failed,
+        sections: report.sections.len(),
+        figures: report.figure_count(),
+        notes: report.all_notes(),
+    })
+}
+
+/// Renders the report of `dir` and writes it atomically to `dir/report.html`; returns the path
+/// and what was rendered.
+pub fn write_report(dir: &Path, opts: &ReportOptions) -> Result<(PathBuf, Rendered), ReportError> {
+    let rendered = render_report(dir, opts)?;
+    let path = dir.join("report.html");
+    write_atomic(&path, rendered.html.as_bytes())?;
+    Ok((path, rendered))
+}
+
+impl From<ReportError> for CommandError {
+    /// Unreadable results are bad input (exit 2); a report that cannot be rendered or written
+    /// is an output failure (exit 3).
+    fn from(e: ReportError) -> Self {
+        match e {
+            ReportError::Input(m) => CommandError::Input(m),
+            ReportError::Output(o) => CommandError::Output(o),
+            ReportError::Template(m) => CommandError::Output(OutputError::Io {
+                path: PathBuf::from("report.html"),
+                action: "render the report".into(),
+                source: std::io::Error::other(m),
+            }),
+        }
+    }
+}

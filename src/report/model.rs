@@ -1,0 +1,579 @@
+//! The report model: what the templates show, built from `results.json` (and the traces, for
+//! the figures). Every field is plain data with numbers already formatted; nothing here knows
+//! about HTML.
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::baseline::{BaselineView, compare};
+use super::comparison::{self, ComparisonView};
+use super::figures::{Figure, Shown, trace_figures};
+use super::record::{CaseRecord, num};
+use super::sweep::{case_label, fixed_params, representatives, sweep_figures, swept_keys};
+use super::track::Hull;
+use crate::campaign::results::Results;
+use crate::physics::solver;
+
+/// The whole report.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    pub cover: Cover,
+    /// The design iteration, with `--baseline`.
+    pub baseline: Option<BaselineView>,
+    /// One row per case x requirement, in case order.
+    pub requirements: Vec<RequirementRow>,
+    /// One section per manoeuvre, in campaign order.
+    pub sections: Vec<Section>,
+    /// Reference comparisons: one per case whose record has a `comparison` field (written by
+    /// the comparison stage); the section is rendered only when there is one.
+    pub comparisons: Vec<ComparisonView>,
+    pub appendix: Appendix,
+    /// Notes about inputs that could not be read.
+    pub notes: Vec<String>,
+}
+
+/// The cover page.
+#[derive(Debug, Clone, Serialize)]
+pub struct Cover {
+    pub campaign: String,
+    pub campaign_file: String,
+    pub campaign_sha256: String,
+    pub vessel: String,
+    pub vessel_file: String,
+    pub vessel_sha256: String,
+    /// The subsim that ran the campaign, and the one that rendered the report.
+    pub subsim_version: String,
+    pub report_version: String,
+    pub date: String,
+    /// `K/N` for a shard, else empty.
+    pub shard: String,
+    pub total_cases: usize,
+    /// PASS, FAIL or ERROR (NO CASES for an empty run).
+    pub verdict: String,
+    pub verdict_class: String,
+    pub cases: usize,
+    pub pass: usize,
+    pub fail: usize,
+    pub errors: usize,
+    pub verdicts: usize,
+    pub verdicts_failed: usize,
+    pub verdicts_not_reached: usize,
+    pub advisory_failed: usize,
+    pub manoeuvres: Vec<ManoeuvreSummary>,
+}
+
+/// One line of the cover's manoeuvre table.
+#[derive(Debug, Clone, Serialize)]
+pub struct ManoeuvreSummary {
+    pub name: String,
+    pub anchor: String,
+    pub kind: String,
+    pub cases: usize,
+    pub pass: usize,
+    pub fail: usize,
+    pub errors: usize,
+    pub class: String,
+}
+
+/// One case x requirement.
+#[derive(Debug, Clone, Serialize)]
+pub struct RequirementRow {
+    pub case: String,
+    pub case_index: usize,
+    pub manoeuvre: String,
+    pub anchor: String,
+    pub id: String,
+    pub source: String,
+    pub metric: String,
+    pub limit: String,
+    pub value: String,
+    /// Sort keys of the sortable table (empty: no value).
+    pub value_sort: String,
+    pub margin: String,
+    pub margin_sort: String,
+    pub status: String,
+    pub class: String,
+    pub severity: String,
+    pub note: String,
+}
+
+/// One manoeuvre.
+#[derive(Debug, Clone, Serialize)]
+pub struct Section {
+    pub name: String,
+    pub anchor: String,
+    pub kind: String,
+    pub swept: Vec<String>,
+    pub fixed: Vec<String>,
+    pub requirements: Vec<String>,
+    pub cases: Vec<CaseRow>,
+    /// Cases whose traces are plotted.
+    pub shown: Vec<String>,
+    pub figures: Vec<Figure>,
+    pub notes: Vec<String>,
+}
+
+/// One case of a section.
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseRow {
+    pub id: String,
+    pub label: String,
+    pub outcome: String,
+    pub status: String,
+    pub class: String,
+    pub verdicts: String,
+    pub shown: bool,
+}
+
+/// A name and a value.
+#[derive(Debug, Clone, Serialize)]
+pub struct Entry {
+    pub key: String,
+    pub value: String,
+}
+
+/// The appendix: the data set and the solver work per case.
+#[derive(Debug, Clone, Serialize)]
+pub struct Appendix {
+    pub vessel: Vec<Entry>,
+    pub coefficients: Vec<Entry>,
+    pub vessel_note: String,
+    pub solver: String,
+    pub counters: Vec<SolverRow>,
+}
+
+/// Solver counters and trim of one case.
+#[derive(Debug, Clone, Serialize)]
+pub struct SolverRow {
+    pub case: String,
+    pub outcome: String,
+    pub steps: String,
+    pub rejected: String,
+    pub rhs_evals: String,
+    pub trim_iterations: String,
+    pub trim_residual: String,
+    pub trim_rpm: String,
+    pub trim_theta_deg: String,
+}
+
+impl Report {
+    /// Figures in the whole report.
+    pub fn figure_count(&self) -> usize {
+        self.sections.iter().map(|s| s.figures.len()).sum::<usize>()
+            + self
+                .comparisons
+                .iter()
+                .map(|c| c.figures.len())
+                .sum::<usize>()
+    }
+
+    /// Every note of the report.
+    pub fn all_notes(&self) -> Vec<String> {
+        let mut out = self.notes.clone();
+        out.extend(self.sections.iter().flat_map(|s| s.notes.iter().cloned()));
+        out.extend(
+            self.comparisons
+                .iter()
+                .flat_map(|c| c.notes.iter().cloned()),
+        );
+        if !self.appendix.vessel_note.is_empty() {
+            out.push(self.appendix.vessel_note.clone());
+        }
+        out
+    }
+}
+
+/// An HTML id for a manoeuvre name.
+pub fn anchor(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
+        .collect();
+    format!("m-{s}")
+}
+
+/// Builds the report of the output folder `dir` (results `results`), compared with `baseline`
+/// (folder, results) when given, dated `date`, plotting at most `max_traces` cases per figure.
+pub fn build(
+    dir: &Path,
+    results: &Results,
+    baseline: Option<(&Path, &Results)>,
+    date: &str,
+    max_traces: usize,
+) -> Report {
+    let mut notes = Vec::new();
+    let mut cases: Vec<CaseRecord> = Vec::with_capacity(results.cases.len());
+    let mut comparisons = Vec::new();
+    for raw in &results.cases {
+        match CaseRecord::from_value(raw) {
+            Ok(c) => {
+                comparisons.extend(comparison::view(dir, &c, raw));
+                cases.push(c);
+            }
+            Err(e) => notes.push(format!("a case record of results.json is unreadable: {e}")),
+        }
+    }
+    cases.sort_by_key(|c| c.index);
+    let (appendix, hull) = appendix(results, &cases);
+    // Sections in campaign order; manoeuvres only the cases name come last.
+    let mut names: Vec<String> = results.manoeuvres.clone();
+    for c in &cases {
+        if !names.contains(&c.manoeuvre) {
+            names.push(c.manoeuvre.clone());
+        }
+    }
+    let sections: Vec<Section> = names
+        .iter()
+        .map(|m| {
+            let of: Vec<&CaseRecord> = cases.iter().filter(|c| &c.manoeuvre == m).collect();
+            section(dir, m, &of, hull, max_traces.max(1))
+        })
+        .collect();
+    Report {
+        cover: cover(results, &cases, &sections, date),
+        baseline: baseline.map(|(d, old)| compare(&d.display().to_string(), old, results)),
+        requirements: requirement_rows(&cases),
+        sections,
+        comparisons,
+        appendix,
+        notes,
+    }
+}
+
+fn count(cases: &[&CaseRecord], status: &str) -> usize {
+    cases.iter().filter(|c| c.status == status).count()
+}
+
+fn cover(results: &Results, cases: &[CaseRecord], sections: &[Section], date: &str) -> Cover {
+    let all: Vec<&CaseRecord> = cases.iter().collect();
+    let (pass, fail, errors) = (
+        count(&all, "pass"),
+        count(&all, "fail"),
+        count(&all, "error"),
+    );
+    let verdicts = cases.iter().flat_map(|c| c.verdicts.iter());
+    let (verdict, verdict_class) = if cases.is_empty() {
+        ("NO CASES", "advisory")
+    } else if errors > 0 {
+        ("ERROR", "error")
+    } else if fail > 0 {
+        ("FAIL", "fail")
+    } else {
+        ("PASS", "pass")
+    };
+    let manoeuvres = sections
+        .iter()
+        .map(|s| {
+            let of: Vec<&CaseRecord> = cases.iter().filter(|c| c.manoeuvre == s.name).collect();
+            let (p, f, e) = (count(&of, "pass"), count(&of, "fail"), count(&of, "error"));
+            ManoeuvreSummary {
+                name: s.name.clone(),
+                anchor: s.anchor.clone(),
+                kind: s.kind.clone(),
+                cases: of.len(),
+                pass: p,
+                fail: f,
+                errors: e,
+                class: if e > 0 {
+                    "error"
+                } else if f > 0 {
+                    "fail"
+                } else {
+                    "pass"
+                }
+                .into(),
+            }
+        })
+        .collect();
+    Cover {
+        campaign: results.campaign.clone(),
+        campaign_file: results.campaign_file.clone(),
+        campaign_sha256: results.campaign_sha256.clone(),
+        vessel: results.vessel.clone(),
+        vessel_file: results.vessel_file.clone(),
+        vessel_sha256: results.vessel_sha256.clone(),
+        subsim_version: results.subsim_version.clone(),
+        report_version: env!("CARGO_PKG_VERSION").to_string(),
+        date: date.to_string(),
+        shard: results.shard.clone().unwrap_or_default(),
+        total_cases: results.total_cases,
+        verdict: verdict.into(),
+        verdict_class: verdict_class.into(),
+        cases: cases.len(),
+        pass,
+        fail,
+        errors,
+        verdicts: verdicts.clone().count(),
+        verdicts_failed: verdicts
+            .clone()
+            .filter(|v| !v.advisory() && v.status == "fail")
+            .count(),
+        verdicts_not_reached: verdicts
+            .clone()
+            .filter(|v| !v.advisory() && v.status == "not_reached")
+            .count(),
+        advisory_failed: verdicts
+            .filter(|v| v.advisory() && v.status != "pass")
+            .count(),
+        manoeuvres,
+    }
+}
+
+fn requirement_rows(cases: &[CaseRecord]) -> Vec<RequirementRow> {
+    let mut rows = Vec::new();
+    for c in cases {
+        for v in &c.verdicts {
+            let limit = match (&v.limit, v.limit_text.as_str()) {
+                (Some(b), text) => {
+                    let resolved = b.to_string();
+                    let unit = if v.unit.is_empty() || v.unit == "-" {
+                        String::new()
+                    } else {
+                        format!(" {}", v.unit)
+                    };
+                    // `<= 5 L` is worth resolving; `<= 50 m` is not.
+                    if text.replace(' ', "") == format!("{resolved}{unit}").replace(' ', "") {
+                        text.to_string()
+                    } else {
+                        format!("{text} ({resolved}{unit})")
+                    }
+                }
+                (None, text) => text.to_string(),
+            };
+            let sort = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:e}"));
+            rows.push(RequirementRow {
+                case: c.id.clone(),
+                case_index: c.index,
+                manoeuvre: c.manoeuvre.clone(),
+                anchor: anchor(&c.manoeuvre),
+                id: v.id.clone(),
+                source: v.source.clone().unwrap_or_default(),
+                metric: v.metric.clone(),
+                limit,
+                value: v.with_unit(v.value),
+                value_sort: sort(v.value),
+                margin: v.with_unit(v.margin),
+                margin_sort: sort(v.margin),
+                status: v.status.replace('_', " "),
+                class: v.class().into(),
+                severity: v.severity.clone(),
+                note: v.note.clone().unwrap_or_default(),
+            });
+        }
+    }
+    rows
+}
+
+fn section(
+    dir: &Path,
+    name: &str,
+    cases: &[&CaseRecord],
+    hull: Hull,
+    max_traces: usize,
+) -> Section {
+    let swept = swept_keys(cases);
+    let picked = representatives(cases, max_traces);
+    let mut notes = Vec::new();
+    let mut shown: Vec<Shown<'_>> = Vec::new();
+    for c in &picked {
+        match c.trace(dir) {
+            Ok(samples) => shown.push(Shown {
+                case: c,
+                samples,
+                label: case_label(c, &swept),
+                colour: shown.len(),
+            }),
+            Err(e) => notes.push(e),
+        }
+    }
+    let mut figures = Vec::new();
+    if cases.len() > 1 {
+        for f in sweep_figures(cases, &swept) {
+            match f {
+                Ok(f) => figures.push(f),
+                Err(e) => notes.push(e),
+            }
+        }
+    }
+    let (trace_figs, trace_notes) = trace_figures(&shown, hull);
+    figures.extend(trace_figs);
+    notes.extend(trace_notes);
+    let mut requirements: Vec<String> = Vec::new();
+    for v in cases.iter().flat_map(|c| c.verdicts.iter()) {
+        let text = format!(
+            "{}: {} {}{}{}",
+            v.id,
+            v.metric,
+            v.limit_text,
+            if v.advisory() { " (advisory)" } else { "" },
+            v.source
+                .as_ref()
+                .map_or(String::new(), |s| format!(" - {s}"))
+        );
+        if !requirements.contains(&text) {
+            requirements.push(text);
+        }
+    }
+    let shown_ids: Vec<String> = shown.iter().map(|s| s.case.id.clone()).collect();
+    Section {
+        name: name.to_string(),
+        anchor: anchor(name),
+        kind: cases.first().map_or(String::new(), |c| c.kind.clone()),
+        swept: swept.iter().map(|k| super::record::axis_label(k)).collect(),
+        fixed: fixed_params(cases, &swept),
+        requirements,
+        cases: cases
+            .iter()
+            .map(|c| CaseRow {
+                id: c.id.clone(),
+                label: case_label(c, &swept),
+                outcome: c.outcome.describe(),
+                status: c.status.to_string(),
+                class: c.class().into(),
+                verdicts: format!(
+                    "{} / {}",
+                    c.verdicts.iter().filter(|v| v.status == "pass").count(),
+                    c.verdicts.len()
+                ),
+                shown: shown_ids.contains(&c.id),
+            })
+            .collect(),
+        shown: shown_ids,
+        figures,
+        notes,
+    }
+}
+
+/// Coefficients shown in the appendix (the linear manoeuvring derivatives and the control
+/// derivatives), where the data set format has them.
+const KEY_COEFFICIENTS: [&str; 16] = [
+    "X_uu", "X_udot", "Y_v", "Y_r", "N_v", "N_r", "Z_w", "Z_q", "M_w", "M_q", "Y_dr", "N_dr",
+    "Z_ds", "M_ds", "Z_db", "M_db",
+];
+
+fn entry(key: &str, value: String) -> Entry {
+    Entry {
+        key: key.to_string(),
+        value,
+    }
+}
+
+fn appendix(results: &Results, cases: &[CaseRecord]) -> (Appendix, Hull) {
+    let mut vessel = vec![
+        entry("name", results.vessel.clone()),
+        entry("file", results.vessel_file.clone()),
+        entry("sha256", results.vessel_sha256.clone()),
+    ];
+    let mut coefficients = Vec::new();
+    let mut hull = Hull::default();
+    let vessel_note = match crate::dataset::load_vessel(Path::new(&results.vessel_file)) {
+        Ok(loaded) => {
+            let v = &loaded.vessel;
+            let d = &v.data;
+            let beam = d
+                .hull_sections
+                .iter()
+                .map(|s| s.breadth)
+                .fold(0.0, f64::max);
+            hull = Hull {
+                length: d.length,
+                beam: if beam > 0.0 { beam } else { hull.beam },
+            };
+            vessel.extend([
+                entry("length L [m]", num(d.length)),
+                entry("largest beam [m]", num(beam)),
+                entry("mass m [t]", num(d.mass / 1000.0)),
+                entry(
+                    "weight - buoyancy [kN]",
+                    num((d.weight - d.buoyancy) / 1000.0),
+                ),
+                entry("centre of gravity (xG, yG, zG) [m]", triple(d.cg)),
+                entry("centre of buoyancy (xB, yB, zB) [m]", triple(d.cb)),
+                entry("propeller diameter [m]", num(d.propeller.diameter)),
+                entry("largest shaft speed [rpm]", num(d.propeller.n_max_rpm)),
+                entry("largest torque [kN m]", num(d.propeller.q_max / 1000.0)),
+                entry("self-propulsion advance ratio J_ss", num(v.j_ss)),
+                entry(
+                    "stern configuration",
+                    format!("{:?}", d.control_surfaces.stern_configuration),
+                ),
+                entry(
+                    "largest plane deflection [deg]",
+                    num(d.control_surfaces.delta_max.to_degrees()),
+                ),
+            ]);
+            for k in KEY_COEFFICIENTS {
+                if let Some(x) = d.hydro.get(k) {
+                    coefficients.push(entry(k, num(x)));
+                }
+            }
+            if loaded.sha256 != results.vessel_sha256 {
+                format!(
+                    "{}: the vessel file changed since the run (sha256 differs); the summary shows the current file",
+                    results.vessel_file
+                )
+            } else {
+                String::new()
+            }
+        }
+        Err(e) => format!(
+            "vessel data set not summarised: {}",
+            e.to_string().lines().next().unwrap_or("")
+        ),
+    };
+    let counter = |c: &CaseRecord, k: &str| {
+        c.counters
+            .get(k)
+            .and_then(|v| v.as_u64())
+            .map_or("-".into(), |n| n.to_string())
+    };
+    let trim = |c: &CaseRecord, k: &str, f: fn(f64) -> f64| {
+        c.trim
+            .as_ref()
+            .and_then(|t| t.get(k))
+            .and_then(|v| v.as_f64())
+            .map_or("-".to_string(), |x| num(f(x)))
+    };
+    let counters = cases
+        .iter()
+        .map(|c| SolverRow {
+            case: c.id.clone(),
+            outcome: c.outcome.describe(),
+            steps: counter(c, "steps"),
+            rejected: counter(c, "rejected"),
+            rhs_evals: counter(c, "rhs_evals"),
+            trim_iterations: trim(c, "iterations", |x| x),
+            trim_residual: trim(c, "residual", |x| x),
+            trim_rpm: trim(c, "rpm", |x| x),
+            trim_theta_deg: trim(c, "theta_rad", f64::to_degrees),
+        })
+        .collect();
+    let solver = format!(
+        "Adaptive Dormand-Prince 5(4); defaults: relative tolerance {}, absolute tolerances {} x those of MODEL.md Sec. 13.1, largest step {} s, step budget {} (a campaign may set its own tolerance; see the campaign file).",
+        num(solver::RTOL),
+        num(solver::ATOL_SCALE),
+        num(solver::H_MAX),
+        solver::MAX_STEPS
+    );
+    (
+        Appendix {
+            vessel,
+            coefficients,
+            vessel_note,
+            solver,
+            counters,
+        },
+        hull,
+    )
+}
+
+fn triple(v: [f64; 3]) -> String {
+    format!("{}, {}, {}", num(v[0]), num(v[1]), num(v[2]))
+}

@@ -1,0 +1,381 @@
+//! Swept manoeuvres: which parameters were swept, which few cases represent the sweep in the
+//! trace plots, and the sweep figures: each required metric against the primary swept value
+//! (speed when it is swept, else a deflection, else the first), one series per combination of
+//! the other swept values, with the requirement limit and the failing points marked.
+
+use std::cmp::Ordering;
+
+use serde_json::Value;
+
+use super::figures::{Figure, SWEEP_H, diamonds, render, span};
+use super::record::{CaseRecord, axis_label, param_label, param_text, split_unit};
+use crate::plot::{LimitLine, LineChart, LineStyle, PALETTE, Series};
+
+/// The parameters whose values differ between `cases`: `speed_kn` first, then deflections
+/// (`*_deg`), then the others, each group in key order.
+pub fn swept_keys(cases: &[&CaseRecord]) -> Vec<String> {
+    let Some(first) = cases.first() else {
+        return Vec::new();
+    };
+    let mut keys: Vec<String> = first
+        .params
+        .keys()
+        .filter(|k| {
+            cases
+                .iter()
+                .any(|c| c.params.get(*k) != first.params.get(*k))
+        })
+        .cloned()
+        .collect();
+    // Keys that only some cases have are swept too.
+    for c in cases {
+        for k in c.params.keys() {
+            if !first.params.contains_key(k) && !keys.contains(k) {
+                keys.push(k.clone());
+            }
+        }
+    }
+    let rank = |k: &str| match k {
+        "speed_kn" => 0,
+        k if k.ends_with("_deg") => 1,
+        _ => 2,
+    };
+    keys.sort_by(|a, b| rank(a).cmp(&rank(b)).then(a.cmp(b)));
+    keys
+}
+
+/// The legend text of a case in a sweep: its swept values, or its id when nothing is swept.
+pub fn case_label(case: &CaseRecord, swept: &[String]) -> String {
+    let parts: Vec<String> = swept
+        .iter()
+        .filter_map(|k| case.params.get(k).map(|v| param_label(k, v)))
+        .collect();
+    if parts.is_empty() {
+        case.id.clone()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// How close a case comes to failing: an error is worst, then a required verdict not reached
+/// or without margin, then the smallest margin relative to its limit.
+fn severity_score(case: &CaseRecord) -> f64 {
+    if case.status == "error" {
+        return f64::NEG_INFINITY;
+    }
+    case.verdicts
+        .iter()
+        .filter(|v| !v.advisory())
+        .map(|v| match (v.margin, v.limit_values().last()) {
+            (Some(m), Some(l)) => m / l.abs().max(1e-9),
+            (Some(m), None) => m,
+            _ => f64::MIN,
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// At most `max` cases that represent a sweep: the one closest to failing (or failed worst),
+/// the first and last of the sweep and the middle one, then the next closest to failing; in
+/// case order.
+pub fn representatives<'a>(cases: &[&'a CaseRecord], max: usize) -> Vec<&'a CaseRecord> {
+    if cases.len() <= max {
+        return cases.to_vec();
+    }
+    let mut by_score: Vec<usize> = (0..cases.len()).collect();
+    by_score.sort_by(|&a, &b| {
+        severity_score(cases[a])
+            .total_cmp(&severity_score(cases[b]))
+            .then(a.cmp(&b))
+    });
+    let n = cases.len();
+    let mut picked: Vec<usize> = Vec::with_capacity(max);
+    for i in [by_score[0], 0, n - 1, n / 2].into_iter().chain(by_score) {
+        if picked.len() == max {
+            break;
+        }
+        if !picked.contains(&i) {
+            picked.push(i);
+        }
+    }
+    picked.sort_unstable();
+    picked.into_iter().map(|i| cases[i]).collect()
+}
+
+fn cmp_values(a: &Value, b: &Value) -> Ordering {
+    match (a.as_f64(), b.as_f64()) {
+        (Some(x), Some(y)) => x.total_cmp(&y),
+        _ => a.to_string().cmp(&b.to_string()),
+    }
+}
+
+/// One case on a sweep plot.
+#[derive(Debug, Clone, Copy)]
+struct Point {
+    /// The primary swept value.
+    x: f64,
+    /// The metric (NaN: not reached).
+    value: f64,
+    /// Failed or not reached.
+    failed: bool,
+    /// The limit of the case, when it evaluated.
+    limit: Option<f64>,
+}
+
+/// A requirement as the sweep plots it.
+struct Plotted<'a> {
+    id: &'a str,
+    metric: &'a str,
+    unit: &'a str,
+    limit_text: &'a str,
+}
+
+/// The sweep figures of a manoeuvre's cases: one per requirement.
+pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figure, String>> {
+    let Some(x_key) = swept.first() else {
+        return Vec::new();
+    };
+    let others = &swept[1..];
+    let group_of = |c: &CaseRecord| -> Vec<Value> {
+        others
+            .iter()
+            .map(|k| c.params.get(k).cloned().unwrap_or(Value::Null))
+            .collect()
+    };
+    let mut groups: Vec<Vec<Value>> = Vec::new();
+    for c in cases {
+        let g = group_of(c);
+        if !groups.contains(&g) {
+            groups.push(g);
+        }
+    }
+    groups.sort_by(|a, b| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| cmp_values(x, y))
+            .find(|o| o.is_ne())
+            .unwrap_or(Ordering::Equal)
+    });
+    // The requirements in order of first appearance.
+    let mut reqs: Vec<Plotted<'_>> = Vec::new();
+    for v in cases.iter().flat_map(|c| c.verdicts.iter()) {
+        if !reqs.iter().any(|r| r.id == v.id) {
+            reqs.push(Plotted {
+                id: &v.id,
+                metric: &v.metric,
+                unit: &v.unit,
+                limit_text: &v.limit_text,
+            });
+        }
+    }
+    reqs.iter()
+        .map(|req| {
+            // The points of each group, sorted by x.
+            let rows: Vec<Vec<Point>> = groups
+                .iter()
+                .map(|g| {
+                    let mut r: Vec<Point> = cases
+                        .iter()
+                        .filter(|c| &group_of(c) == g)
+                        .filter_map(|c| {
+                            let v = c.verdicts.iter().find(|v| v.id == req.id)?;
+                            Some(Point {
+                                x: c.param(x_key).unwrap_or(f64::NAN),
+                                value: v.value.unwrap_or(f64::NAN),
+                                failed: v.status != "pass",
+                                limit: v.limit_values().last().copied(),
+                            })
+                        })
+                        .collect();
+                    r.sort_by(|a, b| a.x.total_cmp(&b.x));
+                    r
+                })
+                .collect();
+            let names: Vec<String> = groups
+                .iter()
+                .map(|g| {
+                    if others.is_empty() {
+                        req.metric.to_string()
+                    } else {
+                        let parts: Vec<String> = others
+                            .iter()
+                            .zip(g)
+                            .map(|(k, v)| param_label(k, v))
+                            .collect();
+                        parts.join(", ")
+                    }
+                })
+                .collect();
+            sweep_figure(&cases[0].manoeuvre, req, x_key, others, &names, &rows)
+        })
+        .collect()
+}
+
+fn sweep_figure(
+    manoeuvre: &str,
+    req: &Plotted<'_>,
+    x_key: &str,
+    others: &[String],
+    names: &[String],
+    rows: &[Vec<Point>],
+) -> Result<Figure, String> {
+    let Plotted {
+        id,
+        metric,
+        unit,
+        limit_text,
+    } = *req;
+    let y_label = if unit.is_empty() || unit == "-" {
+        metric.replace('_', " ")
+    } else {
+        format!("{} [{unit}]", split_unit(metric).0.replace('_', " "))
+    };
+    let mut chart = LineChart::new(
+        format!("{manoeuvre}: {id} {metric} against {}", axis_label(x_key)),
+        axis_label(x_key),
+        y_label,
+    );
+    let all = || rows.iter().flatten();
+    let (x0, x1) = span(all().map(|p| p.x));
+    let (y0, y1) = span(all().flat_map(|p| [p.value, p.limit.unwrap_or(f64::NAN)]));
+    let half = (0.01 * (x1 - x0).max(1e-9), 0.02 * (y1 - y0).max(1e-9));
+    for (k, (name, r)) in names.iter().zip(rows).enumerate() {
+        let line: Vec<(f64, f64)> = r.iter().map(|p| (p.x, p.value)).collect();
+        let marks: Vec<(f64, f64)> = line.iter().copied().filter(|p| p.1.is_finite()).collect();
+        // Past the palette (black is kept for the failures), series are dashed.
+        let style = if k >= PALETTE.len() - 1 {
+            LineStyle::Dashed
+        } else {
+            LineStyle::Solid
+        };
+        let colour = k % (PALETTE.len() - 1);
+        chart = chart
+            .with_series(
+                Series::new(name.clone(), line)
+                    .with_colour(colour)
+                    .with_style(style),
+            )
+            .with_series(Series::new("", diamonds(&marks, half)).with_colour(colour));
+    }
+    let failed: Vec<(f64, f64)> = all()
+        .filter(|p| p.failed && p.value.is_finite())
+        .map(|p| (p.x, p.value))
+        .collect();
+    if !failed.is_empty() {
+        let big = (2.0 * half.0, 2.0 * half.1);
+        chart = chart.with_series(Series::new("failed", diamonds(&failed, big)).with_colour(6));
+    }
+    let limits: Vec<(f64, f64)> = all().filter_map(|p| p.limit.map(|l| (p.x, l))).collect();
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+    if let Some(&(_, l0)) = limits.first() {
+        if limits.iter().all(|l| same(l.1, l0)) {
+            chart
+                .y_limits
+                .push(LimitLine::new(l0, format!("{id} {limit_text}")));
+        } else {
+            // The limit depends on the case (e.g. on L/V): one dashed curve over x.
+            let mut lim = limits;
+            lim.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+            lim.dedup_by(|a, b| a.0 == b.0 && same(a.1, b.1));
+            chart = chart.with_series(
+                Series::new(format!("limit {limit_text}"), lim)
+                    .with_colour(6)
+                    .with_style(LineStyle::Dashed),
+            );
+        }
+    }
+    let mut caption = format!(
+        "{id} ({metric}, limit {limit_text}) against {} for every case of the sweep",
+        axis_label(x_key)
+    );
+    if !others.is_empty() {
+        let keys: Vec<String> = others.iter().map(|k| axis_label(k)).collect();
+        caption.push_str(&format!(", one series per {}", keys.join(" and ")));
+    }
+    if all().any(|p| p.failed) {
+        caption.push_str("; black diamonds: failed or not reached");
+    }
+    let missing = all().filter(|p| !p.value.is_finite()).count();
+    if missing > 0 {
+        caption.push_str(&format!(
+            "; {missing} case(s) without a value (not reached) leave a gap"
+        ));
+    }
+    caption.push('.');
+    render(&chart, SWEEP_H, caption)
+}
+
+/// The fixed (not swept) parameters of a manoeuvre, as `key = value` text.
+pub fn fixed_params(cases: &[&CaseRecord], swept: &[String]) -> Vec<String> {
+    cases.first().map_or(Vec::new(), |c| {
+        c.params
+            .iter()
+            .filter(|(k, _)| !swept.contains(k))
+            .map(|(k, v)| format!("{k} = {}", param_text(v)))
+            .collect()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn case(i: usize, speed: f64, rudder: f64, margin: f64) -> CaseRecord {
+        let v = json!({"index": i, "id": format!("c{i}"), "manoeuvre": "turn", "kind": "turning_circle",
+            "params": {"speed_kn": speed, "rudder_deg": rudder, "depth_m": 100},
+            "outcome": {"kind": "completed"},
+            "verdicts": [{"id": "R1", "metric": "advance_m", "unit": "m", "value": 100.0 - margin,
+                "limit": {"op": "<=", "value": 100.0}, "limit_text": "<= 100 m", "margin": margin,
+                "status": if margin >= 0.0 { "pass" } else { "fail" }, "severity": "required"}]});
+        CaseRecord::from_value(&v).unwrap()
+    }
+
+    #[test]
+    fn speed_is_the_primary_sweep_key() {
+        let cs = [case(0, 4.0, -10.0, 5.0), case(1, 8.0, 10.0, 5.0)];
+        let refs: Vec<&CaseRecord> = cs.iter().collect();
+        assert_eq!(swept_keys(&refs), ["speed_kn", "rudder_deg"]);
+        assert_eq!(
+            case_label(&cs[0], &swept_keys(&refs)),
+            "speed 4 kn, rudder -10 deg"
+        );
+        assert_eq!(fixed_params(&refs, &swept_keys(&refs)), ["depth_m = 100"]);
+    }
+
+    #[test]
+    fn representatives_keep_the_worst_and_the_ends() {
+        let cs: Vec<CaseRecord> = (0..10)
+            .map(|i| {
+                case(
+                    i,
+                    i as f64,
+                    0.0,
+                    if i == 6 { -3.0 } else { 10.0 + i as f64 },
+                )
+            })
+            .collect();
+        let refs: Vec<&CaseRecord> = cs.iter().collect();
+        let ids: Vec<usize> = representatives(&refs, 4).iter().map(|c| c.index).collect();
+        assert_eq!(ids, [0, 5, 6, 9]);
+        assert_eq!(representatives(&refs[..3], 4).len(), 3);
+    }
+
+    #[test]
+    fn a_sweep_plot_per_requirement() {
+        let cs = [
+            case(0, 4.0, -10.0, 5.0),
+            case(1, 8.0, -10.0, -5.0),
+            case(2, 4.0, 10.0, 5.0),
+            case(3, 8.0, 10.0, 5.0),
+        ];
+        let refs: Vec<&CaseRecord> = cs.iter().collect();
+        let figs = sweep_figures(&refs, &swept_keys(&refs));
+        assert_eq!(figs.len(), 1);
+        let f = figs[0].as_ref().unwrap();
+        assert!(
+            f.svg.contains("rudder -10 deg") && f.svg.contains("failed"),
+            "{}",
+            f.title
+        );
+    }
+}
