@@ -33,6 +33,9 @@ enum Command {
     Run(RunArgs),
     /// Combine the output folders of `subsim run --shard K/N` into the outputs of a single run.
     Merge(MergeArgs),
+    /// Render DIR/report.html again from DIR/results.json and the case traces; exits with the
+    /// campaign's code (0 pass, 1 a required criterion failed, 3 a case errored).
+    Report(ReportArgs),
     /// Print the JSON Schema of the campaign format.
     Schema,
 }
@@ -56,6 +59,21 @@ struct RunArgs {
     /// Run the cases whose index i has i mod N = K (K from 0 to N-1).
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
+    /// A previous run's output folder: the report compares every metric with it.
+    #[arg(long, value_name = "OLD_DIR")]
+    baseline: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct ReportArgs {
+    /// Output folder of `subsim run` (holds results.json and cases/).
+    dir: PathBuf,
+    /// A previous run's output folder: the report compares every metric with it.
+    #[arg(long, value_name = "OLD_DIR")]
+    baseline: Option<PathBuf>,
+    /// Date printed on the cover [default: $SOURCE_DATE_EPOCH, else now].
+    #[arg(long)]
+    date: Option<String>,
 }
 
 #[derive(Args)]
@@ -140,6 +158,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench(a),
         Command::Run(a) => run(a),
         Command::Merge(a) => subsim::commands::run::merge(&a.out, &a.shards),
+        Command::Report(a) => report(a),
         Command::Schema => {
             println!("{:#}", subsim::campaign::schema::campaign_schema());
             Ok(0)
@@ -217,6 +236,33 @@ fn run(a: RunArgs) -> Result<u8, CommandError> {
         filter: a.filter,
         list: a.list,
         shard: a.shard,
+        baseline: a.baseline,
     };
     Ok(subsim::commands::run::run_campaign(&opts)?.exit_code)
+}
+
+fn report(a: ReportArgs) -> Result<u8, CommandError> {
+    let t0 = std::time::Instant::now();
+    let opts = subsim::report::ReportOptions {
+        baseline: a.baseline,
+        date: a.date,
+        ..Default::default()
+    };
+    let (path, r) = subsim::report::write_report(&a.dir, &opts)?;
+    for n in &r.notes {
+        eprintln!("note: {n}");
+    }
+    eprintln!(
+        "report: {} ({} sections, {} figures, {} kB) in {:.2} s",
+        path.display(),
+        r.sections,
+        r.figures,
+        r.html.len() / 1024,
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(match (r.errored, r.failed) {
+        (true, _) => 3,
+        (false, true) => 1,
+        _ => 0,
+    })
 }

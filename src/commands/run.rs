@@ -26,6 +26,8 @@ pub struct RunOptions {
     pub list: bool,
     /// `K/N`: run the cases whose index i has i mod N = K.
     pub shard: Option<String>,
+    /// A previous run's output folder for the report's design-iteration section.
+    pub baseline: Option<PathBuf>,
 }
 
 /// What `subsim run` returns: the exit code and the printed summary.
@@ -97,6 +99,10 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         eprintln!("warning: {w}");
     }
     let cases = select(&campaign, opts.filter.as_deref(), shard);
+    // Report (src/report): a bad baseline is bad input, found before any case runs.
+    if let Some(old) = &opts.baseline {
+        crate::report::read_results(old)?;
+    }
     let out = opts.out.clone().unwrap_or_else(|| {
         let stem = opts
             .campaign
@@ -152,6 +158,16 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     };
     write_all(&out, &record, &timings)?;
     print_summary(&record, &results, timings.wall_s, &out);
+    // Report (src/report): rendered from the files just written, not from `results`.
+    let report_opts = crate::report::ReportOptions {
+        baseline: opts.baseline.clone(),
+        ..Default::default()
+    };
+    let (report, rendered) = crate::report::write_report(&out, &report_opts)?;
+    for n in &rendered.notes {
+        eprintln!("note: {n}");
+    }
+    eprintln!("report: {}", report.display());
     Ok(RunReport {
         exit_code: exit_code(&record),
         out,
