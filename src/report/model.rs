@@ -107,7 +107,12 @@ pub struct Section {
     pub swept: Vec<String>,
     pub fixed: Vec<String>,
     pub requirements: Vec<String>,
+    /// The cases listed: all of a small manoeuvre; of a large sweep only those that did not
+    /// pass and those plotted.
     pub cases: Vec<CaseRow>,
+    /// Cases of the manoeuvre, and the passing ones not listed.
+    pub case_count: usize,
+    pub hidden_cases: usize,
     /// Cases whose traces are plotted.
     pub shown: Vec<String>,
     pub figures: Vec<Figure>,
@@ -355,7 +360,8 @@ fn requirement_rows(cases: &[CaseRecord]) -> Vec<RequirementRow> {
                 anchor: anchor(&c.manoeuvre),
                 id: v.id.clone(),
                 source: v.source.clone().unwrap_or_default(),
-                metric: v.metric.clone(),
+                // Break points after underscores for the narrow column.
+                metric: v.metric.replace('_', "_\u{200b}"),
                 limit,
                 value: v.with_unit(v.value),
                 value_sort: sort(v.value),
@@ -422,6 +428,10 @@ fn section(
         }
     }
     let shown_ids: Vec<String> = shown.iter().map(|s| s.case.id.clone()).collect();
+    let listed: Vec<&&CaseRecord> = cases
+        .iter()
+        .filter(|c| cases.len() <= MAX_CASE_ROWS || c.status != "pass" || shown_ids.contains(&c.id))
+        .collect();
     Section {
         name: name.to_string(),
         anchor: anchor(name),
@@ -429,7 +439,9 @@ fn section(
         swept: swept.iter().map(|k| super::record::axis_label(k)).collect(),
         fixed: fixed_params(cases, &swept),
         requirements,
-        cases: cases
+        case_count: cases.len(),
+        hidden_cases: cases.len() - listed.len(),
+        cases: listed
             .iter()
             .map(|c| CaseRow {
                 id: c.id.clone(),
@@ -450,6 +462,9 @@ fn section(
         notes,
     }
 }
+
+/// A section lists every case up to this many; beyond, only those that did not pass.
+pub const MAX_CASE_ROWS: usize = 30;
 
 /// Coefficients shown in the appendix (the linear manoeuvring derivatives and the control
 /// derivatives), where the data set format has them.
@@ -576,4 +591,61 @@ fn appendix(results: &Results, cases: &[CaseRecord]) -> (Appendix, Hull) {
 
 fn triple(v: [f64; 3]) -> String {
     format!("{}, {}, {}", num(v[0]), num(v[1]), num(v[2]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn results(cases: Vec<serde_json::Value>) -> Results {
+        serde_json::from_value(json!({"subsim_version": "0.1.0", "campaign": "c",
+            "campaign_file": "c.yaml", "campaign_sha256": "11", "vessel": "v",
+            "vessel_file": "/nonexistent/v.yaml", "vessel_sha256": "aa", "total_cases": cases.len(),
+            "shard": null, "totals": {}, "manoeuvres": ["turn", "dive"], "cases": cases}))
+        .unwrap()
+    }
+
+    #[test]
+    fn errors_missing_traces_and_bad_records_become_notes() {
+        let r = results(vec![
+            json!({"index": 0, "id": "turn-a", "manoeuvre": "turn", "kind": "turning_circle",
+                "outcome": {"kind": "completed"}, "verdicts": [{"id": "R1", "metric": "advance_m",
+                "unit": "m", "value": 100.0, "limit": {"op": "<=", "value": 279.0},
+                "limit_text": "<= 4.5 L", "margin": 179.0, "status": "pass", "severity": "required"}]}),
+            json!({"index": 1, "id": "dive-a", "manoeuvre": "dive", "kind": "meander",
+                "outcome": {"kind": "error", "message": "no trim"}, "verdicts": [{"id": "R2",
+                "metric": "max_depth_change_m", "unit": "m", "limit_text": "<= 20 m",
+                "status": "not_reached", "severity": "required"}]}),
+            json!("not a case"),
+        ]);
+        let report = build(Path::new("/nonexistent"), &r, None, "today", 4);
+        assert_eq!(report.cover.verdict, "ERROR");
+        assert_eq!((report.cover.pass, report.cover.errors), (1, 1));
+        assert_eq!(report.sections.len(), 2);
+        assert_eq!(report.sections[0].figures.len(), 0);
+        assert_eq!(report.requirements.len(), 2);
+        assert_eq!(report.requirements[0].limit, "<= 4.5 L (<= 279 m)");
+        assert_eq!(report.requirements[1].class, "not-reached");
+        let notes = report.all_notes();
+        assert!(notes.iter().any(|n| n.contains("unreadable")), "{notes:?}");
+        assert!(
+            notes.iter().any(|n| n.starts_with("turn-a: no trace")),
+            "{notes:?}"
+        );
+        assert!(
+            notes
+                .iter()
+                .any(|n| n.starts_with("dive-a: no trace (error: no trim)"))
+        );
+        assert!(
+            notes
+                .iter()
+                .any(|n| n.contains("vessel data set not summarised"))
+        );
+        // Renders, and the same input renders the same page.
+        let page = super::super::template::render(&report).unwrap();
+        assert!(page.contains("dive-a: no trace (error: no trim)"));
+        assert_eq!(page, super::super::template::render(&report).unwrap());
+    }
 }

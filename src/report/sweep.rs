@@ -1,7 +1,8 @@
 //! Swept manoeuvres: which parameters were swept, which few cases represent the sweep in the
 //! trace plots, and the sweep figures: each required metric against the primary swept value
 //! (speed when it is swept, else a deflection, else the first), one series per combination of
-//! the other swept values, with the requirement limit and the failing points marked.
+//! the other swept values (at most [`MAX_SERIES`]), with the requirement limit and the failing
+//! points marked.
 
 use std::cmp::Ordering;
 
@@ -108,6 +109,10 @@ fn cmp_values(a: &Value, b: &Value) -> Ordering {
     }
 }
 
+/// Most series on one sweep plot (one per combination of the other swept values); more are
+/// thinned out evenly.
+pub const MAX_SERIES: usize = 8;
+
 /// One case on a sweep plot.
 #[derive(Debug, Clone, Copy)]
 struct Point {
@@ -155,6 +160,15 @@ pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figu
             .find(|o| o.is_ne())
             .unwrap_or(Ordering::Equal)
     });
+    let total_groups = groups.len();
+    if total_groups > MAX_SERIES {
+        // Evenly spaced over the sorted groups, first and last included.
+        groups = (0..MAX_SERIES)
+            .map(|i| {
+                groups[(i * (total_groups - 1) + (MAX_SERIES - 1) / 2) / (MAX_SERIES - 1)].clone()
+            })
+            .collect();
+    }
     // The requirements in order of first appearance.
     let mut reqs: Vec<Plotted<'_>> = Vec::new();
     for v in cases.iter().flat_map(|c| c.verdicts.iter()) {
@@ -205,7 +219,16 @@ pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figu
                     }
                 })
                 .collect();
-            sweep_figure(&cases[0].manoeuvre, req, x_key, others, &names, &rows)
+            let mut fig = sweep_figure(&cases[0].manoeuvre, req, x_key, others, &names, &rows);
+            if let Ok(f) = &mut fig
+                && total_groups > groups.len()
+            {
+                f.caption.push_str(&format!(
+                    " {} of the {total_groups} combinations are drawn, evenly spaced.",
+                    groups.len()
+                ));
+            }
+            fig
         })
         .collect()
 }
