@@ -51,6 +51,8 @@ pub struct MetricDelta {
     pub relative: String,
     /// |delta| / |old| for sorting (infinite when a value appeared or vanished).
     pub relative_sort: f64,
+    /// delta / |old| as the table's sort key.
+    pub relative_key: String,
 }
 
 /// The design-iteration section.
@@ -194,7 +196,7 @@ fn delta(case: &str, metric: &str, old: &Value, new: &Value) -> Option<MetricDel
         }
         _ => return None,
     };
-    let (relative_sort, delta, relative) = match (o, n) {
+    let (relative_sort, delta, relative, relative_key) = match (o, n) {
         (Some(o), Some(n)) => {
             let d = n - o;
             let rel = if d == 0.0 {
@@ -209,13 +211,19 @@ fn delta(case: &str, metric: &str, old: &Value, new: &Value) -> Option<MetricDel
             } else {
                 "new".to_string()
             };
-            (rel, num(d), rel_text)
+            let key = if rel.is_finite() {
+                format!("{:e}", d / o.abs())
+            } else {
+                "Infinity".to_string()
+            };
+            (rel, num(d), rel_text, key)
         }
-        (None, None) => (0.0, "-".to_string(), "-".to_string()),
+        (None, None) => (0.0, "-".into(), "-".into(), String::new()),
         _ => (
             f64::INFINITY,
-            "-".to_string(),
-            "reached / not reached".to_string(),
+            "-".into(),
+            "reached / not reached".into(),
+            "Infinity".into(),
         ),
     };
     Some(MetricDelta {
@@ -226,6 +234,7 @@ fn delta(case: &str, metric: &str, old: &Value, new: &Value) -> Option<MetricDel
         delta,
         relative,
         relative_sort,
+        relative_key,
     })
 }
 

@@ -449,11 +449,15 @@ fn section(
                 outcome: c.outcome.describe(),
                 status: c.status.to_string(),
                 class: c.class().into(),
-                verdicts: format!(
-                    "{} / {}",
-                    c.verdicts.iter().filter(|v| v.status == "pass").count(),
-                    c.verdicts.len()
-                ),
+                verdicts: if c.verdicts.is_empty() {
+                    "-".to_string()
+                } else {
+                    format!(
+                        "{} / {}",
+                        c.verdicts.iter().filter(|v| v.status == "pass").count(),
+                        c.verdicts.len()
+                    )
+                },
                 shown: shown_ids.contains(&c.id),
             })
             .collect(),

@@ -2,7 +2,7 @@
 //! by name, and the report date.
 //!
 //! `report.html` is the page; it includes `cover.html`, `baseline.html`, `requirements.html`,
-//! `section.html` (once per manoeuvre), `comparison.html`, `appendix.html`, and inlines
+//! `section.html` (once per manoeuvre, with `cases.html`), `comparison.html`, `appendix.html`, and inlines
 //! `report.css` and `sort.js`. Templates whose names end in `.html` are HTML-escaped; the SVGs
 //! are inserted with `| safe` (they come from [`crate::plot`], never from user text: titles and
 //! labels inside them are escaped by plotters).
@@ -15,7 +15,7 @@ use super::ReportError;
 use super::model::Report;
 
 /// The templates, by name.
-pub const TEMPLATES: [(&str, &str); 9] = [
+pub const TEMPLATES: [(&str, &str); 10] = [
     ("report.html", include_str!("../../templates/report.html")),
     ("cover.html", include_str!("../../templates/cover.html")),
     (
@@ -27,6 +27,7 @@ pub const TEMPLATES: [(&str, &str); 9] = [
         include_str!("../../templates/requirements.html"),
     ),
     ("section.html", include_str!("../../templates/section.html")),
+    ("cases.html", include_str!("../../templates/cases.html")),
     (
         "comparison.html",
         include_str!("../../templates/comparison.html"),

@@ -140,7 +140,10 @@ pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Fi
         })
         .fold(0.0, f64::max)
         .max(hull.length);
+    // One case: black hulls stand out from its track; several: each in its case's colour.
+    let single = shown.len() == 1;
     for s in shown {
+        let hull_colour = if single { 6 } else { s.colour };
         let track: Vec<(f64, f64)> = s.samples.iter().map(|p| (p.y0, p.x0)).collect();
         chart = chart
             .with_series(
@@ -148,7 +151,7 @@ pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Fi
             )
             .with_series(
                 Series::new("", hulls(s, hull, HULL_EVERY_S))
-                    .with_colour(s.colour)
+                    .with_colour(hull_colour)
                     .with_style(LineStyle::Dashed),
             );
         if !turning {
