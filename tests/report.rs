@@ -481,3 +481,40 @@ fn chromium_loads_shows_and_prints_the_report() {
         );
     }
 }
+
+#[test]
+fn a_comparison_field_of_a_case_gets_a_reference_section() {
+    let out = tempdir("comparison");
+    run("campaigns/thesis.yaml", &out, &[]);
+    assert!(!read(&out.join("report.html")).contains("id=\"comparisons\""));
+    // What the comparison stage writes into a case of results.json (here against the case's
+    // own trace as the reference file).
+    let path = out.join("results.json");
+    let mut results: serde_json::Value = serde_json::from_str(&read(&path)).unwrap();
+    let reference = out.join("cases/turning-circle/trace.csv");
+    let case = results["cases"]
+        .as_array_mut()
+        .unwrap()
+        .iter_mut()
+        .find(|c| c["id"] == "turning-circle")
+        .unwrap();
+    case["comparison"] = serde_json::json!({
+        "reference_file": reference.display().to_string(), "pass": false,
+        "channels": [
+            {"channel": "psi_deg", "unit": "deg", "max_abs_error": 0.25, "rms_error": 0.1,
+             "worst_t_s": 120.5, "tolerance": 0.5, "pass": true},
+            {"channel": "x0_m", "unit": "m", "max_abs_error": 3.5, "rms_error": 1.2,
+             "worst_t_s": 300, "tolerance": 2, "pass": false}],
+        "overlays": [{"channel": "psi_deg"}, {"channel": "y0"}]});
+    std::fs::write(&path, serde_json::to_string_pretty(&results).unwrap()).unwrap();
+    let o = subsim(&["report", out.to_str().unwrap()], &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = read(&out.join("report.html"));
+    let section = &html[html
+        .find("id=\"comparisons\"")
+        .expect("a comparison section")..];
+    assert!(section.contains("<td>x0_m</td><td>m</td><td class=\"num\">3.5</td>"));
+    assert!(section.contains("turning-circle: psi_deg against the reference"));
+    assert!(section.contains("turning-circle: y0_m against the reference"));
+    assert!(section.contains("<span class=\"status fail\">FAIL</span>"));
+}
