@@ -249,14 +249,10 @@ fn baseline_shows_changed_inputs_new_failures_and_metric_deltas() {
     let deltas = &iteration[iteration.find("<h3>Metric deltas").unwrap()..];
     let rows: Vec<&str> = deltas.split("<tr><td>turn-speed").skip(1).collect();
     assert!(rows.len() > 10, "{}", rows.len());
+    // The sort key of the last cell: the signed relative change.
     let relative = |row: &str| -> f64 {
-        let cells: Vec<&str> = row.split("<td class=\"num\">").collect();
-        let last = cells.last().unwrap();
-        let text = last[..last.find('<').unwrap()]
-            .trim()
-            .trim_end_matches('%')
-            .trim();
-        text.parse::<f64>().unwrap_or(f64::INFINITY).abs()
+        let key = &row[row.rfind("data-sort=\"").unwrap() + 11..];
+        key[..key.find('"').unwrap()].parse::<f64>().unwrap().abs()
     };
     let td = rows
         .iter()

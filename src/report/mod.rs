@@ -10,15 +10,16 @@
 //!    people: the cover, the requirement table (case x requirement), one section per manoeuvre
 //!    in campaign order, the reference comparisons ([`model::Report::comparisons`], filled from
 //!    a case's `comparison` field when the comparison stage wrote one; see [`comparison`]) and
-//!    the appendix (data set summary, solver counters per case).
-//! 2. [`figures`], [`track`] and [`sweep`]: the plots a naval architect expects per manoeuvre
-//!    kind, as inline SVG from [`crate::plot`]: the horizontal track with hull outlines and the
-//!    advance / transfer / tactical-diameter limits, zig-zag angle and rudder with the overshoots
-//!    marked, depth / pitch / planes with the depth limits, speed / rpm / torque, and for a swept
-//!    manoeuvre each required metric against speed (one series per other swept value). Traces
-//!    are read for at most [`ReportOptions::max_traces`] representative cases per manoeuvre and
-//!    every series is decimated to [`figures::MAX_POINTS`] points. A trace that is missing or
-//!    unreadable becomes a note in the report, not a failure.
+//!    the [`appendix`] (data set summary, solver counters per case).
+//! 2. [`figures`], [`track`], [`zigzag`] and [`sweep`]: the plots a naval architect expects
+//!    per manoeuvre kind, as inline SVG from [`crate::plot`]: the horizontal track with hull
+//!    outlines and the advance / transfer / tactical-diameter limits, zig-zag angle and rudder
+//!    with the overshoots marked, depth / pitch / planes with the depth limits, speed / rpm /
+//!    torque, and for a swept manoeuvre each required metric against speed (one series per
+//!    other swept value, at most [`sweep::MAX_SERIES`]). Traces are read for at most
+//!    [`ReportOptions::max_traces`] representative cases per manoeuvre and every series is
+//!    decimated to [`figures::MAX_POINTS`] points. A trace that is missing or unreadable
+//!    becomes a note in the report, not a failure.
 //! 3. [`template`]: the model is the context of the Tera templates in `templates/`, compiled
 //!    into the binary with `include_str!`, so the report needs nothing at run time. The page has
 //!    no external asset and no network access; the only script is a small inline table sorter.
@@ -29,9 +30,13 @@
 //! (campaign and vessel hashes), requirements that newly fail or newly pass, and the metric
 //! deltas sorted by relative change.
 //!
+//! Exit codes: `subsim report` exits with the campaign's code (0, 1 or 3, as `subsim run`), 2
+//! when `results.json` is missing or unreadable (also for `--baseline`).
+//!
 //! The output is deterministic: the same folder and date give the same bytes. The date is
 //! [`ReportOptions::date`], else `SOURCE_DATE_EPOCH` (seconds since 1970, UTC), else the clock.
 
+pub mod appendix;
 pub mod baseline;
 pub mod comparison;
 pub mod figures;
@@ -40,6 +45,7 @@ pub mod record;
 pub mod sweep;
 pub mod template;
 pub mod track;
+pub mod zigzag;
 
 use std::path::{Path, PathBuf};
 
