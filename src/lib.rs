@@ -12,6 +12,7 @@
 //! | reference series: reading, comparison, discrepancy localisation | [`compare`] |
 //! | subcommands of the binary | [`commands`] |
 //! | SVG line charts (verification figures, report) | [`plot`] |
+//! | HTML campaign report from results.json and traces | [`report`] |
 
 pub mod campaign;
 pub mod commands;
@@ -22,4 +23,5 @@ pub mod metrics;
 pub mod output;
 pub mod physics;
 pub mod plot;
+pub mod report;
 pub mod yaml;
