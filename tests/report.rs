@@ -482,7 +482,8 @@ fn chromium_loads_shows_and_prints_the_report() {
 fn a_comparison_field_of_a_case_gets_a_reference_section() {
     let out = tempdir("comparison");
     run("campaigns/thesis.yaml", &out, &[]);
-    assert!(!read(&out.join("report.html")).contains("id=\"comparisons\""));
+    // The thesis campaign compares its open-loop runs with the legacy reference files.
+    assert!(read(&out.join("report.html")).contains("id=\"comparisons\""));
     // What the comparison stage writes into a case of results.json (here against the case's
     // own trace as the reference file).
     let path = out.join("results.json");
@@ -504,7 +505,8 @@ fn a_comparison_field_of_a_case_gets_a_reference_section() {
         "overlays": [{"channel": "psi_deg"}, {"channel": "y0"}]});
     std::fs::write(&path, serde_json::to_string_pretty(&results).unwrap()).unwrap();
     let o = subsim(&["report", out.to_str().unwrap()], &[]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    // The injected comparison fails, and a failed comparison fails the campaign (exit 1).
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let html = read(&out.join("report.html"));
     let section = &html[html
         .find("id=\"comparisons\"")

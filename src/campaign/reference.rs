@@ -92,7 +92,7 @@ fn yes() -> bool {
 /// A validated reference of one manoeuvre.
 #[derive(Debug, Clone)]
 pub struct ReferencePlan {
-    /// The file as given in the campaign (for reports).
+    /// The file, relative to the working directory of the run (for reports).
     pub file: String,
     pub series: ReferenceSeries,
     pub checks: Vec<ChannelCheck>,
@@ -248,7 +248,7 @@ pub fn plan_reference(
     });
     match (series, problems.is_empty()) {
         (Some(series), true) => Ok(ReferencePlan {
-            file: spec.file.value.clone(),
+            file: path.display().to_string(),
             series,
             checks,
             metrics,

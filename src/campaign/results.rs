@@ -29,7 +29,8 @@ pub struct Results {
     pub shard: Option<String>,
     pub totals: serde_json::Value,
     /// Analytic companions of the data set: linear stability criteria, stern-plane reversal
-    /// speed.
+    /// speed (absent in records of older versions).
+    #[serde(default)]
     pub analytic: serde_json::Value,
     /// Manoeuvre names in campaign order (JUnit suites and report sections follow it).
     pub manoeuvres: Vec<String>,

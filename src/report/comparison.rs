@@ -22,7 +22,7 @@ use serde_json::Value;
 
 use super::figures::{Figure, MAX_POINTS, render};
 use super::record::{CaseRecord, num};
-use crate::output::{CHANNELS, Channel, read_trace_csv};
+use crate::output::{CHANNELS, Channel};
 use crate::physics::sample::Sample;
 use crate::plot::{LineChart, LineStyle, Series, decimate};
 
@@ -45,8 +45,26 @@ pub struct ChannelRecord {
     pub max_abs_error: Option<f64>,
     pub rms_error: Option<f64>,
     pub worst_t_s: Option<f64>,
-    pub tolerance: Option<f64>,
+    /// A number, or the comparison stage's `{kind: band, abs}` / `{kind: tube, dy, dt}`.
+    pub tolerance: Option<serde_json::Value>,
     pub pass: Option<bool>,
+}
+
+/// Overlays drawn for a comparison that names none.
+const MAX_DEFAULT_OVERLAYS: usize = 4;
+
+/// A tolerance as the table shows it: `0.5`, `±0.5` (band) or `±0.25, ±1 s` (tube).
+fn tolerance_text(t: Option<&serde_json::Value>) -> String {
+    let f = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), num);
+    match t {
+        None => "-".into(),
+        Some(v) if v.is_number() => f(v),
+        Some(v) => match v["kind"].as_str() {
+            Some("band") => format!("±{}", f(&v["abs"])),
+            Some("tube") => format!("±{}, ±{} s", f(&v["dy"]), f(&v["dt"])),
+            _ => v.to_string(),
+        },
+    }
 }
 
 /// A channel to overlay (other fields are ignored).
@@ -114,13 +132,25 @@ pub fn view(dir: &Path, case: &CaseRecord, raw: &Value) -> Option<ComparisonView
                 max_abs_error: n(c.max_abs_error),
                 rms_error: n(c.rms_error),
                 worst_t_s: n(c.worst_t_s),
-                tolerance: n(c.tolerance),
+                tolerance: tolerance_text(c.tolerance.as_ref()),
                 verdict: v,
                 class,
             }
         })
         .collect();
     let mut figures = Vec::new();
+    // Without an explicit list, overlay the first compared channels.
+    let mut record = record;
+    if record.overlays.is_empty() {
+        record.overlays = record
+            .channels
+            .iter()
+            .take(MAX_DEFAULT_OVERLAYS)
+            .map(|c| OverlayRecord {
+                channel: c.channel.clone(),
+            })
+            .collect();
+    }
     if !record.overlays.is_empty() {
         match overlays(dir, case, &record) {
             Ok(f) => figures = f,
@@ -164,8 +194,10 @@ fn overlays(
 ) -> Result<Vec<Figure>, String> {
     let ours = case.trace(dir)?;
     let path = resolve(dir, &record.reference_file);
-    let reference =
-        read_trace_csv(&path).map_err(|e| format!("{}: reference unreadable: {e}", case.id))?;
+    // Legacy matrix or trace.csv layout, read as the comparison stage read it.
+    let reference = crate::compare::read_reference(&path, None)
+        .map(|series| crate::campaign::reference::reference_samples(&series))
+        .map_err(|e| format!("{}: reference unreadable: {e}", case.id))?;
     let mut figures = Vec::new();
     for o in &record.overlays {
         let Some(ch) = channel(&o.channel) else {
