@@ -43,6 +43,7 @@ manoeuvres:
     requirements:
       - {id: REQ-VZZ-01, metric: first_overshoot_deg, limit: "<= 5 deg", source: "pitch control (design spec 4.1)"}
       - {id: REQ-VZZ-02, metric: first_depth_overshoot_m, limit: "<= 15 m", source: "depth control (design spec 4.2)"}
+      - {id: REQ-VZZ-03, metric: max_depth_change_m, limit: "<= 50 m", source: "depth keeping (design spec 4.2)"}
   - name: meander
     kind: meander
     with: {stern_deg: 5, bow_deg: -10, trim_deg: 5, duration_s: 300}
@@ -55,11 +56,11 @@ manoeuvres:
     with: {stern_deg: 35, bow_deg: -35, counter_after_s: 11, neutral_after_s: 40, duration_s: 300}
     sweep: {speed_kn: [5, 8, 12], depth_m: [100, 150, 250]}
     requirements:
-      - {id: REQ-JAM-01, metric: max_depth_excursion_m, limit: "<= 40 m", source: "safe operating envelope (design spec 5.1)"}
+      - {id: REQ-JAM-01, metric: max_depth_change_m, limit: "<= 40 m", source: "safe operating envelope (design spec 5.1): |depth change| either way"}
       - {id: REQ-JAM-02, metric: max_abs_theta_deg, limit: "<= 25 deg", source: "safe operating envelope (design spec 5.2)"}
   - name: hydroplane-jam
     kind: hydroplane_failure
     with: {jammed_plane: 3, jam_deg: 35, counter_after_s: 11, neutral_after_s: 40, duration_s: 300}
     sweep: {speed_kn: [5, 8, 12], depth_m: [100, 250]}
     requirements:
-      - {id: REQ-HPJ-01, metric: max_depth_excursion_m, limit: "<= 40 m", source: "safe operating envelope (design spec 5.3)"}
+      - {id: REQ-HPJ-01, metric: max_depth_change_m, limit: "<= 40 m", source: "safe operating envelope (design spec 5.3): |depth change| either way"}
