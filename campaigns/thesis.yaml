@@ -49,7 +49,7 @@ manoeuvres:
     kind: control_system_failure
     with: {speed_kn: 5, depth_m: 100, stern_deg: 35, bow_deg: -35, counter_after_s: 11, neutral_after_s: 40}
     requirements:
-      - {id: THESIS-CSF-DEPTH, metric: max_depth_excursion_m, limit: "<= 10 m", source: "thesis Sec 7.2: 7 m margin to the 107 m limit"}
+      - {id: THESIS-CSF-DEPTH, metric: max_depth_m, limit: "<= 110 m", source: "thesis Sec 7.2: deepest point 107 m after the jam at 100 m"}
   - name: hydroplane-failure       # Sec 7.3
     kind: hydroplane_failure
     with: {speed_kn: 5, depth_m: 100, jammed_plane: 3, jam_deg: 35, counter_after_s: 11, neutral_after_s: 40}
