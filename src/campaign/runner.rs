@@ -33,6 +33,8 @@ pub struct CaseResult {
     pub manoeuvre: String,
     pub kind: String,
     pub params: Map<String, Value>,
+    /// The run settings of the case (duration, sampling, solver, model switches).
+    pub settings: Value,
     /// `completed`, `surfaced`, `depth_limit`, `diverged`, or `error` (could not run).
     pub outcome: CaseOutcome,
     pub metrics: Metrics,
@@ -163,6 +165,14 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
         manoeuvre: plan.name.clone(),
         kind: plan.kind.clone(),
         params: case.params.clone(),
+        settings: serde_json::json!({
+            "duration_s": case.duration_s,
+            "sample_s": case.sample_s,
+            "rtol": case.rtol,
+            "fixed_step_s": case.fixed_step_s,
+            "cross_flow": case.cross_flow,
+            "vortex": case.vortex,
+        }),
         outcome: CaseOutcome::Error {
             message: String::new(),
         },
