@@ -443,10 +443,11 @@ fn chromium_loads_shows_and_prints_the_report() {
             "section {name} does not start a page: {firsts:#?}"
         );
     }
-    // Pages with figures rendered to pixels are not blank.
+    // Every page rendered to pixels shows something, and most pages carry a figure or a table
+    // (darker on average than a page of a few lines of text).
     let prefix = out.join("page");
     let o = Command::new(pdftoppm)
-        .args(["-r", "30", "-png", "-f", "8", "-l", "9"])
+        .args(["-r", "20", "-png"])
         .arg(&pdf)
         .arg(&prefix)
         .output()
@@ -463,19 +464,28 @@ fn chromium_loads_shows_and_prints_the_report() {
         })
         .collect();
     rendered.sort();
-    assert_eq!(rendered.len(), 2);
-    for p in rendered {
-        let (mean, var) = png_stats(&p);
+    assert_eq!(rendered.len(), pages, "one PNG per PDF page");
+    let mut dense = 0;
+    for p in &rendered {
+        let (mean, var) = png_stats(p);
         println!(
             "{}: mean luminance {mean:.1}, variance {var:.0}",
             p.display()
         );
         assert!(
-            var > 100.0 && mean < 252.0,
-            "{}: mean {mean}, variance {var}",
+            var > 10.0,
+            "{}: blank page (mean {mean}, variance {var})",
             p.display()
         );
+        if var > 100.0 && mean < 252.0 {
+            dense += 1;
+        }
     }
+    assert!(
+        2 * dense >= rendered.len(),
+        "only {dense} of {} pages carry figures or tables",
+        rendered.len()
+    );
 }
 
 #[test]
