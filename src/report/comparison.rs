@@ -252,7 +252,9 @@ mod tests {
         let v = view(Path::new("/nonexistent"), &case, &raw).unwrap();
         assert_eq!(v.verdict, "FAIL");
         assert_eq!(v.channels[0].max_abs_error, "1.5");
-        assert!(v.notes.is_empty());
+        assert_eq!(v.channels[0].tolerance, "1");
+        // No overlay list: the compared channel is overlaid, and the missing trace is a note.
+        assert_eq!(v.notes.len(), 1, "{:?}", v.notes);
         let plain = serde_json::json!({"id": "c"});
         assert!(view(Path::new("."), &case, &plain).is_none());
     }
