@@ -55,6 +55,8 @@ fn simulate_writes_trace_mcap_and_run_record() {
     assert_eq!(run["outcome"]["kind"], "completed");
     assert!(run["counters"]["rhs_evals"].as_u64().unwrap() > 100);
     assert_eq!(run["vessel_sha256"].as_str().unwrap().len(), 64);
+    // The shipped data set gives every coefficient: none is defaulted.
+    assert_eq!(run["defaulted_coefficients"], serde_json::json!([]));
     assert!((run["initial_rpm"].as_f64().unwrap() - 49.8755731).abs() < 1e-6);
     let mcap = std::fs::read(out.join("trace.mcap")).unwrap();
     assert!(mcap.starts_with(b"\x89MCAP0\r\n"));

@@ -158,6 +158,8 @@ pub struct RunRecord<'a> {
     pub vessel_name: &'a str,
     pub vessel_file: String,
     pub vessel_sha256: &'a str,
+    /// Hydrodynamic coefficients absent from the vessel file, taken as 0.
+    pub defaulted_coefficients: &'a [String],
     pub inputs: &'a SimulateOptions,
     pub schedule: &'a [ScheduleStepSpec],
     pub model: ModelOptions,
@@ -418,6 +420,7 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
         vessel,
         warnings,
         sha256,
+        defaulted,
         ..
     } = load_vessel(&opts.vessel).map_err(|e| input(e.to_string()))?;
     let schedule = match &opts.schedule {
@@ -487,6 +490,7 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
         vessel_name: &vessel.data.name,
         vessel_file: opts.vessel.display().to_string(),
         vessel_sha256: &sha256,
+        defaulted_coefficients: &defaulted,
         inputs: opts,
         schedule: &schedule,
         model: setup.options,
