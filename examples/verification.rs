@@ -14,6 +14,10 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use subsim::compare::{
+    ANGLE_TOL_DEG, POS_TOL_FRACTION, POS_TOL_MIN_M, RPM_TOL, TraceAgreement as Errors, U_TOL_MPS,
+    trace_agreement,
+};
 use subsim::manoeuvre::thesis::{ThesisRun, thesis_run};
 use subsim::output::read_trace_csv;
 use subsim::physics::sample::Sample;
@@ -26,13 +30,6 @@ const MAX_POINTS: usize = 600;
 const WIDTH: u32 = 720;
 const HEIGHT: u32 = 380;
 
-/// Tolerances of the core issue.
-const POS_TOL_MIN_M: f64 = 1.0;
-const POS_TOL_FRACTION: f64 = 0.005;
-const ANGLE_TOL_DEG: f64 = 0.25;
-const U_TOL_MPS: f64 = 0.01;
-const RPM_TOL: f64 = 0.2;
-
 /// One run of subsim beside its reference series.
 struct Pair {
     linear: bool,
@@ -44,88 +41,6 @@ impl Pair {
     fn name(&self, run: ThesisRun) -> String {
         format!("{}{}", run.id(), if self.linear { "_linear" } else { "" })
     }
-}
-
-/// Largest errors of one run.
-struct Errors {
-    samples: usize,
-    distance_m: f64,
-    position_m: f64,
-    /// Largest (error - allowed) over the samples; <= 0 passes.
-    position_excess_m: f64,
-    angle_deg: f64,
-    angle_where: String,
-    u_mps: f64,
-    rpm: f64,
-    /// (t, position error) per sample.
-    position_trace: Vec<(f64, f64)>,
-}
-
-impl Errors {
-    fn pass(&self) -> bool {
-        self.position_excess_m <= 0.0
-            && self.angle_deg <= ANGLE_TOL_DEG
-            && self.u_mps <= U_TOL_MPS
-            && self.rpm <= RPM_TOL
-    }
-}
-
-const ANGLE_NAMES: [&str; 8] = ["phi", "theta", "psi", "d1", "d2", "d3", "d4", "db"];
-
-fn angles(s: &Sample) -> [f64; 8] {
-    [
-        s.phi, s.theta, s.psi, s.delta[0], s.delta[1], s.delta[2], s.delta[3], s.delta_b,
-    ]
-}
-
-fn compare(p: &Pair) -> Result<Errors, String> {
-    if p.sim.len() != p.reference.len() {
-        return Err(format!(
-            "{} samples from subsim, {} in the reference",
-            p.sim.len(),
-            p.reference.len()
-        ));
-    }
-    let mut e = Errors {
-        samples: p.sim.len(),
-        distance_m: 0.0,
-        position_m: 0.0,
-        position_excess_m: f64::NEG_INFINITY,
-        angle_deg: 0.0,
-        angle_where: String::new(),
-        u_mps: 0.0,
-        rpm: 0.0,
-        position_trace: Vec::with_capacity(p.sim.len()),
-    };
-    let mut prev: Option<&Sample> = None;
-    for (s, r) in p.sim.iter().zip(&p.reference) {
-        if (s.t - r.t).abs() > 1e-9 {
-            return Err(format!("time grids differ: {} s vs {} s", s.t, r.t));
-        }
-        if let Some(q) = prev {
-            e.distance_m += dist(r, q);
-        }
-        prev = Some(r);
-        let dp = dist(s, r);
-        let allowed = (POS_TOL_FRACTION * e.distance_m).max(POS_TOL_MIN_M);
-        e.position_excess_m = e.position_excess_m.max(dp - allowed);
-        e.position_m = e.position_m.max(dp);
-        e.position_trace.push((s.t, dp));
-        for (k, (a, b)) in angles(s).into_iter().zip(angles(r)).enumerate() {
-            let d = (a - b).abs().to_degrees();
-            if d > e.angle_deg {
-                e.angle_deg = d;
-                e.angle_where = format!("{} at {} s", ANGLE_NAMES[k], s.t);
-            }
-        }
-        e.u_mps = e.u_mps.max((s.u - r.u).abs());
-        e.rpm = e.rpm.max((s.n - r.n).abs());
-    }
-    Ok(e)
-}
-
-fn dist(a: &Sample, b: &Sample) -> f64 {
-    ((a.x0 - b.x0).powi(2) + (a.y0 - b.y0).powi(2) + (a.z0 - b.z0).powi(2)).sqrt()
 }
 
 /// A channel to plot against time.
@@ -330,7 +245,8 @@ fn run() -> Result<bool, String> {
                 sim: simulate(&vessel, run, linear)?,
                 reference,
             };
-            let e = compare(&pair).map_err(|e| format!("{}: {e}", pair.name(run)))?;
+            let e = trace_agreement(&pair.sim, &pair.reference)
+                .map_err(|e| format!("{}: {e}", pair.name(run)))?;
             all_pass &= e.pass();
             rows.push((pair.name(run), row(&e)));
             pairs.push(pair);

@@ -22,12 +22,17 @@
 //! Nothing here panics on file input or numerics: reading errors name file, line and column;
 //! comparison errors name the channel; a failed run during localisation is an infinite residual.
 
+mod agreement;
 mod legacy;
 mod localise;
 mod series;
 mod units;
 mod verdict;
 
+pub use agreement::{
+    ANGLE_NAMES, ANGLE_TOL_DEG, POS_TOL_FRACTION, POS_TOL_MIN_M, RPM_TOL, TraceAgreement,
+    U_TOL_MPS, angles, trace_agreement,
+};
 pub use legacy::{ReferenceError, parse_legacy, read_legacy, read_reference};
 pub use localise::{
     Candidate, FACTOR_RANGE, GOLDEN_EVALUATIONS, LocaliseError, Variant, VariantError, apply,
