@@ -1,11 +1,11 @@
 //! Verification figures and error table: subsim against the reference series of an independent
-//! implementation of MODEL.md (`reference/flipper_topolino/`).
+//! implementation of docs/model.md (`reference/flipper_topolino/`).
 //!
 //! ```text
 //! cargo run --release --example verification
 //! ```
 //!
-//! For each open-loop thesis run (MODEL.md Sec. 14), with and without cross-flow drag and sail
+//! For each open-loop thesis run (docs/model.md Sec. 14), with and without cross-flow drag and sail
 //! vortex (`_linear`), it runs subsim on the inputs of `subsim::manoeuvre::thesis`, reads the
 //! reference CSV, compares every 0.5 s sample as `tests/reference.rs` does, writes SVG overlays
 //! (subsim solid, reference dashed) into `docs/figures/`, and prints a markdown table of the

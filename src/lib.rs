@@ -1,5 +1,5 @@
 //! subsim: a declarative test-campaign runner over a 6-DOF submarine manoeuvring simulator
-//! (S. Thune, *Simulation of Submarine Manoeuvring*, KTH 2015, as restated in MODEL.md).
+//! (S. Thune, *Simulation of Submarine Manoeuvring*, KTH 2015, as restated in docs/model.md).
 //!
 //! Data flows one way:
 //!

@@ -1,4 +1,4 @@
-//! The vessel data-file loader against the shipped data set and the check values of MODEL.md,
+//! The vessel data-file loader against the shipped data set and the check values of docs/model.md,
 //! and one bad file per kind of error (DATASET.md Sec. 5).
 //!
 //! Most bad files are the shipped file with one small edit, so that each test shows exactly the
@@ -100,7 +100,7 @@ fn find<'d>(list: &'d [Diagnostic], path: &str) -> &'d Diagnostic {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The shipped data set and the check values of MODEL.md
+// The shipped data set and the check values of docs/model.md
 
 #[test]
 fn shipped_data_set_loads_cleanly_with_its_metadata() {

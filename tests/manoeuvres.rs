@@ -1,5 +1,5 @@
 //! Every manoeuvre kind end to end on Flipper Topolino: read from `--set` pairs or YAML, prepared,
-//! simulated. Closed-loop switch times against MODEL.md Sec. 14, the open-loop kinds against the
+//! simulated. Closed-loop switch times against docs/model.md Sec. 14, the open-loop kinds against the
 //! thesis runs that `tests/reference.rs` checks against the reference series, the neutral level
 //! flight, validity limits and the error messages a user sees.
 
@@ -231,7 +231,7 @@ fn open_loop_kinds_reproduce_the_thesis_runs() {
 fn horizontal_zigzag_switches_at_the_reference_times() {
     let v = flipper();
     let (summary, samples) = run(&v, "zigzag", ZIGZAG_10_10, 400.0);
-    // MODEL.md Sec. 14 zigzag_horizontal. Measured: 21.6084, 80.7267, 151.0238, 224.0465,
+    // docs/model.md Sec. 14 zigzag_horizontal. Measured: 21.6084, 80.7267, 151.0238, 224.0465,
     // 297.9024, 371.8643 s.
     let want = [21.61, 80.73, 151.02, 224.05, 297.90, 371.86];
     assert_times(&event_times(&summary), &want, 0.05);
@@ -242,7 +242,7 @@ fn horizontal_zigzag_switches_at_the_reference_times() {
 
     // The heading change is measured from the start heading: the same switches heading east,
     // to the integration accuracy (x0 and y0 differ, so the step sizes do; measured up to
-    // 1.2e-4 s; MODEL.md Sec. 13.1 gives 1 ms as the scale of tolerance effects on event times).
+    // 1.2e-4 s; docs/model.md Sec. 13.1 gives 1 ms as the scale of tolerance effects on event times).
     let mut east = ZIGZAG_10_10.to_vec();
     east.push(("heading_deg", "90"));
     let (summary_east, _) = run(&v, "zigzag", &east, 400.0);
@@ -259,7 +259,7 @@ fn vertical_zigzag_switches_at_the_reference_times() {
         ("switch_deg", "5"),
     ];
     let (summary, samples) = run(&v, "zigzag", &p, 200.0);
-    // MODEL.md Sec. 14 zigzag_vertical. Measured: 26.2941, 66.1746, 107.6725, 150.4599,
+    // docs/model.md Sec. 14 zigzag_vertical. Measured: 26.2941, 66.1746, 107.6725, 150.4599,
     // 192.1192 s.
     let want = [26.29, 66.17, 107.67, 150.46, 192.12];
     assert_times(&event_times(&summary), &want, 0.05);
@@ -323,7 +323,7 @@ fn meander_resets_the_planes_once_at_the_reference_time() {
         ("trim_deg", "5"),
     ];
     let (summary, samples) = run(&v, "meander", &p, 200.0);
-    // MODEL.md Sec. 14: t = 23.28 s. Measured: 23.2791 s.
+    // docs/model.md Sec. 14: t = 23.28 s. Measured: 23.2791 s.
     assert_times(&event_times(&summary), &[23.279], 0.005);
     let before = at(&samples, 23.0);
     assert!(before.theta.to_degrees() < -4.5 && before.theta.to_degrees() > -5.0);
@@ -429,7 +429,7 @@ fn port_and_starboard_turning_circles_mirror_each_other() {
     };
     let (psi_s, lo_s, hi_s) = turn("-20");
     let (psi_p, lo_p, hi_p) = turn("20");
-    // Negative rudder: starboard turn, psi grows and the boat moves to +y0 (MODEL.md Sec. 1.3).
+    // Negative rudder: starboard turn, psi grows and the boat moves to +y0 (docs/model.md Sec. 1.3).
     assert!(
         psi_s > 180.0 && lo_s > -1.0,
         "starboard: psi {psi_s}, y0 {lo_s}..{hi_s}"

@@ -176,15 +176,13 @@ fn an_abandoned_run_leaves_no_trace_files() {
     assert!(listing(&dir).is_empty(), "{:?}", listing(&dir));
 }
 
-/// The shared reference series (`../shared/reference/*.csv`, 6 significant digits) load with the
-/// trace reader, sit on the 0.5 s grid of MODEL.md Sec. 13.3, and survive a rewrite unchanged.
+/// The reference series of the repository (`reference/flipper_topolino/*.csv`, 6 significant
+/// digits) load with the trace reader, sit on the 0.5 s grid of docs/model.md Sec. 13.3, and survive a rewrite unchanged.
 #[test]
 fn reference_series_load_and_round_trip() {
-    let ref_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference");
-    let Ok(entries) = std::fs::read_dir(&ref_dir) else {
-        eprintln!("skipped: no reference directory at {}", ref_dir.display());
-        return;
-    };
+    let ref_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/flipper_topolino");
+    let entries = std::fs::read_dir(&ref_dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", ref_dir.display()));
     let mut files: Vec<PathBuf> = entries
         .filter_map(Result::ok)
         .map(|e| e.path())

@@ -1,4 +1,4 @@
-//! Verification against the reference time series of an independent implementation of MODEL.md
+//! Verification against the reference time series of an independent implementation of docs/model.md
 //! (`reference/flipper_topolino/*.csv`, copied from the shared reference set), at every common
 //! 0.5 s sample, with the tolerances of the core issue: position within max(1 m, 0.5 % of the
 //! distance run), angles within 0.25 deg, u within 0.01 m/s, rpm within 0.2.

@@ -1,5 +1,5 @@
 //! Reproduce the thesis: every figure of `reference/flipper_topolino/thesis_reported.yaml` from
-//! the runs of `campaigns/thesis.yaml` (MODEL.md Sec. 14 inputs), within the stated tolerance of
+//! the runs of `campaigns/thesis.yaml` (docs/model.md Sec. 14 inputs), within the stated tolerance of
 //! the independent reference implementation's value.
 
 use std::path::PathBuf;

@@ -12,7 +12,7 @@ use crate::metrics::{MetricValue, named};
 /// One quantity of the table.
 #[derive(Debug, Clone, Serialize)]
 pub struct ThesisRow {
-    /// MODEL.md Sec. 14 identifier (`turning_circle`).
+    /// docs/model.md Sec. 14 identifier (`turning_circle`).
     pub manoeuvre: String,
     pub quantity: String,
     /// The thesis's figure (number, list or null).
@@ -27,7 +27,7 @@ pub struct ThesisRow {
     pub reached: bool,
 }
 
-/// The campaign manoeuvre name of a MODEL.md identifier (`control_failure` -> `control-failure`).
+/// The campaign manoeuvre name of a docs/model.md identifier (`control_failure` -> `control-failure`).
 pub fn manoeuvre_name(id: &str) -> String {
     id.replace('_', "-")
 }

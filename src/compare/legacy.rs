@@ -1,7 +1,7 @@
 //! Reading reference files: the legacy simulator's whitespace matrix and subsim's own trace CSV,
 //! both into a [`ReferenceSeries`].
 //!
-//! Legacy layout (thesis Sec. 6, MODEL.md Sec. 12): one row per sample, 24 whitespace-separated
+//! Legacy layout (thesis Sec. 6, docs/model.md Sec. 12): one row per sample, 24 whitespace-separated
 //! numbers in the order of [`LEGACY_COLUMNS`]
 //! (`t x0 y0 z0 psi d1 d2 d3 d4 u v phi ds dr V -psi -ds beta theta r db Q n J`). The units come
 //! from a `#` header line naming every column with its unit in brackets

@@ -33,9 +33,9 @@ use crate::physics::vessel::{DeriveError, Vessel, VesselData};
 pub enum Variant {
     /// The data set and options as given; [`localise`] runs it once for the baseline.
     Unmodified,
-    /// Cross-flow drag off (Cd = 0, MODEL.md Sec. 6).
+    /// Cross-flow drag off (Cd = 0, docs/model.md Sec. 6).
     CrossFlowOff,
-    /// Sail vortex lift off (Cl = 0, MODEL.md Sec. 7).
+    /// Sail vortex lift off (Cl = 0, docs/model.md Sec. 7).
     VortexOff,
     /// One hydrodynamic coefficient (data-set key such as `X_dsds`) multiplied by `factor`. As a
     /// [`localise`] candidate the factor is ignored: it is what the search finds.
@@ -68,7 +68,7 @@ impl fmt::Display for Variant {
 pub enum VariantError {
     #[error("`{0}` is not a hydrodynamic coefficient key of the data-set format")]
     UnknownCoefficient(String),
-    #[error("`{0}` does not enter the model (MODEL.md Sec. 4.7), scaling it changes nothing")]
+    #[error("`{0}` does not enter the model (docs/model.md Sec. 4.7), scaling it changes nothing")]
     NotInModel(String),
     #[error("`{key}`: scale factor {factor} is not a finite number")]
     InvalidFactor { key: String, factor: f64 },

@@ -164,7 +164,7 @@ impl FromStr for Unit {
     }
 }
 
-/// One column of the legacy layout (thesis Sec. 6, MODEL.md Sec. 12).
+/// One column of the legacy layout (thesis Sec. 6, docs/model.md Sec. 12).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LegacyColumn {
     /// Name as the legacy header spells it (`psi`, `-psi`, `d1`).

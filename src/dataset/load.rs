@@ -78,7 +78,7 @@ fn invalid_summary(file: &str, diagnostics: &[Diagnostic]) -> String {
 pub struct LoadedVessel {
     /// The validated data set with every derived quantity.
     pub vessel: Vessel,
-    /// Warnings (DATASET.md Sec. 5): reported, loading continued.
+    /// Warnings (docs/vessel-format.md Sec. 5): reported, loading continued.
     pub warnings: Vec<Diagnostic>,
     /// Hydrodynamic keys absent from the file, defaulted to 0, in the order of the key table.
     pub defaulted: Vec<String>,

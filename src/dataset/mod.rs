@@ -1,4 +1,4 @@
-//! The vessel data-file loader: YAML in the format of DATASET.md (`docs/vessel-format.md` for
+//! The vessel data-file loader: YAML in the format of docs/vessel-format.md (`docs/vessel-format.md` for
 //! users) -> a validated [`Vessel`](crate::physics::vessel::Vessel).
 //!
 //! ```no_run
@@ -17,7 +17,7 @@
 //! 1. `tree`: the text is parsed (serde-saphyr) into a tree of nodes that keep their positions.
 //!    Only a YAML syntax error stops here, since nothing after it can be trusted.
 //! 2. `read`: the tree is walked section by section; structure and types are checked
-//!    (DATASET.md Sec. 5 rules 1-2: unknown keys with the nearest valid name, missing required
+//!    (docs/vessel-format.md Sec. 5 rules 1-2: unknown keys with the nearest valid name, missing required
 //!    keys, duplicate keys, strings or `.nan` where numbers belong, ...), and the values are
 //!    assembled in SI units (degrees converted to radians here, once; rpm stay rpm).
 //! 3. `validate`: the value rules 3-7 (ranges, geometry, inertia, self-propulsion, consistency

@@ -1,4 +1,4 @@
-//! Pass 1: walk the tree section by section (DATASET.md Sec. 3), check structure and types
+//! Pass 1: walk the tree section by section (docs/vessel-format.md Sec. 3), check structure and types
 //! (Sec. 5 rules 1-2) and assemble [`VesselData`] in SI units.
 //!
 //! The reading code is the key table: every key a section may hold is looked up here, and
@@ -19,7 +19,7 @@ use super::walk::{
     Diagnostics, MapReader, boolean, check_keys, finite, integer, list, nearest, string,
 };
 
-/// The top-level sections, in file order (DATASET.md Sec. 1).
+/// The top-level sections, in file order (docs/vessel-format.md Sec. 1).
 pub(crate) const SECTIONS: &[&str] = &[
     "vessel",
     "environment",

@@ -1,7 +1,7 @@
 //! The YAML document as a tree of nodes that keep their source position.
 //!
 //! serde stops at the first error, but a data file must report all of its problems at once
-//! (DATASET.md Sec. 5). So the file is first deserialized into this schema-free tree, each node
+//! (docs/vessel-format.md Sec. 5). So the file is first deserialized into this schema-free tree, each node
 //! wrapped in serde-saphyr's [`Spanned`], and the loader then walks the tree with its own checks.
 
 use std::fmt;

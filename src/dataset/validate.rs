@@ -1,4 +1,4 @@
-//! Pass 2: the value rules of DATASET.md Sec. 5 (rules 3-7) and its two warnings.
+//! Pass 2: the value rules of docs/vessel-format.md Sec. 5 (rules 3-7) and its two warnings.
 //!
 //! Every rule is checked only when all the values it needs were read correctly in pass 1
 //! ([`Read::all_read`]), so that a missing or ill-typed value is reported once, by pass 1, and not
@@ -233,7 +233,7 @@ impl Checker<'_, '_> {
                     at,
                     &path,
                     format!(
-                        "the diagonal entry A[{i}][{i}] = {formula} = {:.6e} of the inertia matrix (MODEL.md Sec. 3.1) must be > 0",
+                        "the diagonal entry A[{i}][{i}] = {formula} = {:.6e} of the inertia matrix (docs/model.md Sec. 3.1) must be > 0",
                         a[(i, i)]
                     ),
                 );
@@ -247,7 +247,7 @@ impl Checker<'_, '_> {
                 at,
                 "hydrodynamics",
                 format!(
-                    "the inertia matrix A (MODEL.md Sec. 3.1){} must have a positive definite symmetric part (A + A^T)/2, whose smallest eigenvalue is {:.6e}: check the acceleration derivatives (*_dot)",
+                    "the inertia matrix A (docs/model.md Sec. 3.1){} must have a positive definite symmetric part (A + A^T)/2, whose smallest eigenvalue is {:.6e}: check the acceleration derivatives (*_dot)",
                     if singular { " is singular; it" } else { "" },
                     smallest_eigenvalue6(&symmetric)
                 ),
@@ -255,7 +255,7 @@ impl Checker<'_, '_> {
         }
     }
 
-    /// Rule 6: resistance, and a bracketed self-propulsion advance ratio (MODEL.md Sec. 8.2).
+    /// Rule 6: resistance, and a bracketed self-propulsion advance ratio (docs/model.md Sec. 8.2).
     fn self_propulsion(&mut self) {
         self.check(
             "hydrodynamics.X_uu",
@@ -285,7 +285,7 @@ impl Checker<'_, '_> {
                 at,
                 "propeller.kt",
                 format!(
-                    "no self-propulsion point: f(J) = KT(J) - c_sp J^2 must have f(0.001) > 0 > f(2) (MODEL.md Sec. 8.2), found f(0.001) = {f_lo:.6e}, f(2) = {f_hi:.6e} with c_sp = {c_sp:.6e}"
+                    "no self-propulsion point: f(J) = KT(J) - c_sp J^2 must have f(0.001) > 0 > f(2) (docs/model.md Sec. 8.2), found f(0.001) = {f_lo:.6e}, f(2) = {f_hi:.6e} with c_sp = {c_sp:.6e}"
                 ),
             );
         }
@@ -376,7 +376,7 @@ fn unused_keys(r: &Read, warnings: &mut Diagnostics) {
             warnings.push(
                 at,
                 &path,
-                format!("is {v}, but the model does not use this term (MODEL.md Sec. 4.7): it is ignored"),
+                format!("is {v}, but the model does not use this term (docs/model.md Sec. 4.7): it is ignored"),
             );
         }
     }

@@ -1,6 +1,6 @@
-//! Acceleration (thesis Sec. 6.3, MODEL.md Sec. 14 `acceleration`): from the start speed
+//! Acceleration (thesis Sec. 6.3, docs/model.md Sec. 14 `acceleration`): from the start speed
 //! (default at rest) the shaft is ordered to `rpm`, its speed limited by `max_rpm_rate` and the
-//! torque limit `max_torque_knm` (MODEL.md Sec. 10); the planes hold the datum.
+//! torque limit `max_torque_knm` (docs/model.md Sec. 10); the planes hold the datum.
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Planned};

@@ -1,4 +1,4 @@
-//! Control-system failure (thesis Sec. 7.2, MODEL.md Sec. 14 `control_failure`): at t = 0 the
+//! Control-system failure (thesis Sec. 7.2, docs/model.md Sec. 14 `control_failure`): at t = 0 the
 //! stern and bow planes jam at `stern_deg` and `bow_deg`; after `counter_after_s` the crew has
 //! them at the opposite angles (the counter manoeuvre); after `neutral_after_s` they return to
 //! the datum. The jam and counter angles are absolute (a jammed plane is where it is, whatever

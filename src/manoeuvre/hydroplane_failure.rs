@@ -1,4 +1,4 @@
-//! Hydroplane failure (thesis Sec. 7.3, MODEL.md Sec. 14 `hydroplane_failure`, decision 35): at
+//! Hydroplane failure (thesis Sec. 7.3, docs/model.md Sec. 14 `hydroplane_failure`, decision 35): at
 //! t = 0 one stern plane jams at `jam_deg`; after `counter_after_s` the other three stern planes
 //! are put to the negative of the jammed one; after `neutral_after_s` all four, the jammed one
 //! included, return to the datum. The jam and counter angles are absolute (a jammed plane is
@@ -17,7 +17,7 @@ manoeuvre_spec! {
     "hydroplane_failure" => pub struct HydroplaneFailure {
         /// Approach speed [kn].
         pub speed_kn: f64,
-        /// The stern plane that jams, 1-4 (delta1..delta4 of MODEL.md Sec. 1.4).
+        /// The stern plane that jams, 1-4 (delta1..delta4 of docs/model.md Sec. 1.4).
         pub jammed_plane: u8,
         /// Jam angle of that plane [deg] (absolute).
         pub jam_deg: f64,

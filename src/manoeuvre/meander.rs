@@ -1,4 +1,4 @@
-//! Meander (thesis Sec. 7.1, MODEL.md Sec. 14 `meander`, decision 34): stern planes to
+//! Meander (thesis Sec. 7.1, docs/model.md Sec. 14 `meander`, decision 34): stern planes to
 //! `stern_deg` and bow planes to `bow_deg` at t = 0; when the pitch change from the start first
 //! reaches `trim_deg` in magnitude, every plane returns to the datum. The return is the zero
 //! crossing of g = trim - |theta - theta(0)|, located on the dense output.

@@ -23,7 +23,7 @@
 //!
 //! Every kind also takes the start keys of [`start`] (`depth_m`, `heading_deg`, `initial_rpm`,
 //! `start_trim`, `surface_limit_m`, `depth_limit_m`). Times are from the start of the run; the
-//! duration is a run setting ([`RunSettings`]), not a manoeuvre key. Signs follow MODEL.md
+//! duration is a run setting ([`RunSettings`]), not a manoeuvre key. Signs follow docs/model.md
 //! Sec. 1.3: negative rudder turns to starboard, positive stern planes dive.
 
 pub mod acceleration;

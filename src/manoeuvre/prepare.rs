@@ -272,7 +272,7 @@ pub struct RunSettings {
 }
 
 impl RunSettings {
-    /// `duration_s` with samples every 0.5 s (MODEL.md Sec. 13.3), the default solver and the
+    /// `duration_s` with samples every 0.5 s (docs/model.md Sec. 13.3), the default solver and the
     /// full model.
     pub fn new(duration_s: f64) -> RunSettings {
         RunSettings {

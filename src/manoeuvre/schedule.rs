@@ -24,7 +24,7 @@ pub struct CommandChange {
 }
 
 impl CommandChange {
-    /// Applies the change to `c` (MODEL.md Sec. 9.1 mixing for rudder and stern angles).
+    /// Applies the change to `c` (docs/model.md Sec. 9.1 mixing for rudder and stern angles).
     pub fn apply(&self, config: SternConfiguration, c: &mut Commands) {
         if self.rudder.is_some() || self.stern.is_some() {
             let (dr, ds) = mix(config, &c.delta);

@@ -1,4 +1,4 @@
-//! Start conditions (MODEL.md Sec. 14, "Common rules"): the keys every manoeuvre kind shares,
+//! Start conditions (docs/model.md Sec. 14, "Common rules"): the keys every manoeuvre kind shares,
 //! the initial state they give, and the command datum that a kind's deflections are added to.
 //!
 //! With `start_trim: zero` (the default) the boat starts straight and level at `speed_kn` with
@@ -19,17 +19,17 @@ use crate::physics::simulate::ValidityLimits;
 use crate::physics::state::{State, StateVector};
 use crate::physics::vessel::{SternConfiguration, Vessel};
 
-/// One knot in m/s (exactly 1852/3600, MODEL.md Sec. 1.2).
+/// One knot in m/s (exactly 1852/3600, docs/model.md Sec. 1.2).
 pub const KNOT: f64 = 1852.0 / 3600.0;
 
-/// Default start depth [m] (MODEL.md Sec. 14).
+/// Default start depth [m] (docs/model.md Sec. 14).
 pub const DEFAULT_DEPTH_M: f64 = 200.0;
 
 /// Default surface limit [m]: the run ends as surfaced above this depth.
 pub const DEFAULT_SURFACE_LIMIT_M: f64 = 10.0;
 
 /// Straight and level at surge speed `u0` [m/s] and depth `z0` [m], planes at zero, with shaft
-/// speed `n0` [rpm] or, when `None`, the self-propulsion rpm of `u0` (MODEL.md Sec. 8.2).
+/// speed `n0` [rpm] or, when `None`, the self-propulsion rpm of `u0` (docs/model.md Sec. 8.2).
 pub fn straight_and_level(vessel: &Vessel, u0: f64, z0: f64, n0: Option<f64>) -> StateVector {
     State {
         u: u0,
@@ -44,7 +44,7 @@ pub fn straight_and_level(vessel: &Vessel, u0: f64, z0: f64, n0: Option<f64>) ->
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StartTrim {
-    /// Planes, pitch and heave velocity 0 (MODEL.md Sec. 14).
+    /// Planes, pitch and heave velocity 0 (docs/model.md Sec. 14).
     #[default]
     Zero,
     /// The neutral level flight at the start speed (ISO 13643-5 3.3).
@@ -101,7 +101,7 @@ macro_rules! manoeuvre_spec {
             #[serde(default)]
             pub heading_deg: f64,
             /// Start shaft speed [rpm], also the rpm command unless the kind orders one
-            /// (default: the self-propulsion rpm of `speed_kn`, MODEL.md Sec. 8.2).
+            /// (default: the self-propulsion rpm of `speed_kn`, docs/model.md Sec. 8.2).
             #[serde(default, skip_serializing_if = "Option::is_none")]
             pub initial_rpm: Option<f64>,
             /// `zero` (default) or `neutral` (start from the neutral level flight, which then
@@ -149,7 +149,7 @@ pub struct Datum {
     pub bow: f64,
     /// Shaft-speed command [rpm].
     pub rpm: f64,
-    /// Stern arrangement, for the mixing of MODEL.md Sec. 9.1.
+    /// Stern arrangement, for the mixing of docs/model.md Sec. 9.1.
     pub config: SternConfiguration,
 }
 

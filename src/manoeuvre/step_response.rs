@@ -1,4 +1,4 @@
-//! Step response (thesis Sec. 6.2 and 7.5, MODEL.md Sec. 14 `bowplane_step`, `step_horizontal`,
+//! Step response (thesis Sec. 6.2 and 7.5, docs/model.md Sec. 14 `bowplane_step`, `step_horizontal`,
 //! `step_vertical`): one plane is stepped to given angles at given times; the others hold the
 //! datum. Before the first step the plane holds the datum too.
 

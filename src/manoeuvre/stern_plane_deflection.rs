@@ -1,5 +1,5 @@
-//! Stern-plane deflection (thesis Sec. 6.5, MODEL.md Sec. 14 `sternplane`): the stern planes are
-//! put to `stern_deg` at t = 0 and held. Positive delta_s pitches the bow down (MODEL.md
+//! Stern-plane deflection (thesis Sec. 6.5, docs/model.md Sec. 14 `sternplane`): the stern planes are
+//! put to `stern_deg` at t = 0 and held. Positive delta_s pitches the bow down (docs/model.md
 //! Sec. 1.3).
 
 use super::error::ManoeuvreError;

@@ -1,4 +1,4 @@
-//! Straight line (thesis Sec. 6.1, MODEL.md Sec. 14 `straight_line`): the planes hold the datum
+//! Straight line (thesis Sec. 6.1, docs/model.md Sec. 14 `straight_line`): the planes hold the datum
 //! and the shaft its start rpm for the whole run.
 
 use super::error::ManoeuvreError;

@@ -1,4 +1,4 @@
-//! The open-loop tests of thesis Ch. 6 exactly as MODEL.md Sec. 14 defines them, so that the
+//! The open-loop tests of thesis Ch. 6 exactly as docs/model.md Sec. 14 defines them, so that the
 //! reference comparisons, the benchmarks and the documentation run the same inputs.
 
 use super::schedule::{CommandChange, Schedule};
@@ -34,7 +34,7 @@ impl ThesisRun {
         ThesisRun::Sternplane,
     ];
 
-    /// The MODEL.md Sec. 14 identifier, which names the reference series.
+    /// The docs/model.md Sec. 14 identifier, which names the reference series.
     pub fn id(self) -> &'static str {
         match self {
             ThesisRun::StraightLine => "straight_line",

@@ -6,8 +6,8 @@
 //! ```text
 //! X(x) = 0,   Z(x) = 0,   M(x) = 0,   z0_dot(x) = 0,   K(x) = 0
 //! ```
-//! with X, Z, K, M the total right-hand side F of MODEL.md Sec. 2 at t = 0 with a sail history
-//! holding the state's own vFW (0 here), and z0_dot the depth rate of MODEL.md Sec. 11
+//! with X, Z, K, M the total right-hand side F of docs/model.md Sec. 2 at t = 0 with a sail history
+//! holding the state's own vFW (0 here), and z0_dot the depth rate of docs/model.md Sec. 11
 //! (-u sin theta + w cos theta cos phi at v = 0). Newton's method with a central-difference
 //! Jacobian, the equations scaled to be dimensionless: X and Z by P2 u^2, K and M by P3 u^2,
 //! z0_dot by u.

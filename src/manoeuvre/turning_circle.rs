@@ -1,5 +1,5 @@
-//! Turning circle (thesis Sec. 6.4, MODEL.md Sec. 14 `turning_circle`): the rudder is put over
-//! to `rudder_deg` at t = 0 and held. Negative rudder turns to starboard (MODEL.md Sec. 1.3).
+//! Turning circle (thesis Sec. 6.4, docs/model.md Sec. 14 `turning_circle`): the rudder is put over
+//! to `rudder_deg` at t = 0 and held. Negative rudder turns to starboard (docs/model.md Sec. 1.3).
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Plane, Planned};

@@ -1,4 +1,4 @@
-//! Zig-zag (thesis Sec. 7.4, MODEL.md Sec. 14 `zigzag_horizontal`/`zigzag_vertical`, decision
+//! Zig-zag (thesis Sec. 7.4, docs/model.md Sec. 14 `zigzag_horizontal`/`zigzag_vertical`, decision
 //! 32): the plane is put to +deflection at t = 0; each time the heading (pitch, depth) change
 //! from the start reaches the switch value on the side the plane drives it to, the plane is
 //! reversed. The switch is the zero crossing of
@@ -7,8 +7,8 @@
 //! depth:   g = s*sign(d)*z_c - (z0 - z0(0))
 //! ```
 //! (s = +1 at the start, s <- -s at each switch, command s*d), located on the dense output so
-//! that the switch happens exactly at the crossing (MODEL.md Sec. 13.4). Positive rudder turns to
-//! port (psi falls) and positive stern planes pitch the bow down and dive (MODEL.md Sec. 1.3),
+//! that the switch happens exactly at the crossing (docs/model.md Sec. 13.4). Positive rudder turns to
+//! port (psi falls) and positive stern planes pitch the bow down and dive (docs/model.md Sec. 1.3),
 //! so with d > 0 the first switch comes at -psi_c (-theta_c, +z_c).
 //!
 //! With `executes: N` the plane is put over N times in all, the first included; after the N-th

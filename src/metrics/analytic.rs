@@ -3,7 +3,7 @@
 //! stern-plane reversal speed.
 //!
 //! # Horizontal plane
-//! Linearise the sway and yaw equations (Eq 4.48, 4.52 with the rigid-body terms of MODEL.md
+//! Linearise the sway and yaw equations (Eq 4.48, 4.52 with the rigid-body terms of docs/model.md
 //! Sec. 3.2) about straight running at speed u: to first order in v and r only the accelerations,
 //! P2 Y_v u v + P3 Y_r u r, P3 N_v u v + P4 N_r u r and the rigid-body terms -m u r (sway) and
 //! -m xG u r (yaw) remain; the cross-flow drag and the sail vortex are quadratic in (v, r) and
@@ -42,7 +42,7 @@
 //!
 //! # Stern-plane reversal speed
 //! In steady straight flight (q = 0, phi = 0, E = 0 at self-propulsion) with small w, theta and
-//! stern-plane angle ds, heave and pitch balance (sigma-scaled stern keys, MODEL.md Sec. 9.2):
+//! stern-plane angle ds, heave and pitch balance (sigma-scaled stern keys, docs/model.md Sec. 9.2):
 //!
 //! ```text
 //! Z:  P2 (Z'w u w + Z'ds u^2 ds) + const = 0
@@ -91,7 +91,7 @@ pub fn vertical_stability(v: &Vessel) -> f64 {
     h.z_w * (h.m_q - m * xg) - h.m_w * (h.z_q + m)
 }
 
-/// BGW = zG W - zB B [N m]: the restoring pitch moment per radian of pitch (MODEL.md Sec. 5).
+/// BGW = zG W - zB B [N m]: the restoring pitch moment per radian of pitch (docs/model.md Sec. 5).
 fn bg_moment(v: &Vessel) -> f64 {
     v.data.cg[2] * v.w - v.data.cb[2] * v.b
 }

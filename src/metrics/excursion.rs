@@ -10,7 +10,7 @@
 //! | `max_depth_m`, `min_depth_m` | the extremes of z0 |
 //! | `max_abs_theta_deg`, `max_abs_theta_at_s` | the largest abs(theta) and its time |
 //! | `counter_manoeuvre_at_s` | [`FailureParams::t_counter`], or the first switch after the first sample |
-//! | `depth_rate_arrested_at_s` | the first time after the counter manoeuvre at which dz0/dt (MODEL.md Sec. 11, from u v w phi theta of each sample) changes sign from its sign at the counter manoeuvre, linear between samples |
+//! | `depth_rate_arrested_at_s` | the first time after the counter manoeuvre at which dz0/dt (docs/model.md Sec. 11, from u v w phi theta of each sample) changes sign from its sign at the counter manoeuvre, linear between samples |
 //! | `time_to_arrest_depth_rate_s` | that minus `counter_manoeuvre_at_s` |
 //! | `final_depth_m`, `final_theta_deg` | at the last sample |
 //!

@@ -27,7 +27,7 @@
 //!
 //! Between output samples, crossing instants and values are interpolated linearly (the
 //! definition behind `thesis_reported.yaml`) or, where the state gives the signal's rate, with
-//! cubic Hermite polynomials whose end slopes are the kinematics of MODEL.md Sec. 11
+//! cubic Hermite polynomials whose end slopes are the kinematics of docs/model.md Sec. 11
 //! ([`Interpolation`]). Extremes and peaks are refined with the parabola through the extreme
 //! sample and its neighbours ([`Series::refine`]).
 

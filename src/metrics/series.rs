@@ -4,7 +4,7 @@
 //!
 //! Interpolation between samples is linear, or cubic Hermite when the signal carries its time
 //! derivative at the samples ([`Interpolation`]). The derivatives used are exact functions of the
-//! sampled state, the kinematics of MODEL.md Sec. 11 ([`heading_rate`], [`pitch_rate`],
+//! sampled state, the kinematics of docs/model.md Sec. 11 ([`heading_rate`], [`pitch_rate`],
 //! [`earth_velocity`]), so Hermite interpolation is fourth-order accurate in the sample interval
 //! where linear interpolation is second-order.
 
@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 use crate::physics::roots::brent;
 use crate::physics::sample::Sample;
 
-/// One knot in m/s (exactly 1852/3600, MODEL.md Sec. 1.2); metrics in `_kn` divide by it once.
+/// One knot in m/s (exactly 1852/3600, docs/model.md Sec. 1.2); metrics in `_kn` divide by it once.
 pub(crate) const KNOT: f64 = 1852.0 / 3600.0;
 
 /// How a value between two output samples is reconstructed.
@@ -25,22 +25,22 @@ pub enum Interpolation {
     #[default]
     Linear,
     /// The cubic through the two samples with the signal's rate at both (the kinematics of
-    /// MODEL.md Sec. 11 evaluated on each sample); error O(dt^4). Falls back to linear on a segment
+    /// docs/model.md Sec. 11 evaluated on each sample); error O(dt^4). Falls back to linear on a segment
     /// where the signal has no rate or a rate is not finite.
     Hermite,
 }
 
-/// dpsi/dt = (q sin phi + r cos phi)/cos theta [rad/s] (MODEL.md Sec. 11).
+/// dpsi/dt = (q sin phi + r cos phi)/cos theta [rad/s] (docs/model.md Sec. 11).
 pub fn heading_rate(s: &Sample) -> f64 {
     (s.q * s.phi.sin() + s.r * s.phi.cos()) / s.theta.cos()
 }
 
-/// dtheta/dt = q cos phi - r sin phi [rad/s] (MODEL.md Sec. 11).
+/// dtheta/dt = q cos phi - r sin phi [rad/s] (docs/model.md Sec. 11).
 pub fn pitch_rate(s: &Sample) -> f64 {
     s.q * s.phi.cos() - s.r * s.phi.sin()
 }
 
-/// (dx0/dt, dy0/dt, dz0/dt), the earth-frame velocity of the body origin [m/s] (MODEL.md Sec. 11,
+/// (dx0/dt, dy0/dt, dz0/dt), the earth-frame velocity of the body origin [m/s] (docs/model.md Sec. 11,
 /// the x0 row of Eq 4.1).
 pub fn earth_velocity(s: &Sample) -> [f64; 3] {
     let (sf, cf) = s.phi.sin_cos();

@@ -1,5 +1,5 @@
 //! Synthetic trajectories with known metrics, and the reference series, for the tests of every
-//! metric family. Every synthetic sample is kinematically consistent (MODEL.md Sec. 11): the body
+//! metric family. Every synthetic sample is kinematically consistent (docs/model.md Sec. 11): the body
 //! velocities and rates are the ones that produce the written positions and angles, so Hermite
 //! interpolation, which uses those rates, sees the same curve.
 

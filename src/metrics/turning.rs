@@ -15,7 +15,7 @@
 //! | `tactical_diameter_m` | transfer when the heading change first reaches 180 deg (IMO 4.2.4) |
 //! | `time_to_180_s` | that instant minus `t_order` |
 //! | `steady_yaw_rate_degps` | the mean heading rate over the steady window: abs(psi(t_end) - psi(t_a)) / (t_end - t_a) |
-//! | `steady_turning_diameter_m` | D = 2 V_h / abs(psi_dot) over the steady window, V_h the time-averaged horizontal earth-frame speed of the body origin (MODEL.md Sec. 11); exact for a steady circle, also when the boat drifts, heels or changes depth |
+//! | `steady_turning_diameter_m` | D = 2 V_h / abs(psi_dot) over the steady window, V_h the time-averaged horizontal earth-frame speed of the body origin (docs/model.md Sec. 11); exact for a steady circle, also when the boat drifts, heels or changes depth |
 //! | `speed_approach_kn`, `speed_final_kn` | V at `t_order` and at the last sample |
 //! | `speed_loss_kn`, `speed_loss_pct` | approach - final, and that in % of approach |
 //! | `steady_drift_angle_deg` | mean beta over the steady window, signed with the turn (bow-in drift positive both ways) |
@@ -27,7 +27,7 @@
 //!
 //! The steady window is the last [`TurningCircleParams::steady_fraction`] of [t_order, t_end].
 //! Crossing instants are found on the heading series (linear, or Hermite with the heading rate of
-//! MODEL.md Sec. 11) and the positions interpolated at them the same way (Hermite with dx0/dt,
+//! docs/model.md Sec. 11) and the positions interpolated at them the same way (Hermite with dx0/dt,
 //! dy0/dt).
 
 use super::series::{Interpolation, KNOT, Series, earth_velocity, heading};

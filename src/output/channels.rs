@@ -1,4 +1,4 @@
-//! The 26 trace channels of MODEL.md Sec. 12 in file order, with their header names and the one
+//! The 26 trace channels of docs/model.md Sec. 12 in file order, with their header names and the one
 //! place where SI values become file units (rad -> deg, rad/s -> deg/s) and back.
 //!
 //! Other stages (comparison against reference series, plots) should look channels up here rather
@@ -8,7 +8,7 @@ use std::fmt;
 
 use crate::physics::sample::Sample;
 
-/// The header line of a trace CSV (MODEL.md Sec. 12), without line terminator.
+/// The header line of a trace CSV (docs/model.md Sec. 12), without line terminator.
 pub const CSV_HEADER: &str = "t_s,x0_m,y0_m,z0_m,phi_deg,theta_deg,psi_deg,u_mps,v_mps,w_mps,\
 p_degps,q_degps,r_degps,delta1_deg,delta2_deg,delta3_deg,delta4_deg,deltab_deg,n_rpm,V_mps,\
 dr_deg,ds_deg,beta_deg,J,T_N,Q_Nm";

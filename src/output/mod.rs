@@ -5,7 +5,7 @@
 //!
 //! - [`TraceSink`]: a trace is streamed sample by sample, so memory does not grow with the run
 //!   length; [`FanOut`] feeds several sinks at once.
-//! - [`CsvTraceWriter`] / [`read_trace_csv`]: the 26-channel CSV layout of MODEL.md Sec. 12
+//! - [`CsvTraceWriter`] / [`read_trace_csv`]: the 26-channel CSV layout of docs/model.md Sec. 12
 //!   ([`CSV_HEADER`]), numbers in shortest round-trip form, so output is deterministic.
 //! - [`McapTraceWriter`]: `trace.mcap` for Foxglove, JSON messages with `jsonschema` schemas on
 //!   `/pose`, `/velocity`, `/planes` and `/propulsion`, log time = simulation time.

@@ -1,12 +1,12 @@
 //! The dimensionless ("prime") hydrodynamic coefficients of Tables E.1-E.2, one field per data-set
-//! key (DATASET.md Sec. 3.5). Field `x_udot` holds key `X_udot`, and so on; every coefficient is
+//! key (docs/vessel-format.md Sec. 3.5). Field `x_udot` holds key `X_udot`, and so on; every coefficient is
 //! optional in the file and defaults to 0.
 //!
 //! The list of keys is written once, in [`for_each_coefficient!`](crate::for_each_coefficient), so
 //! that the struct, the key table used by the loader (unknown-key check, nearest-name suggestion)
 //! and access by name (discrepancy localisation scales single coefficients) cannot drift apart.
 
-/// Calls `$m!` with the full list of `field => "Key"` pairs, in the order of DATASET.md Sec. 3.5.
+/// Calls `$m!` with the full list of `field => "Key"` pairs, in the order of docs/vessel-format.md Sec. 3.5.
 #[macro_export]
 macro_rules! for_each_coefficient {
     ($m:ident) => {
@@ -189,7 +189,7 @@ macro_rules! define_coefficients {
 
 for_each_coefficient!(define_coefficients);
 
-/// Keys that are read and validated but do not enter the model (MODEL.md Sec. 4.7).
+/// Keys that are read and validated but do not enter the model (docs/model.md Sec. 4.7).
 pub const UNUSED_KEYS: &[&str] = &[
     "X_rrxi",
     "X_vvxi",

@@ -1,5 +1,5 @@
-//! The full right-hand side: F = sum of the force groups (MODEL.md Sec. 2), accelerations
-//! A^-1 F (Eq 5.18-5.21), kinematics (Eq 5.22 with the x0 row of Eq 4.1, MODEL.md Sec. 11),
+//! The full right-hand side: F = sum of the force groups (docs/model.md Sec. 2), accelerations
+//! A^-1 F (Eq 5.18-5.21), kinematics (Eq 5.22 with the x0 row of Eq 4.1, docs/model.md Sec. 11),
 //! plane dynamics (Eq 5.10-5.11, Sec. 9.3) and shaft dynamics (Eq 5.14-5.17, Sec. 10).
 //!
 //! Nothing here allocates: the right-hand side runs millions of times per campaign.
@@ -37,7 +37,7 @@ impl Default for ModelOptions {
     }
 }
 
-/// Commanded values, piecewise constant in time (MODEL.md Sec. 9.3, 10).
+/// Commanded values, piecewise constant in time (docs/model.md Sec. 9.3, 10).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct Commands {
     /// Stern-plane commands delta1c..delta4c [rad].
@@ -122,7 +122,7 @@ impl<'v> Model<'v> {
     }
 
     /// Records the sail velocity of state `y` at time `t` in the history (after an accepted step,
-    /// an event or a segment end; MODEL.md Sec. 7.1).
+    /// an event or a segment end; docs/model.md Sec. 7.1).
     pub fn record(&mut self, t: f64, y: &StateVector) {
         let s = State::from_vector(y);
         let vfw = super::forces::vortex::sail_lateral_velocity(self.vessel, &s);
@@ -150,7 +150,7 @@ impl<'v> Model<'v> {
         }
     }
 
-    /// The 18-element state derivative at (t, y) (MODEL.md Sec. 2, 9.3, 10, 11).
+    /// The 18-element state derivative at (t, y) (docs/model.md Sec. 2, 9.3, 10, 11).
     #[inline]
     pub fn derivative(&self, t: f64, y: &StateVector) -> StateVector {
         let v = self.vessel;
@@ -214,7 +214,7 @@ pub fn plane_rate(delta: f64, command: f64, tr: f64, delta_max: f64, rate_max: f
     ((c - delta) / tr).clamp(-rate_max, rate_max)
 }
 
-/// [phi_dot, theta_dot, psi_dot, x0_dot, y0_dot, z0_dot] (Eq 5.22 and Eq 4.1, MODEL.md Sec. 11).
+/// [phi_dot, theta_dot, psi_dot, x0_dot, y0_dot, z0_dot] (Eq 5.22 and Eq 4.1, docs/model.md Sec. 11).
 #[inline]
 pub fn kinematics(s: &State) -> [f64; 6] {
     let (sph, cph) = s.phi.sin_cos();

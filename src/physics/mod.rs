@@ -1,4 +1,4 @@
-//! The manoeuvring model of Thune (KTH 2015) as restated in MODEL.md: no file I/O, no threads, no
+//! The manoeuvring model of Thune (KTH 2015) as restated in docs/model.md: no file I/O, no threads, no
 //! notion of campaigns.
 //!
 //! - [`vessel`]: a validated data set and its derived quantities;

@@ -1,5 +1,5 @@
 //! Scalar root finding (Brent's method), used for the self-propulsion advance ratio J_ss
-//! (MODEL.md Sec. 8.2), event location on dense output (Sec. 13.4) and the metrics' crossings.
+//! (docs/model.md Sec. 8.2), event location on dense output (Sec. 13.4) and the metrics' crossings.
 
 /// Brent's method on [a, b] where f(a) and f(b) have opposite signs (or one is zero).
 ///

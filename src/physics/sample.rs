@@ -1,4 +1,4 @@
-//! The 26 post-processed output channels of MODEL.md Sec. 12 (thesis Sec. 5.7), computed from the
+//! The 26 post-processed output channels of docs/model.md Sec. 12 (thesis Sec. 5.7), computed from the
 //! state alone.
 
 /// One output sample, SI units (angles in rad, rates in rad/s, n in rpm). Output writers convert
@@ -50,7 +50,7 @@ use super::state::{State, StateVector};
 use super::vessel::Vessel;
 
 impl Sample {
-    /// The output channels at time `t` for state `y` (MODEL.md Sec. 12; commands do not appear).
+    /// The output channels at time `t` for state `y` (docs/model.md Sec. 12; commands do not appear).
     pub fn from_state(vessel: &Vessel, t: f64, y: &StateVector) -> Sample {
         let s = State::from_vector(y);
         let (dr, ds) = mix(vessel.data.control_surfaces.stern_configuration, &s.delta);

@@ -1,4 +1,4 @@
-//! The simulation loop (MODEL.md Sec. 13): segments between scheduled command switches with
+//! The simulation loop (docs/model.md Sec. 13): segments between scheduled command switches with
 //! integrator restarts, state events located on the dense output, the sail-velocity history
 //! appended at accepted steps, events and segment ends, output samples on a fixed grid from the
 //! dense output, validity limits, and the run's outcome and work counters.
@@ -137,7 +137,7 @@ fn beyond_limits(limits: &ValidityLimits, t: f64, y: &StateVector) -> Option<Out
     }
 }
 
-/// Event-location tolerance [s] (MODEL.md Sec. 13.4).
+/// Event-location tolerance [s] (docs/model.md Sec. 13.4).
 const EVENT_TOL: f64 = 1e-7;
 
 /// Which located crossing ends or switches the run, earliest first.

@@ -1,7 +1,7 @@
 //! Default integrator settings for the submarine model.
 //!
 //! Dormand-Prince 5(4) with the per-state absolute tolerances of the reference series
-//! (MODEL.md Sec. 13.1) scaled down by `ATOL_SCALE`, relative tolerance `RTOL` and a largest step
+//! (docs/model.md Sec. 13.1) scaled down by `ATOL_SCALE`, relative tolerance `RTOL` and a largest step
 //! of `H_MAX`. These meet the reference tolerances with a wide margin (see `tests/reference.rs`
 //! and docs/verification.md).
 
@@ -19,7 +19,7 @@ pub const H_MAX: f64 = 2.0;
 /// Default step budget (accepted + rejected) per run.
 pub const MAX_STEPS: usize = 2_000_000;
 
-/// Absolute tolerances of MODEL.md Sec. 13.1 per state: u v w p q r 1e-6; phi theta psi 1e-7;
+/// Absolute tolerances of docs/model.md Sec. 13.1 per state: u v w p q r 1e-6; phi theta psi 1e-7;
 /// x0 y0 z0 1e-4; planes 1e-7; n 1e-4.
 pub fn reference_atol() -> [f64; N_STATES] {
     let mut a = [0.0; N_STATES];

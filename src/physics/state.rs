@@ -1,4 +1,4 @@
-//! The 18 states of MODEL.md Sec. 1.4 (thesis Sec. 5.6) and their mapping to the flat vector the
+//! The 18 states of docs/model.md Sec. 1.4 (thesis Sec. 5.6) and their mapping to the flat vector the
 //! integrator advances. The mapping is written here and nowhere else.
 
 use nalgebra::SVector;

@@ -90,7 +90,7 @@ pub fn flipper() -> Vessel {
     Vessel::new(flipper_data()).expect("shipped data set derives")
 }
 
-/// The general state of the MODEL.md check values C2/C3.
+/// The general state of the docs/model.md check values C2/C3.
 pub fn c2_state() -> super::state::State {
     super::state::State {
         u: 2.0,

@@ -1,5 +1,5 @@
 //! A vessel's data, validated, and the quantities derived from it once at load time
-//! (DATASET.md Sec. 5 "Derived at load time"; MODEL.md Sec. 1.5-1.6, 3.1, 8.2, 9.2).
+//! (docs/vessel-format.md Sec. 5 "Derived at load time"; docs/model.md Sec. 1.5-1.6, 3.1, 8.2, 9.2).
 //!
 //! [`VesselData`] is the content of a data file in SI units (angles already in radians, rpm kept in
 //! rpm). [`Vessel`] adds everything the right-hand side needs so that no derived value is
@@ -10,7 +10,7 @@ use nalgebra::{Matrix6, Vector6};
 
 use super::coefficients::Coefficients;
 
-/// Stern-plane arrangement (`control_surfaces.stern_configuration`, MODEL.md Sec. 9).
+/// Stern-plane arrangement (`control_surfaces.stern_configuration`, docs/model.md Sec. 9).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SternConfiguration {
     /// x-stern (the thesis's "×"): sigma = 4.
@@ -20,7 +20,7 @@ pub enum SternConfiguration {
 }
 
 impl SternConfiguration {
-    /// The stern-plane factor sigma of MODEL.md Sec. 9.2.
+    /// The stern-plane factor sigma of docs/model.md Sec. 9.2.
     pub fn sigma(self) -> f64 {
         match self {
             SternConfiguration::Cross => 4.0,
@@ -40,7 +40,7 @@ pub struct HullSection {
     pub height: f64,
 }
 
-/// Sail horse-shoe vortex parameters (`vortex`, MODEL.md Sec. 7).
+/// Sail horse-shoe vortex parameters (`vortex`, docs/model.md Sec. 7).
 #[derive(Debug, Clone, PartialEq)]
 pub struct VortexData {
     /// Sail lift parameter Cl [m] (a length, decision 15).
@@ -63,7 +63,7 @@ pub struct VortexData {
     pub z1: f64,
 }
 
-/// Propeller and shaft (`propeller`, MODEL.md Sec. 8, 10).
+/// Propeller and shaft (`propeller`, docs/model.md Sec. 8, 10).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PropellerData {
     /// Diameter D [m].
@@ -88,7 +88,7 @@ pub struct PropellerData {
     pub c: f64,
 }
 
-/// Hydroplanes (`control_surfaces`, MODEL.md Sec. 9).
+/// Hydroplanes (`control_surfaces`, docs/model.md Sec. 9).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControlSurfaceData {
     /// x- or +-stern.
@@ -144,7 +144,7 @@ pub struct VesselData {
     pub control_surfaces: ControlSurfaceData,
 }
 
-/// The stern-plane coefficients already multiplied by sigma (MODEL.md Sec. 9.2), so the
+/// The stern-plane coefficients already multiplied by sigma (docs/model.md Sec. 9.2), so the
 /// right-hand side never multiplies by sigma itself.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SternKeys {
@@ -223,7 +223,7 @@ pub struct Vessel {
     pub p4: f64,
     /// rho/2 l^5 [kg m^2].
     pub p5: f64,
-    /// Weight W = m g [N] (MODEL.md Sec. 1.6).
+    /// Weight W = m g [N] (docs/model.md Sec. 1.6).
     pub w: f64,
     /// Buoyancy B = W - (weight - buoyancy) [N].
     pub b: f64,
@@ -231,22 +231,22 @@ pub struct Vessel {
     pub i_diag: [f64; 3],
     /// Ixy, Izx, Iyz [kg m^2] (positive, as printed; decision 11).
     pub i_prod: [f64; 3],
-    /// sigma (MODEL.md Sec. 9.2).
+    /// sigma (docs/model.md Sec. 9.2).
     pub sigma: f64,
     /// The 21 stern keys times sigma.
     pub stern: SternKeys,
     /// Body x of every hull section [m] (x_from_aft + xap).
     pub section_x: Vec<f64>,
-    /// Self-propulsion advance ratio J_ss (MODEL.md Sec. 8.2).
+    /// Self-propulsion advance ratio J_ss (docs/model.md Sec. 8.2).
     pub j_ss: f64,
-    /// The inertia matrix A (MODEL.md Sec. 3.1).
+    /// The inertia matrix A (docs/model.md Sec. 3.1).
     pub a: Matrix6<f64>,
     /// A^-1, computed once (it does not depend on the state).
     pub a_inv: Matrix6<f64>,
 }
 
 impl Vessel {
-    /// Derives everything from validated data (DATASET.md Sec. 5, last paragraph).
+    /// Derives everything from validated data (docs/vessel-format.md Sec. 5, last paragraph).
     pub fn new(data: VesselData) -> Result<Vessel, DeriveError> {
         let l = data.length;
         let half_rho = 0.5 * data.rho;
@@ -296,13 +296,13 @@ impl Vessel {
         self.data.length
     }
 
-    /// Self-propulsion rpm for a speed, n_sp(u) = 60 u (1 - wf)/(J_ss D) [rpm] (MODEL.md Sec. 8.2).
+    /// Self-propulsion rpm for a speed, n_sp(u) = 60 u (1 - wf)/(J_ss D) [rpm] (docs/model.md Sec. 8.2).
     pub fn rpm_for_speed(&self, u: f64) -> f64 {
         let p = &self.data.propeller;
         60.0 * u * (1.0 - p.wake_fraction) / (self.j_ss * p.diameter)
     }
 
-    /// Steady straight-line speed for an rpm, u_c(n) = (n/60) D J_ss/(1 - wf) [m/s] (MODEL.md Sec. 8.2).
+    /// Steady straight-line speed for an rpm, u_c(n) = (n/60) D J_ss/(1 - wf) [m/s] (docs/model.md Sec. 8.2).
     pub fn speed_for_rpm(&self, n_rpm: f64) -> f64 {
         let p = &self.data.propeller;
         n_rpm / 60.0 * p.diameter * self.j_ss / (1.0 - p.wake_fraction)
@@ -315,9 +315,9 @@ impl Vessel {
     }
 }
 
-/// The matrix A of MODEL.md Sec. 3.1 (Eq 5.19 with decision 9). `m`, `i_diag` (Ixx, Iyy, Izz),
+/// The matrix A of docs/model.md Sec. 3.1 (Eq 5.19 with decision 9). `m`, `i_diag` (Ixx, Iyy, Izz),
 /// `i_prod` (Ixy, Izx, Iyz) and `p3..p5` are those of [`Vessel`]; of `d` only `cg` and the
-/// acceleration derivatives in `hydro` are read (the loader uses it to check DATASET.md Sec. 5
+/// acceleration derivatives in `hydro` are read (the loader uses it to check docs/vessel-format.md Sec. 5
 /// rule 5 before the rest of the data set is known to be valid).
 pub fn inertia_matrix(
     d: &VesselData,
@@ -344,7 +344,7 @@ pub fn inertia_matrix(
     a
 }
 
-/// The coefficient c_sp of KT(J) = c_sp J^2 in steady self-propelled running (MODEL.md Sec. 8.2).
+/// The coefficient c_sp of KT(J) = c_sp J^2 in steady self-propelled running (docs/model.md Sec. 8.2).
 pub fn self_propulsion_constant(d: &VesselData, p2: f64) -> f64 {
     let p = &d.propeller;
     -p2 * d.hydro.x_uu
@@ -354,8 +354,8 @@ pub fn self_propulsion_constant(d: &VesselData, p2: f64) -> f64 {
             * (1.0 - p.wake_fraction).powi(2))
 }
 
-/// J_ss: the root of KT(J) - c_sp J^2 in [0.001, 2] (MODEL.md Sec. 8.2), or `None` when it is not
-/// bracketed (DATASET.md Sec. 5 rule 6).
+/// J_ss: the root of KT(J) - c_sp J^2 in [0.001, 2] (docs/model.md Sec. 8.2), or `None` when it is not
+/// bracketed (docs/vessel-format.md Sec. 5 rule 6).
 pub fn self_propulsion_j(d: &VesselData, p2: f64) -> Option<f64> {
     let c_sp = self_propulsion_constant(d, p2);
     let kt = d.propeller.kt;

@@ -147,7 +147,7 @@ pub fn appendix(results: &Results, cases: &[CaseRecord]) -> (Appendix, Hull) {
         })
         .collect();
     let solver = format!(
-        "Adaptive Dormand-Prince 5(4); defaults: relative tolerance {}, absolute tolerances {} x those of MODEL.md Sec. 13.1, largest step {} s, step budget {} (a campaign may set its own tolerance; see the campaign file).",
+        "Adaptive Dormand-Prince 5(4); defaults: relative tolerance {}, absolute tolerances {} x those of docs/model.md Sec. 13.1, largest step {} s, step budget {} (a campaign may set its own tolerance; see the campaign file).",
         num(solver::RTOL),
         num(solver::ATOL_SCALE),
         num(solver::H_MAX),

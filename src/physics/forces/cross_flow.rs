@@ -1,12 +1,12 @@
 //! Non-linear cross-flow drag of the hull, the strip integral of Eq 4.28-4.29 evaluated with the
-//! trapezoid rule of Eq 5.1 over the hull sections (MODEL.md Sec. 6, decision 20). There is no X or
+//! trapezoid rule of Eq 5.1 over the hull sections (docs/model.md Sec. 6, decision 20). There is no X or
 //! K part; heights go with Y and N, breadths with Z and M.
 
 use super::Wrench;
 use crate::physics::state::State;
 use crate::physics::vessel::Vessel;
 
-/// Y_CF, Z_CF, M_CF, N_CF of MODEL.md Sec. 6 with drag coefficient `cd` (0 switches it off).
+/// Y_CF, Z_CF, M_CF, N_CF of docs/model.md Sec. 6 with drag coefficient `cd` (0 switches it off).
 #[inline]
 pub fn cross_flow(vessel: &Vessel, s: &State, cd: f64) -> Wrench {
     if cd == 0.0 {
@@ -95,7 +95,7 @@ mod tests {
 
     #[test]
     fn check_value_c2_cross_flow_part() {
-        // MODEL.md Appendix, C2 split: [0, -38936.5317, 4619.180887, 0, 24066.64068, -364710.5935].
+        // docs/model.md Appendix, C2 split: [0, -38936.5317, 4619.180887, 0, 24066.64068, -364710.5935].
         let vessel = flipper();
         let s = State {
             v: 0.5,

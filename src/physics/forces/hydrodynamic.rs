@@ -1,4 +1,4 @@
-//! The hydrodynamic prime-coefficient terms of Eq 4.47-4.52 as MODEL.md Sec. 4 sums them: velocity
+//! The hydrodynamic prime-coefficient terms of Eq 4.47-4.52 as docs/model.md Sec. 4 sums them: velocity
 //! and rate terms, offset (star) terms, stern-plane (sigma-scaled), bow-plane and per-plane roll
 //! terms, the eta (propeller-ratio) terms and the bow-plane drag moment.
 //!
@@ -10,14 +10,14 @@ use super::planes::mix;
 use crate::physics::state::State;
 use crate::physics::vessel::Vessel;
 
-/// E = C u u_c(n) - u^2 [m^2/s^2], the evaluated form of u^2 (eta - 1/C) C (MODEL.md Sec. 8.3,
+/// E = C u u_c(n) - u^2 [m^2/s^2], the evaluated form of u^2 (eta - 1/C) C (docs/model.md Sec. 8.3,
 /// decision 21), with u_c the steady straight-line speed of the current rpm.
 #[inline]
 pub fn eta_term(vessel: &Vessel, u: f64, n_rpm: f64) -> f64 {
     vessel.data.propeller.c * u * vessel.speed_for_rpm(n_rpm) - u * u
 }
 
-/// Sum of the coefficient terms of MODEL.md Sec. 4.1-4.6 (Eq 4.47-4.52) at state `s`.
+/// Sum of the coefficient terms of docs/model.md Sec. 4.1-4.6 (Eq 4.47-4.52) at state `s`.
 #[inline]
 pub fn hydrodynamic(vessel: &Vessel, s: &State) -> Wrench {
     let c = &vessel.data.hydro;
@@ -31,7 +31,7 @@ pub fn hydrodynamic(vessel: &Vessel, s: &State) -> Wrench {
     let e = eta_term(vessel, u, s.n);
     let uu = u * u;
 
-    // Eq 4.47 (surge), MODEL.md Sec. 4.1.
+    // Eq 4.47 (surge), docs/model.md Sec. 4.1.
     let x = p4 * (c.x_qq * q * q + c.x_qabsq * q * q.abs() + c.x_rr * r * r + c.x_rp * r * p)
         + p3 * (c.x_vr * v * r + c.x_wq * w * q + c.x_wabsq * w * q.abs())
         + p2 * (c.x_uu * uu + c.x_vv * v * v + c.x_ww * w * w + c.x_wabsw * w * w.abs())
@@ -43,7 +43,7 @@ pub fn hydrodynamic(vessel: &Vessel, s: &State) -> Wrench {
                 + c.x_dbdb * db * db)
         + p2 * e * (st.x_drdr_eta * dr * dr + st.x_dsds_eta * ds * ds);
 
-    // Eq 4.48 (sway), MODEL.md Sec. 4.2.
+    // Eq 4.48 (sway), docs/model.md Sec. 4.2.
     let y = p4 * (c.y_rabsr * r * r.abs() + c.y_pq * p * q)
         + p3 * (c.y_r * u * r
             + c.y_p * u * p
@@ -55,7 +55,7 @@ pub fn hydrodynamic(vessel: &Vessel, s: &State) -> Wrench {
         + p2 * (c.y_star * uu + c.y_v * u * v + c.y_vabsv_r * v * big_r + c.y_vw * v * w)
         + p2 * (st.y_dr * uu * dr + st.y_drabsdr * uu * dr * dr.abs() + st.y_dr_eta * dr * e);
 
-    // Eq 4.49 (heave), MODEL.md Sec. 4.3.
+    // Eq 4.49 (heave), docs/model.md Sec. 4.3.
     let z = p4 * (c.z_qabsq * q * q.abs() + c.z_rr * r * r)
         + p3 * (c.z_q * u * q
             + c.z_vp * v * p
@@ -71,7 +71,7 @@ pub fn hydrodynamic(vessel: &Vessel, s: &State) -> Wrench {
             + c.z_dbabsdb * uu * db * db.abs()
             + st.z_ds_eta * ds * e);
 
-    // Eq 4.50 (roll), MODEL.md Sec. 4.4; K_dr keys act per plane, not scaled by sigma.
+    // Eq 4.50 (roll), docs/model.md Sec. 4.4; K_dr keys act per plane, not scaled by sigma.
     let k = p5 * (c.k_qr * q * r + c.k_pabsp * p * p.abs() + c.k_rabsr * r * r.abs())
         + p4 * (c.k_p * u * p + c.k_r * u * r + c.k_wp * w * p)
         + p3 * (c.k_star * uu + c.k_v * u * v + c.k_vabsv * v * v.abs())
@@ -82,7 +82,7 @@ pub fn hydrodynamic(vessel: &Vessel, s: &State) -> Wrench {
                 - c.k_dr3absdr3 * d3 * d3.abs()
                 + c.k_dr4absdr4 * d4 * d4.abs());
 
-    // Eq 4.51 (pitch), MODEL.md Sec. 4.5, with M_wabsw_R (decision 4) and the bow-plane drag
+    // Eq 4.51 (pitch), docs/model.md Sec. 4.5, with M_wabsw_R (decision 4) and the bow-plane drag
     // moment -P2 X_dbdb u^2 db^2 dbp (decision 25).
     let m = p5 * (c.m_rp * r * p + c.m_qabsq * q * q.abs() + c.m_rr * r * r)
         + p4 * (c.m_q * u * q
@@ -102,7 +102,7 @@ pub fn hydrodynamic(vessel: &Vessel, s: &State) -> Wrench {
             + st.m_ds_eta * ds * e)
         - p2 * c.x_dbdb * uu * db * db * vessel.data.dbp;
 
-    // Eq 4.52 (yaw), MODEL.md Sec. 4.6.
+    // Eq 4.52 (yaw), docs/model.md Sec. 4.6.
     let n = p5 * (c.n_rabsr * r * r.abs() + c.n_pq * p * q)
         + p4 * (c.n_p * u * p
             + c.n_r * u * r
@@ -124,7 +124,7 @@ mod tests {
 
     #[test]
     fn eta_term_at_c2() {
-        // MODEL.md C2: u_c = 3.094367117 m/s, E = 2.188734235.
+        // docs/model.md C2: u_c = 3.094367117 m/s, E = 2.188734235.
         let v = flipper();
         assert_relative_eq!(v.speed_for_rpm(60.0), 3.094367117, max_relative = 1e-9);
         assert_relative_eq!(eta_term(&v, 2.0, 60.0), 2.188734235, max_relative = 1e-9);

@@ -1,11 +1,11 @@
-//! Restoring forces of weight and buoyancy, -g(eta) of Eq 4.27 (MODEL.md Sec. 5; the Y term as in
+//! Restoring forces of weight and buoyancy, -g(eta) of Eq 4.27 (docs/model.md Sec. 5; the Y term as in
 //! Eq 4.27, decision 6).
 
 use super::Wrench;
 use crate::physics::state::State;
 use crate::physics::vessel::Vessel;
 
-/// X_HS..N_HS of MODEL.md Sec. 5.
+/// X_HS..N_HS of docs/model.md Sec. 5.
 #[inline]
 pub fn hydrostatics(vessel: &Vessel, s: &State) -> Wrench {
     let (w, b) = (vessel.w, vessel.b);

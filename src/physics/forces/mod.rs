@@ -1,4 +1,4 @@
-//! The force groups of the right-hand side of Eq 4.47-4.52, one pure function per group (MODEL.md
+//! The force groups of the right-hand side of Eq 4.47-4.52, one pure function per group (docs/model.md
 //! Sec. 2): each returns the generalised force [X, Y, Z, K, M, N] it contributes, in the body frame
 //! (N, N m).
 //!

@@ -1,4 +1,4 @@
-//! Stern-plane mixing and unmixing (Eq 5.6-5.9, MODEL.md Sec. 9.1).
+//! Stern-plane mixing and unmixing (Eq 5.6-5.9, docs/model.md Sec. 9.1).
 
 use crate::physics::vessel::SternConfiguration;
 
@@ -14,7 +14,7 @@ pub fn mix(config: SternConfiguration, d: &[f64; 4]) -> (f64, f64) {
     }
 }
 
-/// Per-plane commands for commanded (delta_r, delta_s) (MODEL.md Sec. 9.1), the inverse of [`mix`].
+/// Per-plane commands for commanded (delta_r, delta_s) (docs/model.md Sec. 9.1), the inverse of [`mix`].
 #[inline]
 pub fn unmix(config: SternConfiguration, dr: f64, ds: f64) -> [f64; 4] {
     match config {
@@ -42,7 +42,7 @@ mod tests {
 
     #[test]
     fn stern_plane_command_of_the_model_text() {
-        // MODEL.md Sec. 14 sternplane: ds = +10 deg gives d1 = d3 = -10, d2 = d4 = +10.
+        // docs/model.md Sec. 14 sternplane: ds = +10 deg gives d1 = d3 = -10, d2 = d4 = +10.
         assert_eq!(
             unmix(SternConfiguration::Cross, 0.0, 10.0),
             [-10.0, 10.0, -10.0, 10.0]

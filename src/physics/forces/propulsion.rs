@@ -1,5 +1,5 @@
-//! Propeller thrust and torque (Eq 4.34-4.39, 5.12-5.13; MODEL.md Sec. 8.1) and the shaft-speed
-//! dynamics with rate, maximum and torque limits (Eq 5.14-5.17; MODEL.md Sec. 10).
+//! Propeller thrust and torque (Eq 4.34-4.39, 5.12-5.13; docs/model.md Sec. 8.1) and the shaft-speed
+//! dynamics with rate, maximum and torque limits (Eq 5.14-5.17; docs/model.md Sec. 10).
 
 use super::Wrench;
 use crate::physics::vessel::{Vessel, polynomial};
@@ -15,7 +15,7 @@ pub struct PropellerLoad {
     pub torque: f64,
 }
 
-/// J, T and Q at surge speed `u` [m/s] and shaft speed `n_rpm` (MODEL.md Sec. 8.1).
+/// J, T and Q at surge speed `u` [m/s] and shaft speed `n_rpm` (docs/model.md Sec. 8.1).
 #[inline]
 pub fn propeller_load(vessel: &Vessel, u: f64, n_rpm: f64) -> PropellerLoad {
     let p = &vessel.data.propeller;
@@ -49,7 +49,7 @@ pub fn propulsion(vessel: &Vessel, load: &PropellerLoad) -> Wrench {
     )
 }
 
-/// How the torque limit acts on the shaft speed (MODEL.md Sec. 10, decision 28).
+/// How the torque limit acts on the shaft speed (docs/model.md Sec. 10, decision 28).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TorqueLimiter {
@@ -74,7 +74,7 @@ pub struct ShaftLimits {
 }
 
 /// n_dot [rpm/s] for shaft speed `n` and command `n_c` [rpm] at torque `q` [N m]
-/// (Eq 5.14-5.17, MODEL.md Sec. 10 with decisions 28-29).
+/// (Eq 5.14-5.17, docs/model.md Sec. 10 with decisions 28-29).
 #[inline]
 pub fn rpm_rate(n: f64, n_c: f64, q: f64, tn: f64, lim: &ShaftLimits) -> f64 {
     let ndot1 = ((n_c - n) / tn).clamp(-lim.ndot_max, lim.ndot_max);
@@ -120,7 +120,7 @@ mod tests {
 
     #[test]
     fn thrust_and_torque_at_self_propulsion_5_kn() {
-        // MODEL.md Sec. 8.2: n_sp(5 kn) = 49.8755731 rpm, T = 17 013.850 N, Q = 9 229.940 N m.
+        // docs/model.md Sec. 8.2: n_sp(5 kn) = 49.8755731 rpm, T = 17 013.850 N, Q = 9 229.940 N m.
         let v = flipper();
         let u = 5.0 * 1852.0 / 3600.0;
         let n = v.rpm_for_speed(u);
@@ -136,7 +136,7 @@ mod tests {
 
     #[test]
     fn thrust_by_hand_at_c2_state() {
-        // MODEL.md C2: u = 2, n = 60 rpm -> J = 0.4108108108, T = 40463.08234, Q = 18232.05984.
+        // docs/model.md C2: u = 2, n = 60 rpm -> J = 0.4108108108, T = 40463.08234, Q = 18232.05984.
         let v = flipper();
         let l = propeller_load(&v, 2.0, 60.0);
         // By hand: J = 2 * 0.76 / (1 * 3.7); KT = 0.33 - 0.241265 J - 0.12 J^2; T = rho KT D^4.
@@ -163,7 +163,7 @@ mod tests {
     fn rpm_rate_check_values_c4() {
         let v = flipper();
         let tn = v.data.propeller.tn;
-        // (u, n, n_c, Q, continuous, thesis) from MODEL.md C4.
+        // (u, n, n_c, Q, continuous, thesis) from docs/model.md C4.
         let rows = [
             (1.0, 85.0, 200.0, 45926.935, 7.538288549, 25.0),
             (1.0, 95.0, 100.0, 57946.809, -13.02827315, -13.02827315),

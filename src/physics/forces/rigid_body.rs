@@ -1,12 +1,12 @@
 //! Rigid-body velocity terms of the equations about an origin that is not the CG (Eq 4.9-4.14),
-//! moved to the right-hand side with the sign changed (MODEL.md Sec. 3.2). Their acceleration
+//! moved to the right-hand side with the sign changed (docs/model.md Sec. 3.2). Their acceleration
 //! terms are in the inertia matrix A.
 
 use super::Wrench;
 use crate::physics::state::State;
 use crate::physics::vessel::Vessel;
 
-/// X_RB..N_RB of MODEL.md Sec. 3.2.
+/// X_RB..N_RB of docs/model.md Sec. 3.2.
 #[inline]
 pub fn rigid_body(vessel: &Vessel, s: &State) -> Wrench {
     let m = vessel.data.mass;

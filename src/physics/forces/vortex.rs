@@ -1,4 +1,4 @@
-//! The sail horse-shoe vortex (Eq 4.31-4.33, 5.2-5.4; MODEL.md Sec. 7): the sail sheds its lateral
+//! The sail horse-shoe vortex (Eq 4.31-4.33, 5.2-5.4; docs/model.md Sec. 7): the sail sheds its lateral
 //! velocity vFW, which reaches hull station x after the delay tau(x) = (x1 - x)/u and induces side
 //! and vertical forces between the detachment point x2(beta) and the sail x1.
 //!
@@ -20,14 +20,14 @@ pub enum VortexHeaveSign {
     Literal,
 }
 
-/// The sail lateral velocity vFW = v + xFW r - zFW p [m/s] (MODEL.md Sec. 7.1, decision 16).
+/// The sail lateral velocity vFW = v + xFW r - zFW p [m/s] (docs/model.md Sec. 7.1, decision 16).
 #[inline]
 pub fn sail_lateral_velocity(vessel: &Vessel, s: &State) -> f64 {
     let vx = &vessel.data.vortex;
     s.v + vx.x_fw * s.r - vx.z_fw * s.p
 }
 
-/// History of (t, vFW) pairs (MODEL.md Sec. 7.1). Times are strictly increasing; the first point
+/// History of (t, vFW) pairs (docs/model.md Sec. 7.1). Times are strictly increasing; the first point
 /// is the initial state at t = 0. It survives integrator restarts.
 #[derive(Debug, Clone, Default)]
 pub struct SailHistory {
@@ -76,7 +76,7 @@ impl SailHistory {
         self.values.truncate(keep);
     }
 
-    /// H(t_q) of MODEL.md Sec. 7.1 for a right-hand-side evaluation at time `t` whose (trial)
+    /// H(t_q) of docs/model.md Sec. 7.1 for a right-hand-side evaluation at time `t` whose (trial)
     /// state has sail velocity `vfw_now`.
     #[inline]
     pub fn query(&self, t_q: f64, t: f64, vfw_now: f64) -> f64 {
@@ -115,7 +115,7 @@ impl SailHistory {
     }
 }
 
-/// The detachment point x2(beta) [m] of Eq 5.2-5.3 (MODEL.md Sec. 7.2, decision 18).
+/// The detachment point x2(beta) [m] of Eq 5.2-5.3 (docs/model.md Sec. 7.2, decision 18).
 #[inline]
 pub fn detachment_point(vessel: &Vessel, s: &State) -> f64 {
     let vx = &vessel.data.vortex;
@@ -128,7 +128,7 @@ pub fn detachment_point(vessel: &Vessel, s: &State) -> f64 {
     }
 }
 
-/// Y_V, Z_V, K_V, M_V, N_V of MODEL.md Sec. 7.3-7.5 at time `t` and state `s`, with lift
+/// Y_V, Z_V, K_V, M_V, N_V of docs/model.md Sec. 7.3-7.5 at time `t` and state `s`, with lift
 /// parameter `cl` [m] (0 removes the lift terms; the K_i term stays, as in Sec. 13.5).
 #[inline]
 pub fn vortex(
@@ -234,7 +234,7 @@ mod tests {
 
     #[test]
     fn detachment_point_check_value_c2() {
-        // MODEL.md C2: beta = -0.244978663, x2 = -27.534537 m.
+        // docs/model.md C2: beta = -0.244978663, x2 = -27.534537 m.
         let v = flipper();
         let s = c2_state();
         assert_relative_eq!(-s.v.atan2(s.u), -0.244978663, max_relative = 1e-8);

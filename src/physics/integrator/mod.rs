@@ -6,7 +6,7 @@
 //! the time `t` it happened at) and its work ([`Counters`]). [`catalogue`] holds the analytic
 //! problems the tests (and benchmarks) run.
 //!
-//! The caller drives the integration one accepted step at a time (MODEL.md Sec. 13):
+//! The caller drives the integration one accepted step at a time (docs/model.md Sec. 13):
 //!
 //! ```text
 //! stepper.start(&sys, t0, y0)

@@ -338,7 +338,7 @@ impl<const N: usize> Stepper<N> {
         self.counters
     }
 
-    /// The root of `g(t, y(t))` on the last accepted step (MODEL.md Sec. 13.4): `t()` when
+    /// The root of `g(t, y(t))` on the last accepted step (docs/model.md Sec. 13.4): `t()` when
     /// `g(t(), y()) == 0`; otherwise, when `g` changes sign between the step's ends, the crossing
     /// on the dense output to within `tol` (Brent); otherwise (and before any step) `None`.
     pub fn locate(&self, g: impl Fn(f64, &SVector<f64, N>) -> f64, tol: f64) -> Option<f64> {
