@@ -48,6 +48,7 @@ fn turning_trace(n: usize) -> Vec<Sample> {
                 j: 0.6356,
                 thrust: 17013.9,
                 torque: 9229.94,
+                extra: Default::default(),
             }
         })
         .collect()
@@ -181,8 +182,8 @@ fn an_abandoned_run_leaves_no_trace_files() {
 #[test]
 fn reference_series_load_and_round_trip() {
     let ref_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/flipper_topolino");
-    let entries = std::fs::read_dir(&ref_dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", ref_dir.display()));
+    let entries =
+        std::fs::read_dir(&ref_dir).unwrap_or_else(|e| panic!("{}: {e}", ref_dir.display()));
     let mut files: Vec<PathBuf> = entries
         .filter_map(Result::ok)
         .map(|e| e.path())

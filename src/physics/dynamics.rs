@@ -4,14 +4,17 @@
 //!
 //! Nothing here allocates: the right-hand side runs millions of times per campaign.
 
+use super::contribution::{Contribution, ControlLaw, ExtraLayout};
 use super::forces::propulsion::{ShaftLimits, TorqueLimiter, propeller_load, propulsion, rpm_rate};
 use super::forces::vortex::{SailHistory, VortexHeaveSign, vortex};
 use super::forces::{
     Wrench, cross_flow::cross_flow, hydrodynamic::hydrodynamic, hydrostatics::hydrostatics,
     rigid_body::rigid_body,
 };
-use super::state::{State, StateVector, idx};
+use super::state::{N_STATES, State, StateVector, idx};
 use super::vessel::Vessel;
+use nalgebra::SVector;
+use std::sync::Arc;
 
 /// Model switches (the thesis's verification steps and the printed-form options).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -57,6 +60,11 @@ pub struct Model<'v> {
     pub commands: Commands,
     pub shaft: ShaftLimits,
     pub history: SailHistory,
+    /// The contributions added to the Thune force groups, with their extra states
+    /// ([`super::contribution`]).
+    pub extra: Vec<Arc<dyn Contribution>>,
+    /// Where the extra states sit after the plant's 18.
+    pub layout: ExtraLayout,
     cd: f64,
     cl: f64,
 }
@@ -108,6 +116,8 @@ impl<'v> Model<'v> {
             commands,
             shaft,
             history: SailHistory::new(0.0, vfw0, 2048),
+            extra: Vec::new(),
+            layout: ExtraLayout::default(),
             cd: if options.cross_flow {
                 vessel.data.cd
             } else {
@@ -123,7 +133,7 @@ impl<'v> Model<'v> {
 
     /// Records the sail velocity of state `y` at time `t` in the history (after an accepted step,
     /// an event or a segment end; docs/model.md Sec. 7.1).
-    pub fn record(&mut self, t: f64, y: &StateVector) {
+    pub fn record<const N: usize>(&mut self, t: f64, y: &SVector<f64, N>) {
         let s = State::from_vector(y);
         let vfw = super::forces::vortex::sail_lateral_velocity(self.vessel, &s);
         self.history.push(t, vfw);
@@ -150,13 +160,38 @@ impl<'v> Model<'v> {
         }
     }
 
-    /// The 18-element state derivative at (t, y) (docs/model.md Sec. 2, 9.3, 10, 11).
+    /// Adds the contributions `extra` to the Thune force groups, with `law_states` control-law
+    /// states after theirs.
+    pub fn with_extra(mut self, extra: Vec<Arc<dyn Contribution>>, law_states: usize) -> Self {
+        self.layout = ExtraLayout::new(&extra, law_states);
+        self.extra = extra;
+        self
+    }
+
+    /// The 18-element state derivative at (t, y) of the plant alone, with the piecewise-constant
+    /// commands (docs/model.md Sec. 2, 9.3, 10, 11).
     #[inline]
     pub fn derivative(&self, t: f64, y: &StateVector) -> StateVector {
+        self.derivative_with(t, y, None)
+    }
+
+    /// The state derivative of the composed right-hand side: the Thune force groups plus the
+    /// extra contributions, the commands of the control law `law` when there is one (else the
+    /// piecewise-constant commands), accelerations A^-1 F (Eq 5.18), kinematics (Eq 5.22), plane
+    /// dynamics (Eq 5.10-5.11) and shaft dynamics (Eq 5.14). `y` holds the plant's 18 states and,
+    /// when `N > 18`, the extra states of [`Model::layout`] (the rest of the tail has zero
+    /// derivative).
+    #[inline]
+    pub fn derivative_with<const N: usize>(
+        &self,
+        t: f64,
+        y: &SVector<f64, N>,
+        law: Option<&dyn ControlLaw>,
+    ) -> SVector<f64, N> {
         let v = self.vessel;
         let s = State::from_vector(y);
         let load = propeller_load(v, s.u, s.n);
-        let f = hydrodynamic(v, &s)
+        let mut f = hydrodynamic(v, &s)
             + hydrostatics(v, &s)
             + cross_flow(v, &s, self.cd)
             + vortex(
@@ -169,9 +204,25 @@ impl<'v> Model<'v> {
             )
             + propulsion(v, &load)
             + rigid_body(v, &s);
+
+        let mut dy = SVector::<f64, N>::zeros();
+        let mut commands = self.commands;
+        if N > N_STATES {
+            let x = &y.as_slice()[N_STATES..];
+            let dx = &mut dy.as_mut_slice()[N_STATES..];
+            for (i, c) in self.extra.iter().enumerate() {
+                let r = self.layout.contribution(i);
+                c.evaluate(t, &s, &x[r.clone()], &mut f, &mut dx[r]);
+            }
+            if let Some(law) = law {
+                let r = self.layout.law();
+                law.commands(t, &s, &x[r.clone()], &mut commands, &mut dx[r]);
+            }
+        } else if let Some(law) = law {
+            law.commands(t, &s, &[], &mut commands, &mut []);
+        }
         let nu_dot = v.accelerations(&f);
 
-        let mut dy = StateVector::zeros();
         for i in 0..6 {
             dy[i] = nu_dot[i];
         }
@@ -183,7 +234,7 @@ impl<'v> Model<'v> {
         for i in 0..4 {
             dy[idx::DELTA1 + i] = plane_rate(
                 s.delta[i],
-                self.commands.delta[i],
+                commands.delta[i],
                 cs.tr,
                 cs.delta_max,
                 cs.delta_rate_max,
@@ -191,14 +242,14 @@ impl<'v> Model<'v> {
         }
         dy[idx::DELTA_B] = plane_rate(
             s.delta_b,
-            self.commands.delta_b,
+            commands.delta_b,
             cs.tr,
             cs.delta_max,
             cs.delta_rate_max,
         );
         dy[idx::N] = rpm_rate(
             s.n,
-            self.commands.n,
+            commands.n,
             load.torque,
             v.data.propeller.tn,
             &self.shaft,

@@ -8,6 +8,7 @@
 //! - [`sample`]: the 26 output channels.
 
 pub mod coefficients;
+pub mod contribution;
 pub mod dynamics;
 pub mod forces;
 pub mod integrator;

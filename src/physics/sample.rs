@@ -42,16 +42,26 @@ pub struct Sample {
     pub thrust: f64,
     /// Torque Q [N m].
     pub torque: f64,
+    /// The trace channels of the run's extra contributions, in the order of their names
+    /// ([`Contribution::channels`](super::contribution::Contribution::channels)); unused slots 0.
+    #[serde(skip)]
+    pub extra: [f64; N_EXTRA_CHANNELS],
 }
+
+/// Largest number of extra trace channels a run may add after the 26 of docs/model.md Sec. 12.
+pub const N_EXTRA_CHANNELS: usize = 16;
 
 use super::forces::planes::mix;
 use super::forces::propulsion::propeller_load;
-use super::state::{State, StateVector};
+use super::state::State;
 use super::vessel::Vessel;
+use nalgebra::SVector;
 
 impl Sample {
     /// The output channels at time `t` for state `y` (docs/model.md Sec. 12; commands do not appear).
-    pub fn from_state(vessel: &Vessel, t: f64, y: &StateVector) -> Sample {
+    /// `y` may carry extra states after the plant's 18; they do not enter (see
+    /// [`Sample::extra`]).
+    pub fn from_state<const N: usize>(vessel: &Vessel, t: f64, y: &SVector<f64, N>) -> Sample {
         let s = State::from_vector(y);
         let (dr, ds) = mix(vessel.data.control_surfaces.stern_configuration, &s.delta);
         let load = propeller_load(vessel, s.u, s.n);
@@ -79,6 +89,7 @@ impl Sample {
             j: load.j,
             thrust: load.thrust,
             torque: load.torque,
+            extra: [0.0; N_EXTRA_CHANNELS],
         }
     }
 }

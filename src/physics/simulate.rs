@@ -6,16 +6,33 @@
 //! What the commands are is decided by a [`Control`] (the manoeuvre); this loop only asks it for
 //! the next scheduled time and its state-event function, and tells it when either fires.
 
+use nalgebra::SVector;
+
+use super::contribution::ControlLaw;
 use super::dynamics::{Commands, Model, ModelOptions};
-use super::integrator::{Counters, IntegrationError, OdeSystem, SolverOptions, Stepper};
-use super::sample::Sample;
-use super::state::{N_STATES, State, StateVector, idx};
+use super::integrator::{Counters, IntegrationError, Method, OdeSystem, SolverOptions, Stepper};
+use super::sample::{N_EXTRA_CHANNELS, Sample};
+use super::state::{N_EXTENDED, N_EXTRA_MAX, N_STATES, State, StateVector, idx};
 use super::vessel::Vessel;
 
 impl OdeSystem<N_STATES> for Model<'_> {
     #[inline]
     fn rhs(&self, t: f64, y: &StateVector) -> StateVector {
         self.derivative(t, y)
+    }
+}
+
+/// The system the integrator advances: the composed model and, when the control has one, its
+/// continuous control law (borrowed for one step; the control changes only between steps).
+struct Plant<'m, 'v> {
+    model: &'m Model<'v>,
+    law: Option<&'m dyn ControlLaw>,
+}
+
+impl<const N: usize> OdeSystem<N> for Plant<'_, '_> {
+    #[inline]
+    fn rhs(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N> {
+        self.model.derivative_with(t, y, self.law)
     }
 }
 
@@ -34,6 +51,11 @@ pub trait Control {
     }
     /// Called at a located zero crossing of [`Control::event`].
     fn on_event(&mut self, _t: f64, _state: &State) {}
+    /// The continuous part of the control, evaluated inside the right-hand side (an autopilot),
+    /// if any. It sees the commands of [`Control::commands`] and overwrites those it drives.
+    fn law(&self) -> Option<&dyn ControlLaw> {
+        None
+    }
 }
 
 /// Commands that never change.
@@ -126,7 +148,11 @@ pub struct RunSummary {
 }
 
 /// The outcome when state `y` at `t` is already beyond a validity limit.
-fn beyond_limits(limits: &ValidityLimits, t: f64, y: &StateVector) -> Option<Outcome> {
+fn beyond_limits<const N: usize>(
+    limits: &ValidityLimits,
+    t: f64,
+    y: &SVector<f64, N>,
+) -> Option<Outcome> {
     let z = y[idx::Z0];
     if limits.surface_m.is_some_and(|zs| z < zs) {
         Some(Outcome::Surfaced { t })
@@ -152,40 +178,162 @@ enum Crossing {
 ///
 /// The run never panics on numerics: a failed integration ends as [`Outcome::Diverged`] with the
 /// samples up to that point delivered.
+///
+/// A run whose vessel carries contributions with states, or whose control has a law with states,
+/// integrates the plant's 18 states followed by those extra states
+/// ([`crate::physics::contribution`]); one without integrates the 18 alone.
 pub fn simulate(
     vessel: &Vessel,
     setup: &RunSetup,
     control: &mut dyn Control,
     sink: &mut dyn FnMut(&Sample),
 ) -> RunSummary {
-    let mut model = Model::new(vessel, setup.options, control.commands(), &setup.initial);
+    let law_states = control.law().map_or(0, |l| l.states().len());
+    let mut model = Model::new(vessel, setup.options, control.commands(), &setup.initial)
+        .with_extra(vessel.contributions.clone(), law_states);
     if let Some(n) = setup.ndot_max {
         model.shaft.ndot_max = n;
     }
     if let Some(q) = setup.q_max {
         model.shaft.q_max = q;
     }
-    let mut stepper = Stepper::new(setup.solver);
+    let n_channels: usize = model.extra.iter().map(|c| c.channels().len()).sum();
+    let n_extra = model.layout.total();
+    if n_extra > N_EXTRA_MAX || n_channels > N_EXTRA_CHANNELS {
+        return RunSummary {
+            outcome: Outcome::Diverged {
+                t: 0.0,
+                reason: format!(
+                    "the run has {n_extra} extra states and {n_channels} extra channels; at most \
+                     {N_EXTRA_MAX} and {N_EXTRA_CHANNELS} are supported"
+                ),
+            },
+            counters: Counters::default(),
+            switches: Vec::new(),
+            t_end: 0.0,
+        };
+    }
+    if n_extra == 0 {
+        run::<N_STATES>(model, setup, setup.solver, setup.initial, control, sink)
+    } else {
+        let (solver, initial) = extend(&model, setup, control);
+        run::<N_EXTENDED>(model, setup, solver, initial, control, sink)
+    }
+}
+
+/// The solver settings and initial vector of a run with extra states: the plant's, then each
+/// extra state's tolerance and initial value; the unused tail starts at 0 with infinite
+/// tolerance (not error-controlled).
+fn extend(
+    model: &Model<'_>,
+    setup: &RunSetup,
+    control: &dyn Control,
+) -> (SolverOptions<N_EXTENDED>, SVector<f64, N_EXTENDED>) {
+    let s0 = State::from_vector(&setup.initial);
+    let mut y = SVector::<f64, N_EXTENDED>::zeros();
+    y.fixed_rows_mut::<N_STATES>(0).copy_from(&setup.initial);
+    let mut atol = [f64::INFINITY; N_EXTRA_MAX];
+    {
+        let x = &mut y.as_mut_slice()[N_STATES..];
+        for (i, c) in model.extra.iter().enumerate() {
+            let r = model.layout.contribution(i);
+            c.initial(&s0, &mut x[r.clone()]);
+            for (a, st) in atol[r].iter_mut().zip(c.states()) {
+                *a = st.atol;
+            }
+        }
+        if let Some(law) = control.law() {
+            let r = model.layout.law();
+            law.initial(&s0, &mut x[r.clone()]);
+            for (a, st) in atol[r].iter_mut().zip(law.states()) {
+                *a = st.atol;
+            }
+        }
+    }
+    let method = match setup.solver.method {
+        Method::Adaptive {
+            rtol,
+            atol: plant,
+            h_max,
+            h_init,
+        } => {
+            let mut full = SVector::<f64, N_EXTENDED>::zeros();
+            full.fixed_rows_mut::<N_STATES>(0).copy_from(&plant);
+            full.as_mut_slice()[N_STATES..].copy_from_slice(&atol);
+            Method::Adaptive {
+                rtol,
+                atol: full,
+                h_max,
+                h_init,
+            }
+        }
+        Method::Fixed { h } => Method::Fixed { h },
+    };
+    let solver = SolverOptions {
+        method,
+        max_steps: setup.solver.max_steps,
+    };
+    (solver, y)
+}
+
+/// One output sample at `t`: the 26 channels of the plant and the contributions' channels.
+fn sample_at<const N: usize>(model: &Model<'_>, t: f64, y: &SVector<f64, N>) -> Sample {
+    let mut sample = Sample::from_state(model.vessel, t, y);
+    if N > N_STATES && !model.extra.is_empty() {
+        let s = State::from_vector(y);
+        let x = &y.as_slice()[N_STATES..];
+        let mut at = 0;
+        for (i, c) in model.extra.iter().enumerate() {
+            let k = c.channels().len();
+            c.channel_values(
+                &s,
+                &x[model.layout.contribution(i)],
+                &mut sample.extra[at..at + k],
+            );
+            at += k;
+        }
+    }
+    sample
+}
+
+/// The integrated system for the next step.
+fn plant<'m, 'v>(model: &'m Model<'v>, control: &'m dyn Control) -> Plant<'m, 'v> {
+    Plant {
+        model,
+        law: control.law(),
+    }
+}
+
+/// The simulation loop over an integrated vector of length `N` (18, or 18 plus extra states).
+fn run<const N: usize>(
+    mut model: Model<'_>,
+    setup: &RunSetup,
+    solver: SolverOptions<N>,
+    initial: SVector<f64, N>,
+    control: &mut dyn Control,
+    sink: &mut dyn FnMut(&Sample),
+) -> RunSummary {
+    let mut stepper = Stepper::new(solver);
     let t_end = setup.duration;
     let dt = setup.sample_interval;
     let mut switches = Vec::new();
 
     let mut t = 0.0;
-    let mut y = setup.initial;
-    sink(&Sample::from_state(vessel, 0.0, &y));
+    let mut y = initial;
+    sink(&sample_at(&model, 0.0, &y));
     // Samples at k dt for k = 0 .. n_samples - 1, the last one clipped to the end time.
     let n_samples = ((t_end / dt - 1e-9).ceil().max(0.0) as usize).saturating_add(1);
     let sample_time = |k: usize| (k as f64 * dt).min(t_end);
     let mut next_sample = 1usize;
 
-    stepper.start(&model, t, y);
+    stepper.start(&plant(&model, control), t, y);
     let outcome = loop {
         if t >= t_end {
             break Outcome::Completed;
         }
         let t_switch = control.next_switch(t).filter(|&ts| ts < t_end);
         let t_stop = t_switch.unwrap_or(t_end);
-        if let Err(e) = stepper.step(&model, t_stop) {
+        if let Err(e) = stepper.step(&plant(&model, control), t_stop) {
             let (t_fail, reason) = match e {
                 IntegrationError::NonFinite { t } => (t, "non-finite state".to_string()),
                 IntegrationError::StepBudget { t, steps } => {
@@ -241,7 +389,7 @@ pub fn simulate(
             } else {
                 stepper.dense(ts)
             };
-            sink(&Sample::from_state(vessel, ts, &ys));
+            sink(&sample_at(&model, ts, &ys));
             next_sample += 1;
         }
 
@@ -271,7 +419,7 @@ pub fn simulate(
                             break o;
                         }
                         model.commands = control.commands();
-                        stepper.start(&model, t, y);
+                        stepper.start(&plant(&model, control), t, y);
                     }
                 }
             }
@@ -283,7 +431,7 @@ pub fn simulate(
                     control.on_switch(t, &State::from_vector(&y));
                     switches.push(SwitchRecord { t, event: false });
                     model.commands = control.commands();
-                    stepper.start(&model, t, y);
+                    stepper.start(&plant(&model, control), t, y);
                 }
             }
         }
@@ -292,7 +440,7 @@ pub fn simulate(
     if !matches!(outcome, Outcome::Completed | Outcome::Diverged { .. })
         && sample_time(next_sample - 1) < t
     {
-        sink(&Sample::from_state(vessel, t, &y));
+        sink(&sample_at(&model, t, &y));
     }
     RunSummary {
         outcome,

@@ -3,8 +3,16 @@
 
 use nalgebra::SVector;
 
-/// Number of states.
+/// Number of states of the Thune model (the plant).
 pub const N_STATES: usize = 18;
+
+/// Largest number of extra continuous states a run may add after the plant's 18 (states of force
+/// contributions such as a ballast model, and of control laws such as a PID integrator).
+pub const N_EXTRA_MAX: usize = 14;
+
+/// Length of the integrated vector of a run with extra states: the plant's 18 states, then the
+/// extra states, padded with unused slots (zero derivative, left out of the error norm).
+pub const N_EXTENDED: usize = N_STATES + N_EXTRA_MAX;
 
 /// The flat state vector [u v w p q r phi theta psi x0 y0 z0 d1 d2 d3 d4 db n].
 pub type StateVector = SVector<f64, N_STATES>;
@@ -57,9 +65,11 @@ pub struct State {
 }
 
 impl State {
-    /// Reads the named state from the flat vector.
+    /// Reads the named state from the first 18 entries of a flat vector (the plant's states; a
+    /// run with extra states integrates a longer vector whose tail this does not read).
     #[inline]
-    pub fn from_vector(y: &StateVector) -> State {
+    pub fn from_vector<const N: usize>(y: &SVector<f64, N>) -> State {
+        const { assert!(N >= N_STATES) };
         State {
             u: y[0],
             v: y[1],

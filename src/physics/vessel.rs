@@ -243,6 +243,10 @@ pub struct Vessel {
     pub a: Matrix6<f64>,
     /// A^-1, computed once (it does not depend on the state).
     pub a_inv: Matrix6<f64>,
+    /// Force contributions beyond the Thune model that the data set carries (e.g. from an
+    /// optional data-file section), with their extra states; every run of this vessel adds them
+    /// to the right-hand side ([`crate::physics::contribution`]). Empty for a Thune-only data set.
+    pub contributions: Vec<std::sync::Arc<dyn crate::physics::contribution::Contribution>>,
 }
 
 impl Vessel {
@@ -288,6 +292,7 @@ impl Vessel {
             j_ss,
             a,
             a_inv,
+            contributions: Vec::new(),
         })
     }
 

@@ -49,7 +49,9 @@ pub enum Method<const N: usize> {
     Adaptive {
         /// Relative tolerance, >= 0.
         rtol: f64,
-        /// Absolute tolerance per component, > 0, in the component's unit.
+        /// Absolute tolerance per component, > 0, in the component's unit. A component whose
+        /// tolerance is `+inf` is not error-controlled: it is left out of the error norm (which
+        /// averages over the controlled components only), e.g. unused padding states.
         atol: SVector<f64, N>,
         /// Largest step [s]; `f64::INFINITY` for none.
         h_max: f64,
@@ -110,8 +112,11 @@ impl<const N: usize> SolverOptions<N> {
                 if !(rtol >= 0.0 && rtol.is_finite()) {
                     return Err("rtol must be finite and >= 0");
                 }
-                if !atol.iter().all(|&a| a > 0.0 && a.is_finite()) {
-                    return Err("every atol must be finite and > 0");
+                if !atol.iter().all(|&a| a > 0.0) {
+                    return Err("every atol must be > 0");
+                }
+                if !atol.iter().any(|a| a.is_finite()) {
+                    return Err("at least one atol must be finite");
                 }
                 if h_max.is_nan() || h_max <= 0.0 {
                     return Err("h_max must be > 0");

@@ -47,6 +47,8 @@ pub struct Stepper<const N: usize> {
     h_next: Option<f64>,
     err_prev: f64,
     counters: Counters,
+    /// Number of error-controlled components (finite atol); N for fixed steps.
+    controlled: usize,
 }
 
 impl<const N: usize> Stepper<N> {
@@ -67,6 +69,10 @@ impl<const N: usize> Stepper<N> {
             h_next: None,
             err_prev: ERR_PREV_FLOOR,
             counters: Counters::default(),
+            controlled: match options.method {
+                Method::Adaptive { atol, .. } => atol.iter().filter(|a| a.is_finite()).count(),
+                Method::Fixed { .. } => N,
+            },
         }
     }
 
@@ -214,8 +220,9 @@ impl<const N: usize> Stepper<N> {
     ) -> f64 {
         let f0 = self.stages[self.accepted][LAST];
         let sc = atol + self.y.abs() * rtol;
-        let d0 = rms(&self.y.component_div(&sc));
-        let d1 = rms(&f0.component_div(&sc));
+        let n = self.controlled;
+        let d0 = rms(&self.y.component_div(&sc), n);
+        let d1 = rms(&f0.component_div(&sc), n);
         let h0 = if d0 < 1e-5 || d1 < 1e-5 {
             1e-6
         } else {
@@ -225,7 +232,7 @@ impl<const N: usize> Stepper<N> {
         let y1 = self.y + f0 * h0;
         let f1 = sys.rhs(self.t + h0, &y1);
         self.counters.rhs_evals += 1;
-        let d2 = rms(&(f1 - f0).component_div(&sc)) / h0;
+        let d2 = rms(&(f1 - f0).component_div(&sc), n) / h0;
         // f64::max ignores a NaN d2 (f non-finite at y1): the step loop deals with that.
         let d12 = d1.max(d2);
         let h1 = if d12 <= 1e-15 {
@@ -271,7 +278,7 @@ impl<const N: usize> Stepper<N> {
             let sc = atol[i] + rtol * self.y[i].abs().max(y_new[i].abs());
             sum += (estimate[i] / sc).powi(2);
         }
-        (sum / N as f64).sqrt()
+        (sum / self.controlled as f64).sqrt()
     }
 
     fn accept(&mut self, t_new: f64, y_new: SVector<f64, N>) {
@@ -390,6 +397,8 @@ fn is_finite<const N: usize>(v: &SVector<f64, N>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-fn rms<const N: usize>(v: &SVector<f64, N>) -> f64 {
-    (v.norm_squared() / N as f64).sqrt()
+/// RMS over the `n` controlled components (the others are exactly 0 after division by an
+/// infinite weight).
+fn rms<const N: usize>(v: &SVector<f64, N>, n: usize) -> f64 {
+    (v.norm_squared() / n as f64).sqrt()
 }
