@@ -18,6 +18,7 @@ pub mod campaign;
 pub mod commands;
 pub mod compare;
 pub mod dataset;
+pub mod linear;
 pub mod manoeuvre;
 pub mod metrics;
 pub mod output;

@@ -17,5 +17,5 @@ pub mod sample;
 pub mod simulate;
 pub mod solver;
 pub mod state;
-mod testing;
+pub(crate) mod testing;
 pub mod vessel;
