@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../docs/campaign.schema.json
-# Every test of Thune (KTH 2015) Ch. 6-7 and App. C with the thesis inputs, as MODEL.md Sec. 14
+# Every test of Thune (KTH 2015) Ch. 6-7 and App. C with the thesis inputs, as docs/model.md Sec. 14
 # defines them, on Flipper Topolino. `subsim run campaigns/thesis.yaml` is the README's main job.
 name: thesis
 description: Every thesis test (Ch. 6-7, App. C) with the thesis inputs on Flipper Topolino

@@ -1,5 +1,5 @@
 //! The vessel data-file loader against the shipped data set and the check values of docs/model.md,
-//! and one bad file per kind of error (DATASET.md Sec. 5).
+//! and one bad file per kind of error (docs/vessel-format.md Sec. 5).
 //!
 //! Most bad files are the shipped file with one small edit, so that each test shows exactly the
 //! problem it is about and every other value stays valid; the line of the edit is looked up in

@@ -177,7 +177,8 @@ fn an_abandoned_run_leaves_no_trace_files() {
 }
 
 /// The reference series of the repository (`reference/flipper_topolino/*.csv`, 6 significant
-/// digits) load with the trace reader, sit on the 0.5 s grid of docs/model.md Sec. 13.3, and survive a rewrite unchanged.
+/// digits) load with the trace reader, sit on the 0.5 s grid of docs/model.md Sec. 13.3, and
+/// survive a rewrite unchanged.
 #[test]
 fn reference_series_load_and_round_trip() {
     let ref_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/flipper_topolino");

@@ -1,5 +1,5 @@
-//! The vessel data-file loader: YAML in the format of docs/vessel-format.md (`docs/vessel-format.md` for
-//! users) -> a validated [`Vessel`](crate::physics::vessel::Vessel).
+//! The vessel data-file loader: YAML in the format of docs/vessel-format.md -> a validated
+//! [`Vessel`](crate::physics::vessel::Vessel).
 //!
 //! ```no_run
 //! # use std::path::Path;

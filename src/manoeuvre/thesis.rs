@@ -1,5 +1,5 @@
 //! The open-loop tests of thesis Ch. 6 exactly as docs/model.md Sec. 14 defines them, so that the
-//! reference comparisons, the benchmarks and the documentation run the same inputs.
+//! reference comparisons, the other tests and the documentation run the same inputs.
 
 use super::schedule::{CommandChange, Schedule};
 use super::start::{KNOT, straight_and_level};

@@ -207,7 +207,8 @@ impl<'v> Model<'v> {
     }
 }
 
-/// Plane rate delta_dot = clamp((clamp(c, +-dmax) - delta)/Tr, +-rate_max) (Eq 5.10-5.11, Sec. 9.3).
+/// Plane rate delta_dot = clamp((clamp(c, +-dmax) - delta)/Tr, +-rate_max) (Eq 5.10-5.11,
+/// docs/model.md Sec. 9.3).
 #[inline]
 pub fn plane_rate(delta: f64, command: f64, tr: f64, delta_max: f64, rate_max: f64) -> f64 {
     let c = command.clamp(-delta_max, delta_max);

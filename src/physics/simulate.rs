@@ -137,7 +137,7 @@ fn beyond_limits(limits: &ValidityLimits, t: f64, y: &StateVector) -> Option<Out
     }
 }
 
-/// Event-location tolerance [s] (docs/model.md Sec. 13.4).
+/// Event-location tolerance [s], tighter than the 1e-6 s of docs/model.md Sec. 13.4.
 const EVENT_TOL: f64 = 1e-7;
 
 /// Which located crossing ends or switches the run, earliest first.

@@ -308,7 +308,7 @@ impl Vessel {
         n_rpm / 60.0 * p.diameter * self.j_ss / (1.0 - p.wake_fraction)
     }
 
-    /// Accelerations A^-1 F (Eq 5.20-5.21).
+    /// Accelerations A^-1 F (Eq 5.20; docs/model.md Sec. 2).
     #[inline]
     pub fn accelerations(&self, f: &Vector6<f64>) -> Vector6<f64> {
         self.a_inv * f

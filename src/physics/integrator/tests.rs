@@ -213,7 +213,7 @@ fn locate_reports_a_root_at_the_step_end_and_nothing_without_a_sign_change() {
         }
     }
     assert_eq!(s.locate(at_one, 1e-9), Some(1.0));
-    // A g that touches zero only at the step start does not fire (docs/model.md 13.4).
+    // A g that touches zero only at the step start does not fire (docs/model.md Sec. 13.4).
     s.start(&OSCILLATOR, 1.0, *s.y());
     s.step(&OSCILLATOR, 2.0).unwrap();
     assert_eq!(s.locate(at_one, 1e-9), None);
