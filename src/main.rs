@@ -277,9 +277,5 @@ fn report(a: ReportArgs) -> Result<u8, CommandError> {
         r.html.len() / 1024,
         t0.elapsed().as_secs_f64()
     );
-    Ok(match (r.errored, r.failed) {
-        (true, _) => 3,
-        (false, true) => 1,
-        _ => 0,
-    })
+    Ok(r.exit_code)
 }

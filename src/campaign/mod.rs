@@ -3,6 +3,10 @@
 //! resolved cases) -> run ([`runner`]: parallel, ordered by case) -> record ([`results`]:
 //! results.json, timings.json, junit.xml).
 //!
+//! - [`record`]: one case's record ([`record::CaseRecord`]) and the rules every reader of it
+//!   shares: its pass / fail / error status, the totals, the outcome text, the exit code.
+//! - [`junit`]: how the verdicts of the records map to JUnit test cases.
+//!
 //! - [`limit`]: the limit strings of requirements (`"<= 5 L"`, `">= 9 kn"`,
 //!   `"<= clamp(5 + 0.5*L/V, 10, 20) deg"`): grammar, parser, units, evaluation per case.
 //! - [`requirement`]: a requirement as written ([`requirement::RequirementSpec`]), validated
@@ -11,8 +15,10 @@
 //! - [`schema`]: the JSON Schema of the format (`subsim schema`).
 
 pub mod evaluate;
+pub mod junit;
 pub mod limit;
 pub mod plan;
+pub mod record;
 pub mod reference;
 pub mod requirement;
 pub mod results;

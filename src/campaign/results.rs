@@ -1,17 +1,24 @@
 //! The campaign's machine-readable outputs: `results.json` (the canonical record, byte-identical
 //! from run to run: no wall times), `timings.json` (wall times) and `junit.xml` (one testsuite per
-//! manoeuvre, one testcase per case x requirement). Shard outputs merge into exactly what a single
-//! run writes.
+//! manoeuvre, one testcase per case x requirement; see [`super::junit`]). Shard outputs merge
+//! into exactly what a single run writes.
+//!
+//! `results.json` is everything the report needs besides the traces: the case records
+//! ([`CaseRecord`]) and a summary of the vessel data set ([`VesselSummary`]), so a report never
+//! reads the vessel file again. Reading one back ([`Results::read`]) is strict: a field of the
+//! wrong shape is an error naming the file and the JSON path (`cases[3].verdicts[0].status`).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Serialize, Serializer};
 
+use super::junit::junit_report;
 use super::plan::Campaign;
-use super::requirement::Verdict;
-use super::runner::{CaseResult, Totals, totals};
-use crate::output::junit::{JunitCase, JunitOutcome, JunitReport, JunitSuite, write_junit};
+use super::record::{CaseRecord, Totals, totals};
+use super::runner::CaseResult;
+use crate::output::junit::write_junit;
 use crate::output::{OutputError, write_json_atomic};
+use crate::physics::vessel::Vessel;
 
 /// `results.json`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -23,18 +30,134 @@ pub struct Results {
     pub vessel: String,
     pub vessel_file: String,
     pub vessel_sha256: String,
+    /// What the report shows of the data set (absent in records of older versions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vessel_summary: Option<VesselSummary>,
     /// Cases in the whole campaign (a shard holds fewer in `cases`).
     pub total_cases: usize,
     /// `K/N` for a shard, `None` for a full run or a merge.
     pub shard: Option<String>,
-    pub totals: serde_json::Value,
+    pub totals: Totals,
     /// Analytic companions of the data set: linear stability criteria, stern-plane reversal
     /// speed (absent in records of older versions).
     #[serde(default)]
     pub analytic: serde_json::Value,
     /// Manoeuvre names in campaign order (JUnit suites and report sections follow it).
     pub manoeuvres: Vec<String>,
-    pub cases: Vec<serde_json::Value>,
+    /// The case records, by case index; each in canonical JSON form (keys sorted at every level).
+    #[serde(serialize_with = "canonical")]
+    pub cases: Vec<CaseRecord>,
+}
+
+/// The data set as the report's appendix summarises it, SI units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VesselSummary {
+    pub name: String,
+    /// Length L [m].
+    pub length_m: f64,
+    /// Largest breadth of the hull sections [m].
+    pub beam_m: f64,
+    /// Mass m [kg].
+    pub mass_kg: f64,
+    /// Weight minus buoyancy [N].
+    pub weight_minus_buoyancy_n: f64,
+    /// Centre of gravity (xG, yG, zG), body axes [m].
+    pub cg_m: [f64; 3],
+    /// Centre of buoyancy (xB, yB, zB), body axes [m].
+    pub cb_m: [f64; 3],
+    /// Propeller diameter [m].
+    pub propeller_diameter_m: f64,
+    /// Largest shaft speed [rpm].
+    pub max_shaft_speed_rpm: f64,
+    /// Largest shaft torque [N m].
+    pub max_torque_nm: f64,
+    /// Self-propulsion advance ratio J_ss [-].
+    pub j_ss: f64,
+    /// Stern-plane arrangement (`Cross`, `X`, ...).
+    pub stern_configuration: String,
+    /// Largest plane deflection [rad].
+    pub max_deflection_rad: f64,
+    /// The key coefficients ([`KEY_COEFFICIENTS`]) the data set has, in that order.
+    pub coefficients: Vec<Coefficient>,
+}
+
+/// One hydrodynamic coefficient of the data set (non-dimensional, as the file writes it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Coefficient {
+    pub key: String,
+    pub value: f64,
+}
+
+/// Coefficients the summary keeps (the linear manoeuvring derivatives and the control
+/// derivatives), where the data set format has them.
+pub const KEY_COEFFICIENTS: [&str; 16] = [
+    "X_uu", "X_udot", "Y_v", "Y_r", "N_v", "N_r", "Z_w", "Z_q", "M_w", "M_q", "Y_dr", "N_dr",
+    "Z_ds", "M_ds", "Z_db", "M_db",
+];
+
+impl VesselSummary {
+    /// The summary of the validated data set `v`.
+    pub fn of(v: &Vessel) -> VesselSummary {
+        let d = &v.data;
+        let beam = d
+            .hull_sections
+            .iter()
+            .map(|s| s.breadth)
+            .fold(0.0, f64::max);
+        VesselSummary {
+            name: d.name.clone(),
+            length_m: d.length,
+            beam_m: beam,
+            mass_kg: d.mass,
+            weight_minus_buoyancy_n: d.weight - d.buoyancy,
+            cg_m: d.cg,
+            cb_m: d.cb,
+            propeller_diameter_m: d.propeller.diameter,
+            max_shaft_speed_rpm: d.propeller.n_max_rpm,
+            max_torque_nm: d.propeller.q_max,
+            j_ss: v.j_ss,
+            stern_configuration: format!("{:?}", d.control_surfaces.stern_configuration),
+            max_deflection_rad: d.control_surfaces.delta_max,
+            coefficients: KEY_COEFFICIENTS
+                .iter()
+                .filter_map(|k| {
+                    d.hydro.get(k).map(|value| Coefficient {
+                        key: k.to_string(),
+                        value,
+                    })
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Writes each case through `serde_json::Value`, whose objects keep their keys sorted: the form
+/// results.json has always had.
+fn canonical<S: Serializer>(cases: &[CaseRecord], s: S) -> Result<S::Ok, S::Error> {
+    let values = cases
+        .iter()
+        .map(serde_json::to_value)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(serde::ser::Error::custom)?;
+    values.serialize(s)
+}
+
+/// Why a `results.json` cannot be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ResultsError {
+    #[error("{}: cannot read: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// Not JSON, or not the shape of a results record; `at` is the JSON path of the problem.
+    #[error("{}: not a subsim results.json: at `{at}`: {message}", path.display())]
+    Shape {
+        path: PathBuf,
+        at: String,
+        message: String,
+    },
 }
 
 /// `timings.json`: wall times, which differ between runs.
@@ -55,10 +178,7 @@ pub struct CaseTiming {
 impl Results {
     /// The record of `results` (sorted by case index) of `campaign`.
     pub fn new(campaign: &Campaign, results: &[CaseResult], shard: Option<String>) -> Results {
-        let cases = results
-            .iter()
-            .map(|r| serde_json::to_value(r).unwrap_or_default())
-            .collect();
+        let cases: Vec<CaseRecord> = results.iter().map(|r| r.record.clone()).collect();
         Results {
             subsim_version: env!("CARGO_PKG_VERSION").to_string(),
             campaign: campaign.name.clone(),
@@ -67,9 +187,10 @@ impl Results {
             vessel: campaign.vessel.vessel.data.name.clone(),
             vessel_file: campaign.vessel_file.display().to_string(),
             vessel_sha256: campaign.vessel.sha256.clone(),
+            vessel_summary: Some(VesselSummary::of(&campaign.vessel.vessel)),
             total_cases: campaign.cases.len(),
             shard,
-            totals: serde_json::to_value(totals(results)).unwrap_or_default(),
+            totals: totals(&cases),
             analytic: serde_json::to_value(crate::metrics::analytic(&campaign.vessel.vessel))
                 .unwrap_or_default(),
             manoeuvres: campaign.manoeuvres.iter().map(|m| m.name.clone()).collect(),
@@ -79,177 +200,31 @@ impl Results {
 
     /// Recomputes `totals` from the cases (after a merge).
     pub fn retotal(&mut self) {
-        let mut t = Totals {
-            cases: self.cases.len(),
-            ..Totals::default()
-        };
-        for c in &self.cases {
-            match case_status(c) {
-                "error" => t.errors += 1,
-                "fail" => t.fail += 1,
-                _ => t.pass += 1,
-            }
-            for v in c["verdicts"].as_array().into_iter().flatten() {
-                match v["status"].as_str() {
-                    Some("fail") => t.verdicts_failed += 1,
-                    Some("not_reached") => t.verdicts_not_reached += 1,
-                    _ => {}
-                }
-            }
-        }
-        self.totals = serde_json::to_value(t).unwrap_or_default();
+        self.totals = totals(&self.cases);
+    }
+
+    /// The campaign's exit code (0, 1 or 3: [`Totals::exit_code`]) of the cases held.
+    pub fn exit_code(&self) -> u8 {
+        totals(&self.cases).exit_code()
     }
 
     /// Reads a `results.json`.
-    pub fn read(path: &Path) -> Result<Results, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        serde_json::from_str(&text)
-            .map_err(|e| format!("{}: not a subsim results.json: {e}", path.display()))
+    pub fn read(path: &Path) -> Result<Results, ResultsError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ResultsError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Results::parse(path, &text)
     }
-}
 
-/// pass / fail / error of a case record in results.json.
-pub fn case_status(c: &serde_json::Value) -> &'static str {
-    if matches!(
-        c["outcome"]["kind"].as_str(),
-        Some("error") | Some("diverged")
-    ) {
-        return "error";
-    }
-    if c.get("comparison").is_some_and(|r| r["pass"] != true) {
-        return "fail";
-    }
-    // The same rule as `Verdict::fails_campaign`: an invalid limit fails whatever the severity.
-    let failed = c["verdicts"].as_array().into_iter().flatten().any(|v| {
-        v["status"] == "invalid_limit"
-            || (v["severity"] == "required"
-                && matches!(v["status"].as_str(), Some("fail") | Some("not_reached")))
-    });
-    if failed { "fail" } else { "pass" }
-}
-
-/// The JUnit report of a results record: one suite per manoeuvre (campaign order), one testcase
-/// per case x requirement; a case that errored is one `<error>` testcase per requirement (or one
-/// `run` testcase when the manoeuvre has no requirement).
-pub fn junit_report(results: &Results) -> JunitReport {
-    let mut report = JunitReport::new(results.campaign.clone());
-    for m in &results.manoeuvres {
-        report.suites.push(JunitSuite {
-            name: m.clone(),
-            cases: Vec::new(),
-        });
-    }
-    for c in &results.cases {
-        let id = c["id"].as_str().unwrap_or("");
-        let m = c["manoeuvre"].as_str().unwrap_or("");
-        let errored = case_status(c) == "error";
-        let verdicts: Vec<Verdict> = c["verdicts"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter_map(|v| serde_json::from_value(v.clone()).ok())
-            .collect();
-        if verdicts.is_empty() {
-            let outcome = if errored {
-                JunitOutcome::Error {
-                    message: outcome_text(c),
-                }
-            } else {
-                JunitOutcome::Passed
-            };
-            report.push(
-                m,
-                JunitCase {
-                    name: format!("{id}: run"),
-                    classname: m.to_string(),
-                    time_s: 0.0,
-                    outcome,
-                    system_out: Some(outcome_text(c)),
-                },
-            );
-        }
-        if let Some(cmp) = c.get("comparison") {
-            let file = cmp["reference_file"].as_str().unwrap_or("");
-            let name = format!("{id}: reference {file}");
-            let text = comparison_text(cmp);
-            let outcome = if errored {
-                JunitOutcome::Error {
-                    message: outcome_text(c),
-                }
-            } else if cmp["pass"] == true {
-                JunitOutcome::Passed
-            } else {
-                JunitOutcome::Failed {
-                    message: format!("does not match {file}"),
-                    text: text.clone(),
-                }
-            };
-            report.push(
-                m,
-                JunitCase {
-                    name,
-                    classname: m.to_string(),
-                    time_s: 0.0,
-                    outcome,
-                    system_out: Some(text),
-                },
-            );
-        }
-        for v in &verdicts {
-            let case = if errored {
-                JunitCase::errored(id, m, &v.id, &outcome_text(c), 0.0)
-            } else {
-                JunitCase::from_verdict(id, m, v, 0.0)
-            };
-            report.push(m, case);
-        }
-    }
-    report
-}
-
-/// One line per compared channel and metric.
-fn comparison_text(cmp: &serde_json::Value) -> String {
-    if let Some(e) = cmp["error"].as_str() {
-        return format!("comparison failed: {e}");
-    }
-    let mut lines = Vec::new();
-    for ch in cmp["channels"].as_array().into_iter().flatten() {
-        lines.push(format!(
-            "{} {}: max error {} {} at t = {} s, rms {}, {} point(s) outside {}",
-            ch["channel"].as_str().unwrap_or(""),
-            if ch["pass"] == true { "pass" } else { "FAIL" },
-            ch["max_abs_error"],
-            ch["unit"].as_str().unwrap_or(""),
-            ch["worst_t_s"],
-            ch["rms_error"],
-            ch["points_outside"],
-            ch["tolerance"]
-        ));
-    }
-    for mc in cmp["metrics"].as_array().into_iter().flatten() {
-        lines.push(format!(
-            "{} {}: subsim {} vs reference {} (tolerance {})",
-            mc["name"].as_str().unwrap_or(""),
-            if mc["pass"] == true { "pass" } else { "FAIL" },
-            mc["subsim"],
-            mc["reference"],
-            mc["tolerance"]
-        ));
-    }
-    lines.join("\n")
-}
-
-fn outcome_text(c: &serde_json::Value) -> String {
-    let o = &c["outcome"];
-    match o["kind"].as_str() {
-        Some("error") => format!("error: {}", o["message"].as_str().unwrap_or("")),
-        Some("diverged") => format!(
-            "diverged at t = {} s: {}",
-            o["t"].as_f64().unwrap_or(f64::NAN),
-            o["reason"].as_str().unwrap_or("")
-        ),
-        Some(k) => k.replace('_', " "),
-        None => String::new(),
+    /// Parses the text of a `results.json`; `path` names it in errors.
+    pub fn parse(path: &Path, text: &str) -> Result<Results, ResultsError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        serde_path_to_error::deserialize(de).map_err(|e| ResultsError::Shape {
+            path: path.to_path_buf(),
+            at: e.path().to_string(),
+            message: e.inner().to_string(),
+        })
     }
 }
 
@@ -259,10 +234,4 @@ pub fn write_all(out: &Path, results: &Results, timings: &Timings) -> Result<(),
     write_json_atomic(out.join("timings.json"), timings)?;
     write_junit(out.join("junit.xml"), &junit_report(results))?;
     Ok(())
-}
-
-/// Whether any case of `results` errored, and whether any required verdict failed.
-pub fn exit_flags(results: &Results) -> (bool, bool) {
-    let statuses: Vec<&str> = results.cases.iter().map(case_status).collect();
-    (statuses.contains(&"error"), statuses.contains(&"fail"))
 }

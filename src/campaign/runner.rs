@@ -3,21 +3,23 @@
 //! results are bit-identical for any `--jobs`.
 //!
 //! Each case streams its trace to `cases/<id>/trace.csv` and `trace.mcap` (atomic files) and keeps
-//! only its samples in memory while it runs; what outlives the case is its [`CaseResult`].
+//! only its samples in memory while it runs; what outlives the case is its [`CaseResult`]: the
+//! [`CaseRecord`] and the wall time.
 
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
-use serde::Serialize;
 use serde_json::{Map, Value};
 
 use super::evaluate::case_metrics;
 use super::limit::Context;
 use super::plan::{Campaign, Case};
+pub use super::record::CaseOutcome;
+use super::record::CaseRecord;
 use super::reference::{LocalisationReport, ReferencePlan, reference_samples};
-use super::requirement::{Status, Verdict, evaluate};
+use super::requirement::{Verdict, evaluate};
 use crate::compare::{Variant, apply_to_vessel, compare, localise, metric_check};
 use crate::metrics::Metrics;
 use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError};
@@ -25,102 +27,12 @@ use crate::physics::integrator::Counters;
 use crate::physics::sample::Sample;
 use crate::physics::simulate::{Outcome, simulate};
 
-/// What a case produced.
-#[derive(Debug, Clone, Serialize)]
+/// What a case produced: its record (results.json) and its wall time (timings.json).
+#[derive(Debug, Clone)]
 pub struct CaseResult {
-    pub index: usize,
-    pub id: String,
-    pub manoeuvre: String,
-    pub kind: String,
-    pub params: Map<String, Value>,
-    /// The run settings of the case (duration, sampling, solver, model switches).
-    pub settings: Value,
-    /// `completed`, `surfaced`, `depth_limit`, `diverged`, or `error` (could not run).
-    pub outcome: CaseOutcome,
-    pub metrics: Metrics,
-    pub verdicts: Vec<Verdict>,
-    pub counters: Counters,
-    /// Neutral trim the case started from, when it did.
-    pub trim: Option<Value>,
-    /// Comparison with the manoeuvre's legacy reference, when it has one.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub comparison: Option<Value>,
-    /// Discrepancy localisation, when requested.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub localisation: Option<Value>,
-    /// Wall time [s] (written to timings.json, not results.json).
-    #[serde(skip)]
+    pub record: CaseRecord,
+    /// Wall time [s].
     pub wall_s: f64,
-}
-
-/// How a case ended.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum CaseOutcome {
-    /// Reached the end time.
-    Completed,
-    /// Rose above the surface limit at `t`.
-    Surfaced { t: f64 },
-    /// Went below the depth limit at `t`.
-    DepthLimit { t: f64 },
-    /// The integration failed at `t`.
-    Diverged { t: f64, reason: String },
-    /// The case could not be run (preparation or output failure).
-    Error { message: String },
-}
-
-impl From<Outcome> for CaseOutcome {
-    fn from(o: Outcome) -> Self {
-        match o {
-            Outcome::Completed => CaseOutcome::Completed,
-            Outcome::Surfaced { t } => CaseOutcome::Surfaced { t },
-            Outcome::DepthLimit { t } => CaseOutcome::DepthLimit { t },
-            Outcome::Diverged { t, reason } => CaseOutcome::Diverged { t, reason },
-        }
-    }
-}
-
-impl CaseOutcome {
-    /// Whether this case counts as errored for the exit code (3).
-    pub fn is_error(&self) -> bool {
-        matches!(
-            self,
-            CaseOutcome::Error { .. } | CaseOutcome::Diverged { .. }
-        )
-    }
-
-    /// One-line description.
-    pub fn describe(&self) -> String {
-        match self {
-            CaseOutcome::Completed => "completed".into(),
-            CaseOutcome::Surfaced { t } => format!("surfaced at t = {t:.2} s"),
-            CaseOutcome::DepthLimit { t } => format!("depth limit at t = {t:.2} s"),
-            CaseOutcome::Diverged { t, reason } => format!("diverged at t = {t:.2} s: {reason}"),
-            CaseOutcome::Error { message } => format!("error: {message}"),
-        }
-    }
-}
-
-impl CaseResult {
-    /// Whether a required verdict failed (or was not reached).
-    pub fn fails_required(&self) -> bool {
-        self.verdicts.iter().any(Verdict::fails_campaign)
-            || self
-                .comparison
-                .as_ref()
-                .is_some_and(|c| c["pass"] != Value::Bool(true))
-    }
-
-    /// pass / fail / error, as the summary prints it.
-    pub fn status(&self) -> &'static str {
-        if self.outcome.is_error() {
-            "error"
-        } else if self.fails_required() {
-            "fail"
-        } else {
-            "pass"
-        }
-    }
 }
 
 /// Runs `cases` (a subset of `campaign.cases`, e.g. one shard) on `jobs` threads, writing case
@@ -159,20 +71,13 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
     let t0 = Instant::now();
     let plan = &campaign.manoeuvres[case.manoeuvre];
     let vessel = &campaign.vessel.vessel;
-    let mut result = CaseResult {
+    let mut result = CaseRecord {
         index: case.index,
         id: case.id.clone(),
         manoeuvre: plan.name.clone(),
         kind: plan.kind.clone(),
         params: case.params.clone(),
-        settings: serde_json::json!({
-            "duration_s": case.duration_s,
-            "sample_s": case.sample_s,
-            "rtol": case.rtol,
-            "fixed_step_s": case.fixed_step_s,
-            "cross_flow": case.cross_flow,
-            "vortex": case.vortex,
-        }),
+        settings: settings(case),
         outcome: CaseOutcome::Error {
             message: String::new(),
         },
@@ -182,7 +87,10 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
         trim: None,
         comparison: None,
         localisation: None,
-        wall_s: 0.0,
+    };
+    let done = |record: CaseRecord| CaseResult {
+        record,
+        wall_s: t0.elapsed().as_secs_f64(),
     };
     let prepared = match case.spec.prepare(vessel, &case.run_settings()) {
         Ok(p) => p,
@@ -191,13 +99,16 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
                 message: e.to_string(),
             };
             result.verdicts = judge(campaign, case, &result.metrics, true);
-            return result;
+            return done(result);
         }
     };
     result.trim = prepared
         .trim
         .as_ref()
-        .and_then(|t| serde_json::to_value(t).ok());
+        .and_then(|t| match serde_json::to_value(t) {
+            Ok(Value::Object(m)) => Some(m),
+            _ => None,
+        });
     let dir = out.join("cases").join(&case.id);
     let mut samples: Vec<Sample> =
         Vec::with_capacity(((case.duration_s / case.sample_s) as usize).min(1 << 16) + 2);
@@ -255,8 +166,23 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
             result.verdicts = judge(campaign, case, &result.metrics, true);
         }
     }
-    result.wall_s = t0.elapsed().as_secs_f64();
-    result
+    done(result)
+}
+
+/// The run settings of `case` as results.json records them.
+fn settings(case: &Case) -> Map<String, Value> {
+    let json = serde_json::json!({
+        "duration_s": case.duration_s,
+        "sample_s": case.sample_s,
+        "rtol": case.rtol,
+        "fixed_step_s": case.fixed_step_s,
+        "cross_flow": case.cross_flow,
+        "vortex": case.vortex,
+    });
+    match json {
+        Value::Object(m) => m,
+        _ => Map::new(),
+    }
 }
 
 /// Compares a finished case with its legacy reference, and localises the discrepancy when asked.
@@ -380,41 +306,4 @@ fn judge(campaign: &Campaign, case: &Case, metrics: &Metrics, errored: bool) -> 
             evaluate(r, value, &ctx)
         })
         .collect()
-}
-
-/// Counts of a set of results.
-#[derive(Debug, Clone, Copy, Default, Serialize, PartialEq, Eq)]
-pub struct Totals {
-    pub cases: usize,
-    pub pass: usize,
-    pub fail: usize,
-    pub errors: usize,
-    pub verdicts_failed: usize,
-    pub verdicts_not_reached: usize,
-}
-
-/// Totals over `results`.
-pub fn totals(results: &[CaseResult]) -> Totals {
-    let mut t = Totals {
-        cases: results.len(),
-        ..Totals::default()
-    };
-    for r in results {
-        match r.status() {
-            "error" => t.errors += 1,
-            "fail" => t.fail += 1,
-            _ => t.pass += 1,
-        }
-        t.verdicts_failed += r
-            .verdicts
-            .iter()
-            .filter(|v| v.status == Status::Fail)
-            .count();
-        t.verdicts_not_reached += r
-            .verdicts
-            .iter()
-            .filter(|v| v.status == Status::NotReached)
-            .count();
-    }
-    t
 }

@@ -9,7 +9,10 @@ pub mod bench;
 pub mod run;
 pub mod simulate;
 
+use std::path::PathBuf;
+
 use crate::output::OutputError;
+use crate::report::ReportError;
 
 /// A failure of a subcommand, mapped to the exit code.
 #[derive(Debug, thiserror::Error)]
@@ -28,6 +31,22 @@ impl CommandError {
         match self {
             CommandError::Input(_) => 2,
             CommandError::Output(_) => 3,
+        }
+    }
+}
+
+impl From<ReportError> for CommandError {
+    /// Unreadable results are bad input (exit 2); a report that cannot be rendered or written
+    /// is an output failure (exit 3).
+    fn from(e: ReportError) -> Self {
+        match e {
+            ReportError::Results(r) => CommandError::Input(r.to_string()),
+            ReportError::Output(o) => CommandError::Output(o),
+            ReportError::Template(m) => CommandError::Output(OutputError::Io {
+                path: PathBuf::from("report.html"),
+                action: "render the report".into(),
+                source: std::io::Error::other(m),
+            }),
         }
     }
 }

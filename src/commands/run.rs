@@ -8,7 +8,8 @@ use std::time::Instant;
 
 use super::CommandError;
 use crate::campaign::plan::{Campaign, Case, load_campaign};
-use crate::campaign::results::{CaseTiming, Results, Timings, exit_flags, write_all};
+use crate::campaign::record::{CaseRecord, CaseStatus};
+use crate::campaign::results::{CaseTiming, Results, Timings, write_all};
 use crate::campaign::runner::{CaseResult, run_cases};
 use crate::output::OutputError;
 
@@ -136,6 +137,7 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let terminal = std::io::stderr().is_terminal();
     let progress = |k: usize, n: usize, r: &CaseResult| {
+        let r = &r.record;
         let mut e = std::io::stderr().lock();
         if terminal {
             let _ = write!(e, "\r[{k}/{n}] {:<60}", truncate(&r.id, 60));
@@ -161,13 +163,13 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         cases: results
             .iter()
             .map(|r| CaseTiming {
-                id: r.id.clone(),
+                id: r.record.id.clone(),
                 wall_s: r.wall_s,
             })
             .collect(),
     };
     write_all(&out, &record, &timings)?;
-    print_summary(&record, &results, timings.wall_s, &out);
+    print_summary(&record, timings.wall_s, &out);
     // Report (src/report): rendered from the files just written, not from `results`.
     let report_opts = crate::report::ReportOptions {
         baseline: opts.baseline.clone(),
@@ -179,7 +181,7 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     }
     eprintln!("report: {}", report.display());
     Ok(RunReport {
-        exit_code: exit_code(&record),
+        exit_code: record.totals.exit_code(),
         out,
     })
 }
@@ -188,15 +190,6 @@ fn truncate(s: &str, n: usize) -> &str {
     match s.char_indices().nth(n) {
         Some((i, _)) => &s[..i],
         None => s,
-    }
-}
-
-/// 3 if a case errored, else 1 if a required criterion failed, else 0.
-pub fn exit_code(record: &Results) -> u8 {
-    match exit_flags(record) {
-        (true, _) => 3,
-        (false, true) => 1,
-        _ => 0,
     }
 }
 
@@ -226,10 +219,13 @@ fn print_list(campaign: &Campaign, cases: &[&Case]) {
     }
 }
 
-fn print_summary(record: &Results, results: &[CaseResult], wall_s: f64, out: &Path) {
+fn print_summary(record: &Results, wall_s: f64, out: &Path) {
     let t = &record.totals;
-    let n = |k: &str| t[k].as_u64().unwrap_or(0);
-    for r in results.iter().filter(|r| r.status() != "pass") {
+    for r in record
+        .cases
+        .iter()
+        .filter(|r| r.status() != CaseStatus::Pass)
+    {
         eprintln!("{:<6} {}: {}", r.status(), r.id, r.outcome.describe());
         for v in r.verdicts.iter().filter(|v| v.fails_campaign()) {
             eprintln!("         {}", v.summary());
@@ -240,11 +236,7 @@ fn print_summary(record: &Results, results: &[CaseResult], wall_s: f64, out: &Pa
     eprintln!("+-------+------+------+--------+-----------+");
     eprintln!(
         "| {:>5} | {:>4} | {:>4} | {:>6} | {:>7.2} s |",
-        n("cases"),
-        n("pass"),
-        n("fail"),
-        n("errors"),
-        wall_s
+        t.cases, t.pass, t.fail, t.errors, wall_s
     );
     eprintln!("+-------+------+------+--------+-----------+");
     eprintln!("results: {}", out.join("results.json").display());
@@ -267,7 +259,8 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
                 out.display()
             )));
         }
-        let r = Results::read(&dir.join("results.json")).map_err(CommandError::Input)?;
+        let r = Results::read(&dir.join("results.json"))
+            .map_err(|e| CommandError::Input(e.to_string()))?;
         if let Some(m) = &merged
             && (m.campaign_sha256 != r.campaign_sha256
                 || m.vessel_sha256 != r.vessel_sha256
@@ -296,18 +289,13 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
             "merge: give at least one shard folder".into(),
         ));
     };
-    m.cases
-        .sort_by_key(|c| c["index"].as_u64().unwrap_or(u64::MAX));
+    m.cases.sort_by_key(|c: &CaseRecord| c.index);
     // Exactly the cases 0..total_cases, each once: a missing or doubled shard is an error, not a
     // silently smaller campaign.
-    let indices: Vec<u64> = m
-        .cases
-        .iter()
-        .map(|c| c["index"].as_u64().unwrap_or(u64::MAX))
-        .collect();
-    let expected: Vec<u64> = (0..m.total_cases as u64).collect();
+    let indices: Vec<usize> = m.cases.iter().map(|c| c.index).collect();
+    let expected: Vec<usize> = (0..m.total_cases).collect();
     if indices != expected {
-        let missing: Vec<u64> = expected
+        let missing: Vec<usize> = expected
             .iter()
             .filter(|i| !indices.contains(i))
             .copied()
@@ -345,7 +333,7 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
         m.total_cases,
         out.display()
     );
-    Ok(exit_code(&m))
+    Ok(m.totals.exit_code())
 }
 
 fn copy_cases(from: &Path, to: &Path) -> Result<(), CommandError> {

@@ -1,20 +1,8 @@
 //! JUnit XML (`junit.xml`) for CI dashboards: one `<testsuite>` per manoeuvre, one
 //! `<testcase name="CASE-ID: REQ-ID" classname="MANOEUVRE">` per case and requirement.
 //!
-//! How verdicts map to test cases ([`JunitCase::from_verdict`], [`JunitCase::errored`]):
-//!
-//! | verdict | test case |
-//! |---|---|
-//! | pass | passed; the value, limit and margin in `<system-out>` |
-//! | fail or not reached, required | `<failure message="value .., limit .., margin ..">` with details |
-//! | fail or not reached, advisory | `<skipped message="advisory, not met: ...">` |
-//! | limit does not evaluate for the case | `<error message="...">` |
-//! | the case itself errored (diverged, NaN, step budget) | `<error message="...">` for each of its requirements |
-//!
-//! Advisory misses are `<skipped>` rather than a passed case with a `<system-out>` note: every
-//! JUnit viewer shows skipped cases as "not passed" and counts them, while `<system-out>` is
-//! hidden in most; skipped cases never fail a build. The cost is that `skipped` counts
-//! advisory misses, not cases that were not run (subsim runs every case it plans).
+//! This is the generic model and writer; how a campaign's verdicts map to test cases is
+//! `campaign::junit`.
 //!
 //! The writer is deterministic: output depends only on the input, in input order; times are
 //! printed with 3 decimals (s), a suite's and the report's time being the sum of their cases'.
@@ -25,8 +13,6 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::{OutputError, write_atomic};
-use crate::campaign::limit::{Unit, format_number};
-use crate::campaign::requirement::{Severity, Status, Verdict};
 
 /// A whole `junit.xml`: the `<testsuites>` element.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -98,36 +84,6 @@ impl JunitCounts {
 }
 
 impl JunitCase {
-    /// The test case of requirement verdict `v` on case `case_id` of manoeuvre `manoeuvre`
-    /// (mapping in the module docs).
-    pub fn from_verdict(case_id: &str, manoeuvre: &str, v: &Verdict, time_s: f64) -> JunitCase {
-        let summary = v.summary();
-        let (outcome, system_out) = match (v.status, v.severity) {
-            (Status::Pass, _) => (JunitOutcome::Passed, Some(details(v))),
-            (Status::InvalidLimit, _) => (JunitOutcome::Error { message: summary }, None),
-            (Status::Fail | Status::NotReached, Severity::Required) => (
-                JunitOutcome::Failed {
-                    message: summary,
-                    text: details(v),
-                },
-                None,
-            ),
-            (Status::Fail | Status::NotReached, Severity::Advisory) => (
-                JunitOutcome::Skipped {
-                    message: format!("advisory, not met: {summary}"),
-                },
-                Some(details(v)),
-            ),
-        };
-        JunitCase {
-            name: format!("{case_id}: {}", v.id),
-            classname: manoeuvre.to_string(),
-            time_s,
-            outcome,
-            system_out,
-        }
-    }
-
     /// The test case of requirement `requirement_id` on a case that errored (diverged, produced
     /// NaN, exceeded its step budget): `message` says what happened.
     pub fn errored(
@@ -158,41 +114,6 @@ impl JunitCase {
             time_s: seconds(self.time_s),
         }
     }
-}
-
-/// The lines of a verdict for people: requirement, value, limit, margin, note.
-fn details(v: &Verdict) -> String {
-    let quantity = |x: f64| match v.unit {
-        Unit::Dimensionless => format_number(x),
-        u => format!("{} {u}", format_number(x)),
-    };
-    let severity = match v.severity {
-        Severity::Required => "required",
-        Severity::Advisory => "advisory",
-    };
-    let mut text = format!("requirement {} ({severity})", v.id);
-    if let Some(source) = &v.source {
-        let _ = write!(text, ", source: {source}");
-    }
-    let value = v.value.map_or_else(|| "no value".to_string(), quantity);
-    let _ = write!(
-        text,
-        "\nmetric {}: {value}\nlimit {}",
-        v.metric, v.limit_text
-    );
-    if let Some(b) = v.limit {
-        let _ = write!(text, " = {b}");
-        if v.unit != Unit::Dimensionless {
-            let _ = write!(text, " {}", v.unit);
-        }
-    }
-    if let Some(m) = v.margin {
-        let _ = write!(text, "\nmargin {}", quantity(m));
-    }
-    if let Some(note) = &v.note {
-        let _ = write!(text, "\nnote: {note}");
-    }
-    text
 }
 
 impl JunitSuite {
@@ -352,34 +273,32 @@ fn is_xml_char(c: char) -> bool {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use quick_xml::events::Event;
 
     use super::*;
-    use crate::campaign::limit::Context;
-    use crate::campaign::requirement::{Requirement, RequirementSpec, evaluate};
     use crate::output::atomic::tests::scratch_dir;
 
     /// An element parsed back by quick-xml: name, attributes (unescaped), children, text.
     #[derive(Debug, Default)]
-    struct Element {
-        name: String,
-        attrs: Vec<(String, String)>,
-        children: Vec<Element>,
-        text: String,
+    pub(crate) struct Element {
+        pub(crate) name: String,
+        pub(crate) attrs: Vec<(String, String)>,
+        pub(crate) children: Vec<Element>,
+        pub(crate) text: String,
     }
 
     impl Element {
-        fn attr(&self, key: &str) -> &str {
+        pub(crate) fn attr(&self, key: &str) -> &str {
             self.attrs
                 .iter()
                 .find(|(k, _)| k == key)
                 .map_or_else(|| panic!("<{}> has no `{key}`", self.name), |(_, v)| v)
         }
-        fn count(&self, key: &str) -> usize {
+        pub(crate) fn count(&self, key: &str) -> usize {
             self.attr(key).parse().expect("a count")
         }
-        fn all(&self, name: &str) -> Vec<&Element> {
+        pub(crate) fn all(&self, name: &str) -> Vec<&Element> {
             self.children.iter().filter(|c| c.name == name).collect()
         }
     }
@@ -404,7 +323,7 @@ mod tests {
     }
 
     /// Parses `xml` (end names checked) into its root element.
-    fn parse(xml: &str) -> Element {
+    pub(crate) fn parse(xml: &str) -> Element {
         let mut reader = quick_xml::Reader::from_str(xml);
         let mut stack = vec![Element::default()];
         loop {
@@ -605,106 +524,6 @@ mod tests {
     fn an_empty_report_is_well_formed() {
         let root = parse(&JunitReport::new("none").to_xml());
         assert_eq!((root.count("tests"), root.attr("time")), (0, "0.000"));
-    }
-
-    fn verdict(limit: &str, severity: &str, value: Option<f64>, ctx: Context) -> Verdict {
-        let spec: RequirementSpec = serde_saphyr::from_str(&format!(
-            "{{id: REQ-TURN-01, metric: tactical_diameter_m, limit: '{limit}', \
-             source: 'IMO <MSC.137>', severity: {severity}}}"
-        ))
-        .expect("spec");
-        evaluate(&Requirement::from_spec(&spec).expect("valid"), value, &ctx)
-    }
-
-    #[test]
-    fn verdicts_map_to_outcomes() {
-        let ship = Context {
-            length_m: 62.0,
-            approach_speed_mps: 5.0,
-        };
-        let pass = JunitCase::from_verdict(
-            "C1",
-            "turning_circle",
-            &verdict("<= 5 L", "required", Some(300.0), ship),
-            1.0,
-        );
-        assert_eq!(pass.name, "C1: REQ-TURN-01");
-        assert_eq!(pass.classname, "turning_circle");
-        assert_eq!(pass.outcome, JunitOutcome::Passed);
-        assert!(
-            pass.system_out
-                .as_deref()
-                .is_some_and(|s| s.contains("margin 10 m"))
-        );
-
-        let fail = verdict("<= 5 L", "required", Some(412.5), ship);
-        match JunitCase::from_verdict("C1", "turning_circle", &fail, 1.0).outcome {
-            JunitOutcome::Failed { message, text } => {
-                assert_eq!(
-                    message,
-                    "value 412.5 m, limit <= 310 m (<= 5 L), margin -102.5 m"
-                );
-                assert_eq!(
-                    text,
-                    "requirement REQ-TURN-01 (required), source: IMO <MSC.137>\n\
-                     metric tactical_diameter_m: 412.5 m\nlimit <= 5 L = <= 310 m\nmargin -102.5 m"
-                );
-            }
-            o => panic!("{o:?}"),
-        }
-        let not_reached = verdict("<= 5 L", "required", None, ship);
-        let c = JunitCase::from_verdict("C1", "turning_circle", &not_reached, 1.0);
-        assert!(matches!(c.outcome, JunitOutcome::Failed { .. }), "{c:?}");
-
-        let advisory = verdict("<= 5 L", "advisory", Some(412.5), ship);
-        match JunitCase::from_verdict("C1", "turning_circle", &advisory, 1.0).outcome {
-            JunitOutcome::Skipped { message } => {
-                assert!(
-                    message.starts_with("advisory, not met: value 412.5 m"),
-                    "{message}"
-                );
-            }
-            o => panic!("{o:?}"),
-        }
-        let still = Context {
-            length_m: 62.0,
-            approach_speed_mps: 0.0,
-        };
-        let invalid = verdict("<= L/V m", "advisory", Some(1.0), still);
-        let c = JunitCase::from_verdict("C1", "turning_circle", &invalid, 1.0);
-        assert!(matches!(c.outcome, JunitOutcome::Error { .. }), "{c:?}");
-
-        let errored = JunitCase::errored("C9", "zigzag", "REQ-ZZ-01", "diverged at t = 3 s", 0.2);
-        assert_eq!(errored.name, "C9: REQ-ZZ-01");
-        assert_eq!(
-            errored.outcome,
-            JunitOutcome::Error {
-                message: "diverged at t = 3 s".to_string()
-            }
-        );
-
-        // Round trip through the writer: one of each, counted.
-        let mut r = JunitReport::new("campaign");
-        for (i, v) in [&fail, &not_reached, &advisory, &invalid]
-            .into_iter()
-            .enumerate()
-        {
-            r.push(
-                "turning_circle",
-                JunitCase::from_verdict(&format!("C{i}"), "turning_circle", v, 0.1),
-            );
-        }
-        r.push("zigzag", errored);
-        let root = parse(&r.to_xml());
-        assert_eq!(
-            (
-                root.count("tests"),
-                root.count("failures"),
-                root.count("errors"),
-                root.count("skipped")
-            ),
-            (5, 2, 2, 1)
-        );
     }
 
     #[test]

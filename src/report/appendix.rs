@@ -1,8 +1,6 @@
-//! The appendix: a summary of the data set (read again from the vessel file named in
-//! results.json, when it can be; a changed file is noted) with its key coefficients, the solver
-//! defaults, and the solver counters and neutral trim of every case.
-
-use std::path::Path;
+//! The appendix: a summary of the data set (the vessel summary results.json records; a record
+//! of an older subsim without one is noted) with its key coefficients, the solver defaults, and
+//! the solver counters and neutral trim of every case.
 
 use serde::Serialize;
 
@@ -42,13 +40,6 @@ pub struct SolverRow {
     pub trim_theta_deg: String,
 }
 
-/// Coefficients shown in the appendix (the linear manoeuvring derivatives and the control
-/// derivatives), where the data set format has them.
-const KEY_COEFFICIENTS: [&str; 16] = [
-    "X_uu", "X_udot", "Y_v", "Y_r", "N_v", "N_r", "Z_w", "Z_q", "M_w", "M_q", "Y_dr", "N_dr",
-    "Z_ds", "M_ds", "Z_db", "M_db",
-];
-
 fn entry(key: &str, value: String) -> Entry {
     Entry {
         key: key.to_string(),
@@ -56,6 +47,8 @@ fn entry(key: &str, value: String) -> Entry {
     }
 }
 
+/// The appendix of `results` and its `cases`, and the hull outline the track plots draw (from
+/// the vessel summary of results.json; the vessel file is not read again).
 pub fn appendix(results: &Results, cases: &[CaseRecord]) -> (Appendix, Hull) {
     let mut vessel = vec![
         entry("name", results.vessel.clone()),
@@ -64,67 +57,38 @@ pub fn appendix(results: &Results, cases: &[CaseRecord]) -> (Appendix, Hull) {
     ];
     let mut coefficients = Vec::new();
     let mut hull = Hull::default();
-    let vessel_note = match crate::dataset::load_vessel(Path::new(&results.vessel_file)) {
-        Ok(loaded) => {
-            let v = &loaded.vessel;
-            let d = &v.data;
-            let beam = d
-                .hull_sections
-                .iter()
-                .map(|s| s.breadth)
-                .fold(0.0, f64::max);
+    let vessel_note = match &results.vessel_summary {
+        Some(d) => {
             hull = Hull {
-                length: d.length,
-                beam: if beam > 0.0 { beam } else { hull.beam },
+                length: d.length_m,
+                beam: if d.beam_m > 0.0 { d.beam_m } else { hull.beam },
             };
             vessel.extend([
-                entry("length L [m]", num(d.length)),
-                entry("largest beam [m]", num(beam)),
-                entry("mass m [t]", num(d.mass / 1000.0)),
+                entry("length L [m]", num(d.length_m)),
+                entry("largest beam [m]", num(d.beam_m)),
+                entry("mass m [t]", num(d.mass_kg / 1000.0)),
                 entry(
                     "weight - buoyancy [kN]",
-                    num((d.weight - d.buoyancy) / 1000.0),
+                    num(d.weight_minus_buoyancy_n / 1000.0),
                 ),
-                entry("centre of gravity (xG, yG, zG) [m]", triple(d.cg)),
-                entry("centre of buoyancy (xB, yB, zB) [m]", triple(d.cb)),
-                entry("propeller diameter [m]", num(d.propeller.diameter)),
-                entry("largest shaft speed [rpm]", num(d.propeller.n_max_rpm)),
-                entry("largest torque [kN m]", num(d.propeller.q_max / 1000.0)),
-                entry("self-propulsion advance ratio J_ss", num(v.j_ss)),
-                entry(
-                    "stern configuration",
-                    format!("{:?}", d.control_surfaces.stern_configuration),
-                ),
+                entry("centre of gravity (xG, yG, zG) [m]", triple(d.cg_m)),
+                entry("centre of buoyancy (xB, yB, zB) [m]", triple(d.cb_m)),
+                entry("propeller diameter [m]", num(d.propeller_diameter_m)),
+                entry("largest shaft speed [rpm]", num(d.max_shaft_speed_rpm)),
+                entry("largest torque [kN m]", num(d.max_torque_nm / 1000.0)),
+                entry("self-propulsion advance ratio J_ss", num(d.j_ss)),
+                entry("stern configuration", d.stern_configuration.clone()),
                 entry(
                     "largest plane deflection [deg]",
-                    num(d.control_surfaces.delta_max.to_degrees()),
+                    num(d.max_deflection_rad.to_degrees()),
                 ),
             ]);
-            for k in KEY_COEFFICIENTS {
-                if let Some(x) = d.hydro.get(k) {
-                    coefficients.push(entry(k, num(x)));
-                }
-            }
-            if loaded.sha256 != results.vessel_sha256 {
-                format!(
-                    "{}: the vessel file changed since the run (sha256 differs); the summary shows the current file",
-                    results.vessel_file
-                )
-            } else {
-                String::new()
-            }
+            coefficients.extend(d.coefficients.iter().map(|c| entry(&c.key, num(c.value))));
+            String::new()
         }
-        Err(e) => format!(
-            "vessel data set not summarised: {}",
-            e.to_string().lines().next().unwrap_or("")
-        ),
+        None => "vessel data set not summarised: results.json has no vessel summary (written by an older subsim)".to_string(),
     };
-    let counter = |c: &CaseRecord, k: &str| {
-        c.counters
-            .get(k)
-            .and_then(|v| v.as_u64())
-            .map_or("-".into(), |n| n.to_string())
-    };
+    let counter = |n: u64| n.to_string();
     let trim = |c: &CaseRecord, k: &str, f: fn(f64) -> f64| {
         c.trim
             .as_ref()
@@ -137,9 +101,9 @@ pub fn appendix(results: &Results, cases: &[CaseRecord]) -> (Appendix, Hull) {
         .map(|c| SolverRow {
             case: c.id.clone(),
             outcome: c.outcome.describe(),
-            steps: counter(c, "steps"),
-            rejected: counter(c, "rejected"),
-            rhs_evals: counter(c, "rhs_evals"),
+            steps: counter(c.counters.steps),
+            rejected: counter(c.counters.rejected),
+            rhs_evals: counter(c.counters.rhs_evals),
             trim_iterations: trim(c, "iterations", |x| x),
             trim_residual: trim(c, "residual", |x| x),
             trim_rpm: trim(c, "rpm", |x| x),

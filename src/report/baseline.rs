@@ -9,10 +9,11 @@
 use std::collections::BTreeMap;
 
 use serde::Serialize;
-use serde_json::Value;
 
-use super::record::{CaseRecord, num};
+use super::record::{CaseRecord, VerdictView, num};
+use crate::campaign::requirement::Status;
 use crate::campaign::results::Results;
+use crate::metrics::MetricValue;
 
 /// Most metric deltas listed (the count of all is shown).
 pub const MAX_DELTAS: usize = 60;
@@ -72,11 +73,7 @@ pub struct BaselineView {
 }
 
 fn records(r: &Results) -> BTreeMap<String, CaseRecord> {
-    r.cases
-        .iter()
-        .filter_map(|v| CaseRecord::from_value(v).ok())
-        .map(|c| (c.id.clone(), c))
-        .collect()
+    r.cases.iter().map(|c| (c.id.clone(), c.clone())).collect()
 }
 
 fn short(hash: &str) -> String {
@@ -142,7 +139,7 @@ pub fn compare(dir: &str, old: &Results, new: &Results) -> BaselineView {
             let Some(ov) = o.verdicts.iter().find(|x| x.id == v.id) else {
                 continue;
             };
-            let (was, is) = (ov.status == "pass", v.status == "pass");
+            let (was, is) = (ov.status == Status::Pass, v.status == Status::Pass);
             if was == is {
                 continue;
             }
@@ -150,9 +147,9 @@ pub fn compare(dir: &str, old: &Results, new: &Results) -> BaselineView {
                 case: c.id.clone(),
                 requirement: v.id.clone(),
                 metric: v.metric.clone(),
-                severity: v.severity.clone(),
-                old_status: ov.status.replace('_', " "),
-                new_status: v.status.replace('_', " "),
+                severity: v.severity_text(),
+                old_status: ov.status_text(),
+                new_status: v.status_text(),
                 old_value: ov.with_unit(ov.value),
                 new_value: v.with_unit(v.value),
                 class: v.class().to_string(),
@@ -163,7 +160,7 @@ pub fn compare(dir: &str, old: &Results, new: &Results) -> BaselineView {
                 view.newly_failing.push(change);
             }
         }
-        for (name, nv) in &c.metrics {
+        for (name, nv) in c.metrics.iter() {
             let Some(ov) = o.metrics.get(name) else {
                 continue;
             };
@@ -187,15 +184,14 @@ pub fn compare(dir: &str, old: &Results, new: &Results) -> BaselineView {
 }
 
 /// The delta of a numeric (or null: not reached) metric; `None` for other kinds.
-fn delta(case: &str, metric: &str, old: &Value, new: &Value) -> Option<MetricDelta> {
+fn delta(case: &str, metric: &str, old: &MetricValue, new: &MetricValue) -> Option<MetricDelta> {
     let text = |v: Option<f64>| v.map_or("not reached".to_string(), num);
-    let (o, n) = match (old, new) {
-        (Value::Null, Value::Null) => (None, None),
-        (Value::Null, Value::Number(_)) | (Value::Number(_), Value::Null | Value::Number(_)) => {
-            (old.as_f64(), new.as_f64())
-        }
-        _ => return None,
+    let scalar = |v: &MetricValue| match v {
+        MetricValue::NotReached => Some(None),
+        MetricValue::Number(x) => Some(Some(*x)),
+        _ => None,
     };
+    let (o, n) = (scalar(old)?, scalar(new)?);
     let (relative_sort, delta, relative, relative_key) = match (o, n) {
         (Some(o), Some(n)) => {
             let d = n - o;
@@ -243,7 +239,7 @@ mod tests {
     use super::*;
     use serde_json::json;
 
-    fn results(sha: &str, cases: Vec<Value>) -> Results {
+    fn results(sha: &str, cases: Vec<serde_json::Value>) -> Results {
         serde_json::from_value(json!({"subsim_version": "0.1.0", "campaign": "c",
             "campaign_file": "c.yaml", "campaign_sha256": sha, "vessel": "v", "vessel_file": "v.yaml",
             "vessel_sha256": "aa", "total_cases": cases.len(), "shard": null, "totals": {},
@@ -251,7 +247,7 @@ mod tests {
         .unwrap()
     }
 
-    fn case(id: &str, i: usize, value: f64, status: &str) -> Value {
+    fn case(id: &str, i: usize, value: f64, status: &str) -> serde_json::Value {
         json!({"id": id, "index": i, "manoeuvre": "m", "kind": "turning_circle",
             "outcome": {"kind": "completed"}, "metrics": {"advance_m": value, "turn_direction": "port",
             "tactical_diameter_m": null},

@@ -18,10 +18,9 @@
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 
 use super::figures::{Figure, MAX_POINTS, render};
-use super::record::{CaseRecord, num};
+use super::record::{CaseRecord, CaseView, num};
 use crate::output::{CHANNELS, Channel};
 use crate::physics::sample::Sample;
 use crate::plot::{LineChart, LineStyle, Series, decimate};
@@ -109,8 +108,8 @@ fn verdict(pass: Option<bool>) -> (String, String) {
 }
 
 /// The comparison view of `case`, if it was compared.
-pub fn view(dir: &Path, case: &CaseRecord, raw: &Value) -> Option<ComparisonView> {
-    let field = raw.get("comparison").filter(|v| !v.is_null())?;
+pub fn view(dir: &Path, case: &CaseRecord) -> Option<ComparisonView> {
+    let field = case.comparison.as_ref().filter(|v| !v.is_null())?;
     let mut notes = Vec::new();
     let record: ComparisonRecord = match serde_json::from_value(field.clone()) {
         Ok(r) => r,
@@ -245,17 +244,18 @@ mod tests {
 
     #[test]
     fn a_comparison_field_becomes_a_table() {
-        let raw = serde_json::json!({"id": "c", "comparison": {"reference_file": "r.csv",
+        let raw = serde_json::json!({"index": 0, "id": "c", "manoeuvre": "m",
+            "outcome": {"kind": "completed"}, "comparison": {"reference_file": "r.csv",
             "pass": false, "channels": [{"channel": "psi_deg", "unit": "deg",
             "max_abs_error": 1.5, "rms_error": 0.5, "worst_t_s": 10, "tolerance": 1, "pass": false}]}});
-        let case = CaseRecord::from_value(&raw).unwrap();
-        let v = view(Path::new("/nonexistent"), &case, &raw).unwrap();
+        let mut case: CaseRecord = serde_json::from_value(raw).unwrap();
+        let v = view(Path::new("/nonexistent"), &case).unwrap();
         assert_eq!(v.verdict, "FAIL");
         assert_eq!(v.channels[0].max_abs_error, "1.5");
         assert_eq!(v.channels[0].tolerance, "1");
         // No overlay list: the compared channel is overlaid, and the missing trace is a note.
         assert_eq!(v.notes.len(), 1, "{:?}", v.notes);
-        let plain = serde_json::json!({"id": "c"});
-        assert!(view(Path::new("."), &case, &plain).is_none());
+        case.comparison = None;
+        assert!(view(Path::new("."), &case).is_none());
     }
 }

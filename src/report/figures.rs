@@ -17,7 +17,7 @@
 
 use serde::Serialize;
 
-use super::record::{CaseRecord, num};
+use super::record::{CaseRecord, VerdictView, num};
 use super::track::{Hull, track_figure};
 use super::zigzag::zigzag_figure;
 use crate::manoeuvre::start::KNOT;

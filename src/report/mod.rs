@@ -49,8 +49,7 @@ pub mod zigzag;
 
 use std::path::{Path, PathBuf};
 
-use crate::campaign::results::{Results, exit_flags};
-use crate::commands::CommandError;
+use crate::campaign::results::{Results, ResultsError};
 use crate::output::{OutputError, write_atomic};
 
 pub use template::report_date;
@@ -79,9 +78,10 @@ impl Default for ReportOptions {
 /// Why a report could not be rendered or written.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
-    /// `results.json` (of the run or of the baseline) is missing or not a subsim results file.
-    #[error("{0}")]
-    Input(String),
+    /// `results.json` (of the run or of the baseline) is missing or not a subsim results file
+    /// (the error names the file and the JSON path).
+    #[error(transparent)]
+    Results(#[from] ResultsError),
     /// A template did not render (a bug of subsim, not of the data).
     #[error("report template: {0}")]
     Template(String),
@@ -101,9 +101,8 @@ pub struct Rendered {
     pub figures: usize,
     /// Notes shown in the report about missing or unreadable inputs (e.g. a trace).
     pub notes: Vec<String>,
-    /// Whether a case errored, and whether a required criterion failed (for the exit code).
-    pub errored: bool,
-    pub failed: bool,
+    /// The campaign's exit code (0, 1 or 3) of the results rendered.
+    pub exit_code: u8,
 }
 
 /// Reads `dir/results.json` (a file is taken as the results file itself).
@@ -113,7 +112,7 @@ pub fn read_results(dir: &Path) -> Result<Results, ReportError> {
     } else {
         dir.join("results.json")
     };
-    Results::read(&file).map_err(ReportError::Input)
+    Ok(Results::read(&file)?)
 }
 
 /// Renders the report of the output folder `dir`.
@@ -131,11 +130,9 @@ pub fn render_report(dir: &Path, opts: &ReportOptions) -> Result<Rendered, Repor
         &date,
         opts.max_traces,
     );
-    let (errored, failed) = exit_flags(&results);
     Ok(Rendered {
         html: template::render(&report)?,
-        errored,
-        failed,
+        exit_code: results.exit_code(),
         sections: report.sections.len(),
         figures: report.figure_count(),
         notes: report.all_notes(),
@@ -149,20 +146,4 @@ pub fn write_report(dir: &Path, opts: &ReportOptions) -> Result<(PathBuf, Render
     let path = dir.join("report.html");
     write_atomic(&path, rendered.html.as_bytes())?;
     Ok((path, rendered))
-}
-
-impl From<ReportError> for CommandError {
-    /// Unreadable results are bad input (exit 2); a report that cannot be rendered or written
-    /// is an output failure (exit 3).
-    fn from(e: ReportError) -> Self {
-        match e {
-            ReportError::Input(m) => CommandError::Input(m),
-            ReportError::Output(o) => CommandError::Output(o),
-            ReportError::Template(m) => CommandError::Output(OutputError::Io {
-                path: PathBuf::from("report.html"),
-                action: "render the report".into(),
-                source: std::io::Error::other(m),
-            }),
-        }
-    }
 }

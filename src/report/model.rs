@@ -10,9 +10,12 @@ use super::appendix::{Appendix, appendix};
 use super::baseline::{BaselineView, compare};
 use super::comparison::{self, ComparisonView};
 use super::figures::{Figure, Shown, trace_figures};
-use super::record::CaseRecord;
+use super::record::{CaseRecord, CaseView, VerdictView};
 use super::sweep::{case_label, fixed_params, representatives, sweep_figures, swept_keys};
 use super::track::Hull;
+use crate::campaign::limit::Unit;
+use crate::campaign::record::{CaseStatus, totals};
+use crate::campaign::requirement::Status;
 use crate::campaign::results::Results;
 
 /// The whole report.
@@ -182,19 +185,13 @@ pub fn build(
     date: &str,
     max_traces: usize,
 ) -> Report {
-    let mut notes = Vec::new();
-    let mut cases: Vec<CaseRecord> = Vec::with_capacity(results.cases.len());
-    let mut comparisons = Vec::new();
-    for raw in &results.cases {
-        match CaseRecord::from_value(raw) {
-            Ok(c) => {
-                comparisons.extend(comparison::view(dir, &c, raw));
-                cases.push(c);
-            }
-            Err(e) => notes.push(format!("a case record of results.json is unreadable: {e}")),
-        }
-    }
+    let notes = Vec::new();
+    let mut cases: Vec<CaseRecord> = results.cases.clone();
     cases.sort_by_key(|c| c.index);
+    let comparisons = cases
+        .iter()
+        .filter_map(|c| comparison::view(dir, c))
+        .collect();
     let (appendix, hull) = appendix(results, &cases);
     // Sections in campaign order; manoeuvres only the cases name come last.
     let mut names: Vec<String> = results.manoeuvres.clone();
@@ -221,17 +218,9 @@ pub fn build(
     }
 }
 
-fn count(cases: &[&CaseRecord], status: &str) -> usize {
-    cases.iter().filter(|c| c.status == status).count()
-}
-
 fn cover(results: &Results, cases: &[CaseRecord], sections: &[Section], date: &str) -> Cover {
-    let all: Vec<&CaseRecord> = cases.iter().collect();
-    let (pass, fail, errors) = (
-        count(&all, "pass"),
-        count(&all, "fail"),
-        count(&all, "error"),
-    );
+    let t = totals(cases);
+    let (pass, fail, errors) = (t.pass, t.fail, t.errors);
     let verdicts = cases.iter().flat_map(|c| c.verdicts.iter());
     let (verdict, verdict_class) = if cases.is_empty() {
         ("NO CASES", "advisory")
@@ -245,13 +234,13 @@ fn cover(results: &Results, cases: &[CaseRecord], sections: &[Section], date: &s
     let manoeuvres = sections
         .iter()
         .map(|s| {
-            let of: Vec<&CaseRecord> = cases.iter().filter(|c| c.manoeuvre == s.name).collect();
-            let (p, f, e) = (count(&of, "pass"), count(&of, "fail"), count(&of, "error"));
+            let of = totals(cases.iter().filter(|c| c.manoeuvre == s.name));
+            let (p, f, e) = (of.pass, of.fail, of.errors);
             ManoeuvreSummary {
                 name: s.name.clone(),
                 anchor: s.anchor.clone(),
                 kind: s.kind.clone(),
-                cases: of.len(),
+                cases: of.cases,
                 pass: p,
                 fail: f,
                 errors: e,
@@ -287,14 +276,14 @@ fn cover(results: &Results, cases: &[CaseRecord], sections: &[Section], date: &s
         verdicts: verdicts.clone().count(),
         verdicts_failed: verdicts
             .clone()
-            .filter(|v| !v.advisory() && v.status == "fail")
+            .filter(|v| !v.advisory() && v.status == Status::Fail)
             .count(),
         verdicts_not_reached: verdicts
             .clone()
-            .filter(|v| !v.advisory() && v.status == "not_reached")
+            .filter(|v| !v.advisory() && v.status == Status::NotReached)
             .count(),
         advisory_failed: verdicts
-            .filter(|v| v.advisory() && v.status != "pass")
+            .filter(|v| v.advisory() && v.status != Status::Pass)
             .count(),
         manoeuvres,
     }
@@ -307,7 +296,7 @@ fn requirement_rows(cases: &[CaseRecord]) -> Vec<RequirementRow> {
             let limit = match (&v.limit, v.limit_text.as_str()) {
                 (Some(b), text) => {
                     let resolved = b.to_string();
-                    let unit = if v.unit.is_empty() || v.unit == "-" {
+                    let unit = if v.unit == Unit::Dimensionless {
                         String::new()
                     } else {
                         format!(" {}", v.unit)
@@ -336,9 +325,9 @@ fn requirement_rows(cases: &[CaseRecord]) -> Vec<RequirementRow> {
                 value_sort: sort(v.value),
                 margin: v.with_unit(v.margin),
                 margin_sort: sort(v.margin),
-                status: v.status.replace('_', " "),
+                status: v.status_text(),
                 class: v.class().into(),
-                severity: v.severity.clone(),
+                severity: v.severity_text(),
                 note: v.note.clone().unwrap_or_default(),
             });
         }
@@ -399,7 +388,11 @@ fn section(
     let shown_ids: Vec<String> = shown.iter().map(|s| s.case.id.clone()).collect();
     let listed: Vec<&&CaseRecord> = cases
         .iter()
-        .filter(|c| cases.len() <= MAX_CASE_ROWS || c.status != "pass" || shown_ids.contains(&c.id))
+        .filter(|c| {
+            cases.len() <= MAX_CASE_ROWS
+                || c.status() != CaseStatus::Pass
+                || shown_ids.contains(&c.id)
+        })
         .collect();
     Section {
         name: name.to_string(),
@@ -416,14 +409,17 @@ fn section(
                 id: c.id.clone(),
                 label: case_label(c, &swept),
                 outcome: c.outcome.describe(),
-                status: c.status.to_string(),
+                status: c.status().to_string(),
                 class: c.class().into(),
                 verdicts: if c.verdicts.is_empty() {
                     "-".to_string()
                 } else {
                     format!(
                         "{} / {}",
-                        c.verdicts.iter().filter(|v| v.status == "pass").count(),
+                        c.verdicts
+                            .iter()
+                            .filter(|v| v.status == Status::Pass)
+                            .count(),
                         c.verdicts.len()
                     )
                 },
@@ -453,7 +449,7 @@ mod tests {
     }
 
     #[test]
-    fn errors_missing_traces_and_bad_records_become_notes() {
+    fn errors_and_missing_traces_become_notes() {
         let r = results(vec![
             json!({"index": 0, "id": "turn-a", "manoeuvre": "turn", "kind": "turning_circle",
                 "outcome": {"kind": "completed"}, "verdicts": [{"id": "R1", "metric": "advance_m",
@@ -463,7 +459,6 @@ mod tests {
                 "outcome": {"kind": "error", "message": "no trim"}, "verdicts": [{"id": "R2",
                 "metric": "max_depth_change_m", "unit": "m", "limit_text": "<= 20 m",
                 "status": "not_reached", "severity": "required"}]}),
-            json!("not a case"),
         ]);
         let report = build(Path::new("/nonexistent"), &r, None, "today", 4);
         assert_eq!(report.cover.verdict, "ERROR");
@@ -474,7 +469,6 @@ mod tests {
         assert_eq!(report.requirements[0].limit, "<= 4.5 L (<= 279 m)");
         assert_eq!(report.requirements[1].class, "not-reached");
         let notes = report.all_notes();
-        assert!(notes.iter().any(|n| n.contains("unreadable")), "{notes:?}");
         assert!(
             notes.iter().any(|n| n.starts_with("turn-a: no trace")),
             "{notes:?}"

@@ -1,85 +1,49 @@
-//! Case records of `results.json` as the report reads them: tolerant of missing fields (an
-//! older or hand-edited file still renders; what is missing shows as "-"), and the helpers that
-//! turn them into text for people.
+//! Case records of `results.json` ([`CaseRecord`], the campaign's own type) as the report shows
+//! them: the views of a verdict and of a case ([`VerdictView`], [`CaseView`]), and the helpers
+//! that turn numbers and keys into text for people.
 
 use std::path::{Path, PathBuf};
 
-use serde::Deserialize;
-use serde_json::{Map, Value};
+use serde_json::Value;
 
-use crate::campaign::limit::Bound;
-use crate::campaign::results::case_status;
+use crate::campaign::limit::{Bound, Unit};
+pub use crate::campaign::record::CaseRecord;
+use crate::campaign::record::CaseStatus;
+use crate::campaign::requirement::{Severity, Status, Verdict};
 use crate::output::read_trace_csv;
 use crate::physics::sample::Sample;
 
-/// How a case ended (`outcome` of a case record).
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(default)]
-pub struct OutcomeRecord {
-    /// `completed`, `surfaced`, `depth_limit`, `diverged` or `error`.
-    pub kind: String,
-    /// When the run ended early [s].
-    pub t: Option<f64>,
-    /// Why the integration failed (`diverged`).
-    pub reason: Option<String>,
-    /// Why the case could not run (`error`).
-    pub message: Option<String>,
-}
-
-impl OutcomeRecord {
-    /// One line for people, e.g. `surfaced at t = 272.9 s`.
-    pub fn describe(&self) -> String {
-        let at = |t: Option<f64>| t.map_or(String::new(), |t| format!(" at t = {} s", num(t)));
-        match self.kind.as_str() {
-            "diverged" => format!(
-                "diverged{}: {}",
-                at(self.t),
-                self.reason.as_deref().unwrap_or("")
-            ),
-            "error" => format!("error: {}", self.message.as_deref().unwrap_or("")),
-            "" => "unknown".to_string(),
-            k => format!("{}{}", k.replace('_', " "), at(self.t)),
-        }
-    }
-}
-
-/// One requirement judged on one case (a `verdicts` entry).
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(default)]
-pub struct VerdictRecord {
-    pub id: String,
-    pub metric: String,
-    pub unit: String,
-    pub value: Option<f64>,
-    pub limit: Option<Bound>,
-    pub limit_text: String,
-    pub margin: Option<f64>,
-    /// `pass`, `fail`, `not_reached` or `invalid_limit`.
-    pub status: String,
-    /// `required` or `advisory`.
-    pub severity: String,
-    pub source: Option<String>,
-    pub note: Option<String>,
-}
-
-impl VerdictRecord {
+/// How the report shows a verdict ([`Verdict`] of a case record).
+pub trait VerdictView {
     /// Whether the requirement is advisory (its failure does not fail the campaign).
-    pub fn advisory(&self) -> bool {
-        self.severity == "advisory"
+    fn advisory(&self) -> bool;
+    /// The CSS class of its verdict cell: `pass`, `fail`, `not-reached` or `advisory`.
+    fn class(&self) -> &'static str;
+    /// The limit values (one, or two for `between`), in the metric's unit.
+    fn limit_values(&self) -> Vec<f64>;
+    /// `x` with the metric's unit, or `-`.
+    fn with_unit(&self, x: Option<f64>) -> String;
+    /// `pass`, `fail`, `not reached` or `invalid limit`.
+    fn status_text(&self) -> String;
+    /// `required` or `advisory`.
+    fn severity_text(&self) -> String;
+}
+
+impl VerdictView for Verdict {
+    fn advisory(&self) -> bool {
+        self.severity == Severity::Advisory
     }
 
-    /// The CSS class of its verdict cell: `pass`, `fail`, `not-reached` or `advisory`.
-    pub fn class(&self) -> &'static str {
-        match self.status.as_str() {
-            "pass" => "pass",
+    fn class(&self) -> &'static str {
+        match self.status {
+            Status::Pass => "pass",
             _ if self.advisory() => "advisory",
-            "not_reached" => "not-reached",
+            Status::NotReached => "not-reached",
             _ => "fail",
         }
     }
 
-    /// The limit values (one, or two for `between`), in the metric's unit.
-    pub fn limit_values(&self) -> Vec<f64> {
+    fn limit_values(&self) -> Vec<f64> {
         match self.limit {
             Some(
                 Bound::AtMost { value }
@@ -92,69 +56,47 @@ impl VerdictRecord {
         }
     }
 
-    /// `value` with its unit, or `-`.
-    pub fn with_unit(&self, x: Option<f64>) -> String {
+    fn with_unit(&self, x: Option<f64>) -> String {
         match x {
-            Some(x) if self.unit.is_empty() || self.unit == "-" => num(x),
+            Some(x) if self.unit == Unit::Dimensionless => num(x),
             Some(x) => format!("{} {}", num(x), self.unit),
             None => "-".to_string(),
         }
     }
+
+    fn status_text(&self) -> String {
+        json_text(&self.status).replace('_', " ")
+    }
+
+    fn severity_text(&self) -> String {
+        json_text(&self.severity)
+    }
 }
 
-/// One case of `results.json`.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(default)]
-pub struct CaseRecord {
-    pub index: usize,
-    pub id: String,
-    pub manoeuvre: String,
-    pub kind: String,
-    pub params: Map<String, Value>,
-    pub outcome: OutcomeRecord,
-    pub metrics: Map<String, Value>,
-    pub verdicts: Vec<VerdictRecord>,
-    pub counters: Map<String, Value>,
-    pub trim: Option<Map<String, Value>>,
-    /// pass / fail / error, as the campaign summary counts it.
-    #[serde(skip)]
-    pub status: &'static str,
+/// The JSON name of a unit-variant enum value (`not_reached`).
+fn json_text(v: &impl serde::Serialize) -> String {
+    match serde_json::to_value(v) {
+        Ok(Value::String(s)) => s,
+        _ => String::new(),
+    }
 }
 
-impl CaseRecord {
-    /// Reads a case record; `None` (with the reason) when it is not one.
-    pub fn from_value(v: &Value) -> Result<CaseRecord, String> {
-        let mut c: CaseRecord = serde_json::from_value(v.clone()).map_err(|e| e.to_string())?;
-        c.status = case_status(v);
-        Ok(c)
-    }
-
-    /// A numeric parameter.
-    pub fn param(&self, key: &str) -> Option<f64> {
-        self.params.get(key).and_then(Value::as_f64)
-    }
-
-    /// A numeric metric (`None`: not reached, absent or not a number).
-    pub fn metric(&self, key: &str) -> Option<f64> {
-        self.metrics.get(key).and_then(Value::as_f64)
-    }
-
-    /// A list metric as numbers (non-numbers dropped).
-    pub fn metric_list(&self, key: &str) -> Vec<f64> {
-        self.metrics
-            .get(key)
-            .and_then(Value::as_array)
-            .map(|a| a.iter().filter_map(Value::as_f64).collect())
-            .unwrap_or_default()
-    }
-
+/// What the report reads of a case besides its record: the trace, the CSS class.
+pub trait CaseView {
     /// The path of its trace in the output folder `dir`.
-    pub fn trace_path(&self, dir: &Path) -> PathBuf {
+    fn trace_path(&self, dir: &Path) -> PathBuf;
+    /// Its trace, or a note saying why there is none.
+    fn trace(&self, dir: &Path) -> Result<Vec<Sample>, String>;
+    /// The CSS class of its status.
+    fn class(&self) -> &'static str;
+}
+
+impl CaseView for CaseRecord {
+    fn trace_path(&self, dir: &Path) -> PathBuf {
         dir.join("cases").join(&self.id).join("trace.csv")
     }
 
-    /// Its trace, or a note saying why there is none.
-    pub fn trace(&self, dir: &Path) -> Result<Vec<Sample>, String> {
+    fn trace(&self, dir: &Path) -> Result<Vec<Sample>, String> {
         let path = self.trace_path(dir);
         match read_trace_csv(&path) {
             Ok(s) if s.is_empty() => Err(format!("{}: no trace samples", self.id)),
@@ -169,12 +111,11 @@ impl CaseRecord {
         }
     }
 
-    /// The CSS class of its status.
-    pub fn class(&self) -> &'static str {
-        match self.status {
-            "pass" => "pass",
-            "error" => "error",
-            _ => "fail",
+    fn class(&self) -> &'static str {
+        match self.status() {
+            CaseStatus::Pass => "pass",
+            CaseStatus::Error => "error",
+            CaseStatus::Fail => "fail",
         }
     }
 }
@@ -182,24 +123,7 @@ impl CaseRecord {
 /// A number for people: 4 significant digits, trailing zeros dropped, exponent form outside
 /// 1e-3 .. 1e7; `-` when not finite.
 pub fn num(x: f64) -> String {
-    if !x.is_finite() {
-        return "-".to_string();
-    }
-    if x == 0.0 {
-        return "0".to_string();
-    }
-    let a = x.abs();
-    if !(1e-3..1e7).contains(&a) {
-        return format!("{x:.3e}");
-    }
-    let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
-    let s = format!("{x:.decimals$}");
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    };
-    if s == "-0" { "0".to_string() } else { s }
+    crate::campaign::record::people(x)
 }
 
 /// A parameter value for people: numbers through [`num`], lists and strings as written.
@@ -285,13 +209,19 @@ mod tests {
 
     #[test]
     fn a_sparse_case_record_still_reads() {
-        let v = serde_json::json!({"id": "c1", "outcome": {"kind": "error", "message": "boom"},
-            "verdicts": [{"id": "R1", "status": "not_reached", "severity": "required"}]});
-        let c = CaseRecord::from_value(&v).unwrap();
-        assert_eq!(c.status, "error");
+        let v = serde_json::json!({"index": 0, "id": "c1", "manoeuvre": "m",
+            "outcome": {"kind": "error", "message": "boom"},
+            "verdicts": [{"id": "R1", "metric": "advance_m", "unit": "m", "limit_text": "<= 1 m",
+                "status": "not_reached", "severity": "required"}]});
+        let c: CaseRecord = serde_json::from_value(v).unwrap();
+        assert_eq!(c.status(), CaseStatus::Error);
+        assert_eq!(c.class(), "error");
         assert_eq!(c.outcome.describe(), "error: boom");
         assert_eq!(c.verdicts[0].class(), "not-reached");
+        assert_eq!(c.verdicts[0].status_text(), "not reached");
+        assert_eq!(c.verdicts[0].severity_text(), "required");
         assert_eq!(c.verdicts[0].with_unit(None), "-");
-        assert!(CaseRecord::from_value(&serde_json::json!([1, 2])).is_err());
+        assert_eq!(c.verdicts[0].with_unit(Some(2.5)), "2.5 m");
+        assert!(serde_json::from_value::<CaseRecord>(serde_json::json!([1, 2])).is_err());
     }
 }

@@ -9,7 +9,10 @@ use std::cmp::Ordering;
 use serde_json::Value;
 
 use super::figures::{Figure, SWEEP_H, diamonds, render, span};
-use super::record::{CaseRecord, axis_label, param_label, param_text, split_unit};
+use super::record::{CaseRecord, VerdictView, axis_label, param_label, param_text, split_unit};
+use crate::campaign::limit::Unit;
+use crate::campaign::record::CaseStatus;
+use crate::campaign::requirement::Status;
 use crate::plot::{LimitLine, LineChart, LineStyle, PALETTE, Series};
 
 /// The parameters whose values differ between `cases`: `speed_kn` first, then deflections
@@ -61,7 +64,7 @@ pub fn case_label(case: &CaseRecord, swept: &[String]) -> String {
 /// How close a case comes to failing: an error is worst, then a required verdict not reached
 /// or without margin, then the smallest margin relative to its limit.
 fn severity_score(case: &CaseRecord) -> f64 {
-    if case.status == "error" {
+    if case.status() == CaseStatus::Error {
         return f64::NEG_INFINITY;
     }
     case.verdicts
@@ -130,7 +133,7 @@ struct Point {
 struct Plotted<'a> {
     id: &'a str,
     metric: &'a str,
-    unit: &'a str,
+    unit: Unit,
     limit_text: &'a str,
 }
 
@@ -176,7 +179,7 @@ pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figu
             reqs.push(Plotted {
                 id: &v.id,
                 metric: &v.metric,
-                unit: &v.unit,
+                unit: v.unit,
                 limit_text: &v.limit_text,
             });
         }
@@ -195,7 +198,7 @@ pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figu
                             Some(Point {
                                 x: c.param(x_key).unwrap_or(f64::NAN),
                                 value: v.value.unwrap_or(f64::NAN),
-                                failed: v.status != "pass",
+                                failed: v.status != Status::Pass,
                                 limit: v.limit_values().last().copied(),
                             })
                         })
@@ -247,7 +250,7 @@ fn sweep_figure(
         unit,
         limit_text,
     } = *req;
-    let y_label = if unit.is_empty() || unit == "-" {
+    let y_label = if unit == Unit::Dimensionless {
         metric.replace('_', " ")
     } else {
         format!("{} [{unit}]", split_unit(metric).0.replace('_', " "))
@@ -350,7 +353,7 @@ mod tests {
             "verdicts": [{"id": "R1", "metric": "advance_m", "unit": "m", "value": 100.0 - margin,
                 "limit": {"op": "<=", "value": 100.0}, "limit_text": "<= 100 m", "margin": margin,
                 "status": if margin >= 0.0 { "pass" } else { "fail" }, "severity": "required"}]});
-        CaseRecord::from_value(&v).unwrap()
+        serde_json::from_value(v).unwrap()
     }
 
     #[test]

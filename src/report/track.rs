@@ -5,7 +5,8 @@
 //! or tactical-diameter limit along it on the side of the turn.
 
 use super::figures::{Figure, MAX_POINTS, Shown, TRACK_H, diamonds, render, span};
-use super::record::num;
+use super::record::{VerdictView, num};
+use crate::metrics::MetricValue;
 use crate::plot::{LimitLine, LineChart, LineStyle, Series, decimate};
 
 /// Time between two hull outlines on a track [s].
@@ -107,8 +108,10 @@ fn turn_side(shown: &Shown<'_>) -> f64 {
         .case
         .metrics
         .get("turn_direction")
-        .and_then(|v| v.as_str())
-    {
+        .and_then(|v| match v {
+            MetricValue::Text(s) => Some(s.as_str()),
+            _ => None,
+        }) {
         Some("port") => -1.0,
         Some("starboard") => 1.0,
         _ => match (shown.samples.first(), shown.samples.last()) {

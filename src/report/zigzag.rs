@@ -5,7 +5,7 @@
 //! its last execute the order stands and the boat keeps turning.
 
 use super::figures::{Figure, Shown, TIME_H, diamonds, pts, render, span};
-use super::record::num;
+use super::record::{VerdictView, num};
 use crate::physics::sample::Sample;
 use crate::plot::{LimitLine, LineChart, LineStyle, Series};
 

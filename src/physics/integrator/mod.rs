@@ -133,7 +133,7 @@ impl<const N: usize> SolverOptions<N> {
 }
 
 /// Work done by a [`Stepper`] since it was created (kept across restarts).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
 pub struct Counters {
     /// Accepted steps.
     pub steps: u64,

@@ -1,0 +1,308 @@
+//! The JUnit report of a campaign's results (`junit.xml`): one suite per manoeuvre (campaign
+//! order), one testcase per case and requirement, written with the generic model and writer of
+//! [`crate::output::junit`].
+//!
+//! How verdicts map to test cases ([`verdict_case`], [`JunitCase::errored`]):
+//!
+//! | verdict | test case |
+//! |---|---|
+//! | pass | passed; the value, limit and margin in `<system-out>` |
+//! | fail or not reached, required | `<failure message="value .., limit .., margin ..">` with details |
+//! | fail or not reached, advisory | `<skipped message="advisory, not met: ...">` |
+//! | limit does not evaluate for the case | `<error message="...">` |
+//! | the case itself errored (diverged, NaN, step budget) | `<error message="...">` for each of its requirements |
+//!
+//! A case without requirements is one `CASE-ID: run` testcase; a compared case has one
+//! `CASE-ID: reference FILE` testcase more. Advisory misses are `<skipped>` rather than a
+//! passed case with a `<system-out>` note: every JUnit viewer shows skipped cases as "not
+//! passed" and counts them, while `<system-out>` is hidden in most; skipped cases never fail a
+//! build. The cost is that `skipped` counts advisory misses, not cases that were not run
+//! (subsim runs every case it plans).
+
+use std::fmt::Write as _;
+
+use serde_json::Value;
+
+use super::limit::{Unit, format_number};
+use super::record::CaseStatus;
+use super::requirement::{Severity, Status, Verdict};
+use super::results::Results;
+use crate::output::junit::{JunitCase, JunitOutcome, JunitReport, JunitSuite};
+
+/// The JUnit report of a results record: one suite per manoeuvre (campaign order), one testcase
+/// per case x requirement; a case that errored is one `<error>` testcase per requirement (or one
+/// `run` testcase when the manoeuvre has no requirement).
+pub fn junit_report(results: &Results) -> JunitReport {
+    let mut report = JunitReport::new(results.campaign.clone());
+    for m in &results.manoeuvres {
+        report.suites.push(JunitSuite {
+            name: m.clone(),
+            cases: Vec::new(),
+        });
+    }
+    for c in &results.cases {
+        let (id, m) = (c.id.as_str(), c.manoeuvre.as_str());
+        let errored = c.status() == CaseStatus::Error;
+        let outcome_text = c.outcome.describe();
+        if c.verdicts.is_empty() {
+            let outcome = if errored {
+                JunitOutcome::Error {
+                    message: outcome_text.clone(),
+                }
+            } else {
+                JunitOutcome::Passed
+            };
+            report.push(
+                m,
+                JunitCase {
+                    name: format!("{id}: run"),
+                    classname: m.to_string(),
+                    time_s: 0.0,
+                    outcome,
+                    system_out: Some(outcome_text.clone()),
+                },
+            );
+        }
+        if let Some(cmp) = &c.comparison {
+            let file = cmp["reference_file"].as_str().unwrap_or("");
+            let name = format!("{id}: reference {file}");
+            let text = comparison_text(cmp);
+            let outcome = if errored {
+                JunitOutcome::Error {
+                    message: outcome_text.clone(),
+                }
+            } else if cmp["pass"] == true {
+                JunitOutcome::Passed
+            } else {
+                JunitOutcome::Failed {
+                    message: format!("does not match {file}"),
+                    text: text.clone(),
+                }
+            };
+            report.push(
+                m,
+                JunitCase {
+                    name,
+                    classname: m.to_string(),
+                    time_s: 0.0,
+                    outcome,
+                    system_out: Some(text),
+                },
+            );
+        }
+        for v in &c.verdicts {
+            let case = if errored {
+                JunitCase::errored(id, m, &v.id, &outcome_text, 0.0)
+            } else {
+                verdict_case(id, m, v, 0.0)
+            };
+            report.push(m, case);
+        }
+    }
+    report
+}
+
+/// One line per compared channel and metric.
+fn comparison_text(cmp: &Value) -> String {
+    if let Some(e) = cmp["error"].as_str() {
+        return format!("comparison failed: {e}");
+    }
+    let mut lines = Vec::new();
+    for ch in cmp["channels"].as_array().into_iter().flatten() {
+        lines.push(format!(
+            "{} {}: max error {} {} at t = {} s, rms {}, {} point(s) outside {}",
+            ch["channel"].as_str().unwrap_or(""),
+            if ch["pass"] == true { "pass" } else { "FAIL" },
+            ch["max_abs_error"],
+            ch["unit"].as_str().unwrap_or(""),
+            ch["worst_t_s"],
+            ch["rms_error"],
+            ch["points_outside"],
+            ch["tolerance"]
+        ));
+    }
+    for mc in cmp["metrics"].as_array().into_iter().flatten() {
+        lines.push(format!(
+            "{} {}: subsim {} vs reference {} (tolerance {})",
+            mc["name"].as_str().unwrap_or(""),
+            if mc["pass"] == true { "pass" } else { "FAIL" },
+            mc["subsim"],
+            mc["reference"],
+            mc["tolerance"]
+        ));
+    }
+    lines.join("\n")
+}
+
+/// The test case of requirement verdict `v` on case `case_id` of manoeuvre `manoeuvre`
+/// (mapping in the module docs).
+pub fn verdict_case(case_id: &str, manoeuvre: &str, v: &Verdict, time_s: f64) -> JunitCase {
+    let summary = v.summary();
+    let (outcome, system_out) = match (v.status, v.severity) {
+        (Status::Pass, _) => (JunitOutcome::Passed, Some(details(v))),
+        (Status::InvalidLimit, _) => (JunitOutcome::Error { message: summary }, None),
+        (Status::Fail | Status::NotReached, Severity::Required) => (
+            JunitOutcome::Failed {
+                message: summary,
+                text: details(v),
+            },
+            None,
+        ),
+        (Status::Fail | Status::NotReached, Severity::Advisory) => (
+            JunitOutcome::Skipped {
+                message: format!("advisory, not met: {summary}"),
+            },
+            Some(details(v)),
+        ),
+    };
+    JunitCase {
+        name: format!("{case_id}: {}", v.id),
+        classname: manoeuvre.to_string(),
+        time_s,
+        outcome,
+        system_out,
+    }
+}
+
+/// The lines of a verdict for people: requirement, value, limit, margin, note.
+fn details(v: &Verdict) -> String {
+    let quantity = |x: f64| match v.unit {
+        Unit::Dimensionless => format_number(x),
+        u => format!("{} {u}", format_number(x)),
+    };
+    let severity = match v.severity {
+        Severity::Required => "required",
+        Severity::Advisory => "advisory",
+    };
+    let mut text = format!("requirement {} ({severity})", v.id);
+    if let Some(source) = &v.source {
+        let _ = write!(text, ", source: {source}");
+    }
+    let value = v.value.map_or_else(|| "no value".to_string(), quantity);
+    let _ = write!(
+        text,
+        "\nmetric {}: {value}\nlimit {}",
+        v.metric, v.limit_text
+    );
+    if let Some(b) = v.limit {
+        let _ = write!(text, " = {b}");
+        if v.unit != Unit::Dimensionless {
+            let _ = write!(text, " {}", v.unit);
+        }
+    }
+    if let Some(m) = v.margin {
+        let _ = write!(text, "\nmargin {}", quantity(m));
+    }
+    if let Some(note) = &v.note {
+        let _ = write!(text, "\nnote: {note}");
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::campaign::limit::Context;
+    use crate::campaign::requirement::{Requirement, RequirementSpec, evaluate};
+    use crate::output::junit::tests::parse;
+
+    fn verdict(limit: &str, severity: &str, value: Option<f64>, ctx: Context) -> Verdict {
+        let spec: RequirementSpec = serde_saphyr::from_str(&format!(
+            "{{id: REQ-TURN-01, metric: tactical_diameter_m, limit: '{limit}', \
+             source: 'IMO <MSC.137>', severity: {severity}}}"
+        ))
+        .expect("spec");
+        evaluate(&Requirement::from_spec(&spec).expect("valid"), value, &ctx)
+    }
+
+    #[test]
+    fn verdicts_map_to_outcomes() {
+        let ship = Context {
+            length_m: 62.0,
+            approach_speed_mps: 5.0,
+        };
+        let pass = verdict_case(
+            "C1",
+            "turning_circle",
+            &verdict("<= 5 L", "required", Some(300.0), ship),
+            1.0,
+        );
+        assert_eq!(pass.name, "C1: REQ-TURN-01");
+        assert_eq!(pass.classname, "turning_circle");
+        assert_eq!(pass.outcome, JunitOutcome::Passed);
+        assert!(
+            pass.system_out
+                .as_deref()
+                .is_some_and(|s| s.contains("margin 10 m"))
+        );
+
+        let fail = verdict("<= 5 L", "required", Some(412.5), ship);
+        match verdict_case("C1", "turning_circle", &fail, 1.0).outcome {
+            JunitOutcome::Failed { message, text } => {
+                assert_eq!(
+                    message,
+                    "value 412.5 m, limit <= 310 m (<= 5 L), margin -102.5 m"
+                );
+                assert_eq!(
+                    text,
+                    "requirement REQ-TURN-01 (required), source: IMO <MSC.137>\n\
+                     metric tactical_diameter_m: 412.5 m\nlimit <= 5 L = <= 310 m\nmargin -102.5 m"
+                );
+            }
+            o => panic!("{o:?}"),
+        }
+        let not_reached = verdict("<= 5 L", "required", None, ship);
+        let c = verdict_case("C1", "turning_circle", &not_reached, 1.0);
+        assert!(matches!(c.outcome, JunitOutcome::Failed { .. }), "{c:?}");
+
+        let advisory = verdict("<= 5 L", "advisory", Some(412.5), ship);
+        match verdict_case("C1", "turning_circle", &advisory, 1.0).outcome {
+            JunitOutcome::Skipped { message } => {
+                assert!(
+                    message.starts_with("advisory, not met: value 412.5 m"),
+                    "{message}"
+                );
+            }
+            o => panic!("{o:?}"),
+        }
+        let still = Context {
+            length_m: 62.0,
+            approach_speed_mps: 0.0,
+        };
+        let invalid = verdict("<= L/V m", "advisory", Some(1.0), still);
+        let c = verdict_case("C1", "turning_circle", &invalid, 1.0);
+        assert!(matches!(c.outcome, JunitOutcome::Error { .. }), "{c:?}");
+
+        let errored = JunitCase::errored("C9", "zigzag", "REQ-ZZ-01", "diverged at t = 3 s", 0.2);
+        assert_eq!(errored.name, "C9: REQ-ZZ-01");
+        assert_eq!(
+            errored.outcome,
+            JunitOutcome::Error {
+                message: "diverged at t = 3 s".to_string()
+            }
+        );
+
+        // Round trip through the writer: one of each, counted.
+        let mut r = JunitReport::new("campaign");
+        for (i, v) in [&fail, &not_reached, &advisory, &invalid]
+            .into_iter()
+            .enumerate()
+        {
+            r.push(
+                "turning_circle",
+                verdict_case(&format!("C{i}"), "turning_circle", v, 0.1),
+            );
+        }
+        r.push("zigzag", errored);
+        let root = parse(&r.to_xml());
+        assert_eq!(
+            (
+                root.count("tests"),
+                root.count("failures"),
+                root.count("errors"),
+                root.count("skipped")
+            ),
+            (5, 2, 2, 1)
+        );
+    }
+}
