@@ -555,3 +555,94 @@ fn an_invalid_limit_fails_the_campaign_also_after_a_merge() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn an_unreadable_verdict_is_an_error_naming_the_file_and_the_json_path() {
+    // A verdict is read as a typed record: one that cannot be read stops merge and report with
+    // the file and the JSON path, instead of being dropped from junit.xml.
+    let dir = tempdir("bad-verdict");
+    let c = campaign(&dir, "small.yaml", SMALL);
+    let shard = dir.join("shard");
+    let o = subsim(&[
+        "run",
+        c.to_str().unwrap(),
+        "--out",
+        shard.to_str().unwrap(),
+        "--shard",
+        "0/1",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let path = shard.join("results.json");
+    let mut r = json(&path);
+    r["cases"][1]["verdicts"][0]["status"] = serde_json::json!("maybe");
+    std::fs::write(&path, serde_json::to_string_pretty(&r).unwrap()).unwrap();
+    let merged = dir.join("merged");
+    let o = subsim(&[
+        "merge",
+        "--out",
+        merged.to_str().unwrap(),
+        shard.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains(&path.display().to_string()), "{e}");
+    assert!(e.contains("cases[1].verdicts[0].status"), "{e}");
+    assert!(e.contains("unknown variant `maybe`"), "{e}");
+    assert!(!merged.join("junit.xml").exists(), "nothing is written");
+    let o = subsim(&["report", shard.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("cases[1].verdicts[0].status"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_merged_record_is_the_run_record_and_renders_without_the_vessel_file() {
+    // Reading results.json into typed records and writing it again gives the same bytes, and
+    // the report needs only the output folder: the vessel summary is in results.json.
+    let dir = tempdir("record-round-trip");
+    let c = campaign(&dir, "small.yaml", SMALL);
+    let single = dir.join("single");
+    let o = subsim(&[
+        "run",
+        c.to_str().unwrap(),
+        "--out",
+        single.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let merged = dir.join("merged");
+    let o = subsim(&[
+        "merge",
+        "--out",
+        merged.to_str().unwrap(),
+        single.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        read(&single.join("results.json")),
+        read(&merged.join("results.json"))
+    );
+    let r = json(&single.join("results.json"));
+    assert_eq!(r["vessel_summary"]["name"], "Flipper Topolino");
+    assert_eq!(r["vessel_summary"]["length_m"], 62.0);
+    assert_eq!(r["vessel_summary"]["coefficients"][0]["key"], "X_uu");
+    // The campaign names the vessel by an absolute path: hide the data set by pointing the
+    // record at a file that does not exist; the appendix still summarises it.
+    let path = merged.join("results.json");
+    let mut m = json(&path);
+    m["vessel_file"] = serde_json::json!("/nonexistent/vessel.yaml");
+    std::fs::write(&path, serde_json::to_string_pretty(&m).unwrap()).unwrap();
+    let o = subsim(&["report", merged.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let html = read(&merged.join("report.html"));
+    assert!(html.contains("length L [m]"), "the data set is summarised");
+    assert!(!html.contains("not summarised"));
+    // An older record without the summary still renders, and says what is missing.
+    m.as_object_mut().unwrap().remove("vessel_summary");
+    std::fs::write(&path, serde_json::to_string_pretty(&m).unwrap()).unwrap();
+    let o = subsim(&["report", merged.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(read(&merged.join("report.html")).contains("vessel data set not summarised"));
+}

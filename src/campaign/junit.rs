@@ -305,4 +305,42 @@ mod tests {
             (5, 2, 2, 1)
         );
     }
+
+    #[test]
+    fn records_map_to_suites_in_campaign_order() {
+        let verdict = serde_json::json!({"id": "R1", "metric": "advance_m", "unit": "m",
+            "value": 1.0, "limit": {"op": "<=", "value": 2.0}, "limit_text": "<= 2 m",
+            "margin": 1.0, "status": "pass", "severity": "required"});
+        let results: Results = serde_json::from_value(serde_json::json!({
+            "subsim_version": "0.1.0", "campaign": "c", "campaign_file": "c.yaml",
+            "campaign_sha256": "11", "vessel": "v", "vessel_file": "v.yaml", "vessel_sha256": "aa",
+            "total_cases": 3, "shard": null, "totals": {}, "manoeuvres": ["turn", "dive"],
+            "cases": [
+                {"index": 0, "id": "d", "manoeuvre": "dive", "outcome": {"kind": "diverged",
+                    "t": 3.0, "reason": "non-finite state"}, "verdicts": [verdict.clone()]},
+                {"index": 1, "id": "t", "manoeuvre": "turn", "outcome": {"kind": "completed"},
+                    "verdicts": [verdict]},
+                {"index": 2, "id": "s", "manoeuvre": "turn",
+                    "outcome": {"kind": "surfaced", "t": 12.5}}]}))
+        .expect("results");
+        let report = junit_report(&results);
+        let names: Vec<&str> = report.suites.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(names, ["turn", "dive"]);
+        let turn = &report.suites[0].cases;
+        assert_eq!(turn[0].name, "t: R1");
+        assert_eq!(turn[0].outcome, JunitOutcome::Passed);
+        assert_eq!(turn[1].name, "s: run");
+        assert_eq!(
+            turn[1].system_out.as_deref(),
+            Some("surfaced at t = 12.5 s")
+        );
+        let dive = &report.suites[1].cases[0];
+        assert_eq!(dive.name, "d: R1");
+        assert_eq!(
+            dive.outcome,
+            JunitOutcome::Error {
+                message: "diverged at t = 3 s: non-finite state".into()
+            }
+        );
+    }
 }

@@ -235,3 +235,32 @@ pub fn write_all(out: &Path, results: &Results, timings: &Timings) -> Result<(),
     write_junit(out.join("junit.xml"), &junit_report(results))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bad_record_names_the_file_and_the_json_path() {
+        let path = Path::new("out/results.json");
+        let text = r#"{"subsim_version": "0.1.0", "campaign": "c", "campaign_file": "c.yaml",
+            "campaign_sha256": "11", "vessel": "v", "vessel_file": "v.yaml", "vessel_sha256": "aa",
+            "total_cases": 1, "shard": null, "totals": {}, "manoeuvres": ["m"],
+            "cases": [{"index": 0, "id": "c", "manoeuvre": "m", "outcome": {"kind": "completed"},
+                "counters": {"steps": "many"}}]}"#;
+        let e = Results::parse(path, text).expect_err("steps is not a number");
+        let m = e.to_string();
+        assert!(
+            m.starts_with("out/results.json: not a subsim results.json: at `cases[0].counters.steps`: invalid type"),
+            "{m}"
+        );
+        let e = Results::parse(path, "{").expect_err("not JSON");
+        assert!(e.to_string().starts_with("out/results.json: "), "{e}");
+        let e = Results::read(Path::new("/nonexistent/results.json")).expect_err("no file");
+        assert!(
+            e.to_string()
+                .starts_with("/nonexistent/results.json: cannot read"),
+            "{e}"
+        );
+    }
+}
