@@ -1,11 +1,11 @@
-//! Which metrics a case gets: the metric family of its manoeuvre kind (from the manoeuvre's
-//! [`MetricHints`]), plus the extrema every review looks at (depth, pitch, heel, yaw rate).
+//! Which metrics a case gets: the [`MetricFamily`] its manoeuvre kind declares (carried by the
+//! manoeuvre's [`MetricHints`]), plus the extrema every review looks at (depth, pitch, heel, yaw rate).
 //!
 //! The list of metric names a kind offers is what the family returns on an empty run (every
 //! family returns all its names, "not reached" when there is no data), so requirement validation
 //! and the JSON schema cannot drift from what is computed.
 
-use crate::manoeuvre::{Manoeuvre, MetricHints, Plane as OrderPlane};
+use crate::manoeuvre::{Manoeuvre, MetricFamily, MetricHints, Plane as OrderPlane};
 use crate::metrics::{
     AccelerationParams, FailureParams, MeanderParams, Metrics, Plane, Quantity, StepParams,
     TurningCircleParams, ZigZagParams, acceleration, extrema, failure, meander, steps,
@@ -30,8 +30,8 @@ fn family_metrics(
     samples: &[Sample],
     switches: &[SwitchRecord],
 ) -> Metrics {
-    let mut m = match hints.kind {
-        "turning_circle" | "pull_out" => turning_circle(
+    let mut m = match hints.family {
+        MetricFamily::Turning => turning_circle(
             samples,
             &TurningCircleParams {
                 t_order: hints.order_time_s,
@@ -39,7 +39,7 @@ fn family_metrics(
                 ..TurningCircleParams::default()
             },
         ),
-        "zigzag" => {
+        MetricFamily::Zigzag => {
             let plane = match hints.plane {
                 Some(OrderPlane::Stern) => Plane::Vertical,
                 _ => Plane::Horizontal,
@@ -47,15 +47,17 @@ fn family_metrics(
             let check = hints.check_angle_rad.unwrap_or(0.0);
             zigzag(samples, switches, &ZigZagParams::new(plane, check))
         }
-        "control_system_failure" | "hydroplane_failure" => failure(
+        MetricFamily::Failure => failure(
             samples,
             switches,
             &FailureParams {
                 t_counter: hints.scheduled_times_s.first().copied(),
             },
         ),
-        "acceleration" => acceleration(samples, &AccelerationParams::new(hints.q_max_nm)),
-        "meander" => meander(
+        MetricFamily::Acceleration => {
+            acceleration(samples, &AccelerationParams::new(hints.q_max_nm))
+        }
+        MetricFamily::Meander => meander(
             samples,
             switches,
             &MeanderParams {
@@ -63,7 +65,7 @@ fn family_metrics(
                 ..MeanderParams::default()
             },
         ),
-        _ => steps(samples, switches, &StepParams::default()),
+        MetricFamily::Steps => steps(samples, switches, &StepParams::default()),
     };
     for q in [
         Some(Quantity::DEPTH),
@@ -94,15 +96,18 @@ fn family_metrics(
     m
 }
 
-/// The metric names a case of `kind` has.
+/// The metric names a case of `kind` has: those of its registered metric family and the
+/// extrema. A name that is not a kind has none (callers check the kind first).
 pub fn metric_names(kind: &str) -> Vec<String> {
+    let Some(info) = Manoeuvre::kind_info(kind) else {
+        return Vec::new();
+    };
     let mut names: Vec<String> = Vec::new();
     // A zig-zag's names depend on its plane: offer both.
     for plane in [None, Some(OrderPlane::Stern)] {
         let hints = MetricHints {
-            kind: kind_static(kind),
             plane,
-            ..MetricHints::default()
+            ..MetricHints::new(info.kind, info.metric_family)
         };
         for n in family_metrics(1.0, &hints, &[], &[]).names() {
             if !names.iter().any(|x| x == n) {
@@ -113,10 +118,31 @@ pub fn metric_names(kind: &str) -> Vec<String> {
     names
 }
 
-fn kind_static(kind: &str) -> &'static str {
-    Manoeuvre::KINDS
-        .iter()
-        .find(|k| **k == kind)
-        .copied()
-        .unwrap_or("straight_line")
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_kind_has_the_metrics_of_its_family() {
+        for info in Manoeuvre::REGISTRY {
+            let names = metric_names(info.kind);
+            let has = |n: &str| names.iter().any(|x| x == n);
+            assert!(has("max_depth_change_m"), "{}: {names:?}", info.kind);
+            let own = match info.metric_family {
+                MetricFamily::Turning => "tactical_diameter_m",
+                MetricFamily::Zigzag => "first_overshoot_deg",
+                MetricFamily::Failure => "max_depth_excursion_m",
+                MetricFamily::Acceleration => "time_to_90pct_speed_s",
+                MetricFamily::Meander => "planes_reset_at_s",
+                MetricFamily::Steps => "steady_depth_rate_mps",
+            };
+            assert!(has(own), "{}: no {own} in {names:?}", info.kind);
+        }
+    }
+
+    #[test]
+    fn a_name_that_is_not_a_kind_has_no_metrics_instead_of_another_kinds() {
+        assert!(metric_names("depth_chnage").is_empty());
+        assert!(!metric_names("straight_line").is_empty());
+    }
 }

@@ -1,66 +1,21 @@
 //! The JSON Schema of the campaign format (`subsim schema`), for editors (a
 //! `# yaml-language-server: $schema=...` line in a campaign picks it up).
 //!
-//! The keys of each manoeuvre kind are read from the kind's own serde struct (a deserializer that
-//! records the field names serde asks for), so the schema cannot drift from what the runner
-//! accepts.
+//! The keys of each manoeuvre kind are read from the kind's key table (`KEYS`, declared with its
+//! serde struct; a registry test checks the two agree), so the schema cannot drift from what the
+//! runner accepts.
 
-use serde::de::{self, Deserializer, Visitor};
 use serde_json::{Value, json};
 
 use super::evaluate::metric_names;
 use super::spec::RUN_KEYS;
 use crate::manoeuvre::Manoeuvre;
 
-/// Records the field names of the struct serde deserializes.
-struct FieldNames<'a>(&'a mut Vec<&'static str>);
-
-#[derive(Debug)]
-struct Stop;
-
-impl std::fmt::Display for Stop {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("field names recorded")
-    }
-}
-
-impl std::error::Error for Stop {}
-
-impl de::Error for Stop {
-    fn custom<T: std::fmt::Display>(_: T) -> Self {
-        Stop
-    }
-}
-
-impl<'de> Deserializer<'de> for FieldNames<'_> {
-    type Error = Stop;
-
-    fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Stop> {
-        Err(Stop)
-    }
-
-    fn deserialize_struct<V: Visitor<'de>>(
-        self,
-        _name: &'static str,
-        fields: &'static [&'static str],
-        _visitor: V,
-    ) -> Result<V::Value, Stop> {
-        self.0.extend_from_slice(fields);
-        Err(Stop)
-    }
-
-    serde::forward_to_deserialize_any! {
-        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
-        option unit unit_struct newtype_struct seq tuple tuple_struct map enum identifier
-        ignored_any
-    }
-}
-
-/// The keys of manoeuvre kind `kind`, in declaration order.
+/// The keys of manoeuvre kind `kind`, in declaration order, from its key table (none for a
+/// name that is not a kind).
 pub fn kind_keys(kind: &str) -> Vec<&'static str> {
-    let mut fields = Vec::new();
-    let _ = Manoeuvre::deserialize_kind(kind, FieldNames(&mut fields));
-    fields
+    Manoeuvre::kind_info(kind)
+        .map_or_else(Vec::new, |info| info.keys.iter().map(|k| k.name).collect())
 }
 
 /// The JSON schema of one manoeuvre key, from its name.

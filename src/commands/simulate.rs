@@ -10,7 +10,7 @@ use crate::campaign::evaluate::case_metrics;
 use crate::dataset::{LoadedVessel, load_vessel};
 use crate::manoeuvre::schedule::{CommandChange, Schedule};
 use crate::manoeuvre::start::{KNOT, straight_and_level};
-use crate::manoeuvre::{Manoeuvre, MetricHints, RunSettings};
+use crate::manoeuvre::{Kind, Manoeuvre, MetricHints, RunSettings, StepResponse};
 use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError, write_json_atomic};
 use crate::physics::dynamics::{Commands, ModelOptions};
 use crate::physics::integrator::Counters;
@@ -378,14 +378,13 @@ fn plan_open_loop(
         .collect();
     scheduled.sort_by(f64::total_cmp);
     let hints = MetricHints {
-        kind: "step_response",
         approach_speed_mps: u0,
         start_depth_m: depth_m,
         scheduled_times_s: scheduled,
         rpm_command: opts.rpm.unwrap_or(n0),
         ndot_max_rpm_s: opts.max_rpm_rate.unwrap_or(p.ndot_max_rpm_s),
         q_max_nm: q_max.unwrap_or(p.q_max),
-        ..MetricHints::default()
+        ..MetricHints::new(StepResponse::KIND, StepResponse::METRIC_FAMILY)
     };
     Ok(Planned {
         setup: RunSetup {

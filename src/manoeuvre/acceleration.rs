@@ -4,6 +4,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::manoeuvre_spec;
 use crate::physics::simulate::Constant;
 
@@ -13,15 +14,22 @@ manoeuvre_spec! {
     "acceleration" => pub struct Acceleration {
         /// Start speed [kn] (default 0: from rest, shaft stopped).
         #[serde(default)]
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Value("0")],
         /// Ordered shaft speed n_c [rpm].
-        pub rpm: f64,
+        pub rpm: f64 ["rpm", Required],
         /// Largest rpm rate [rpm/s] (default: the data set's `ndot_max_rpm_s`).
         #[serde(default)]
-        pub max_rpm_rate: Option<f64>,
+        pub max_rpm_rate: Option<f64> ["rpm/s", Unset("the data set's ndot_max_rpm_s")],
         /// Largest shaft torque [kN m] (default: the data set's `Q_max`).
         #[serde(default)]
-        pub max_torque_knm: Option<f64>,
+        pub max_torque_knm: Option<f64> ["kN m", Unset("the data set's Q_max")],
+    }
+}
+
+impl Kind for Acceleration {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Acceleration;
+    fn figure_family(&self) -> FigureFamily {
+        FigureFamily::Acceleration
     }
 }
 

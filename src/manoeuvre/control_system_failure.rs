@@ -6,6 +6,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::schedule::Schedule;
 use super::start::manoeuvre_spec;
 
@@ -15,16 +16,23 @@ manoeuvre_spec! {
     /// bow_deg: -35, counter_after_s: 11, neutral_after_s: 40}`.
     "control_system_failure" => pub struct ControlSystemFailure {
         /// Approach speed [kn].
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Required],
         /// Jammed stern-plane angle delta_s [deg] (absolute).
-        pub stern_deg: f64,
+        pub stern_deg: f64 ["deg", Required],
         /// Jammed bow-plane angle delta_b [deg] (absolute).
-        pub bow_deg: f64,
+        pub bow_deg: f64 ["deg", Required],
         /// Time of the counter manoeuvre, from the start of the run [s].
-        pub counter_after_s: f64,
+        pub counter_after_s: f64 ["s", Required],
         /// Time the planes return to the datum, from the start of the run [s]; after the
         /// counter manoeuvre.
-        pub neutral_after_s: f64,
+        pub neutral_after_s: f64 ["s", Required],
+    }
+}
+
+impl Kind for ControlSystemFailure {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Failure;
+    fn figure_family(&self) -> FigureFamily {
+        FigureFamily::Failure
     }
 }
 

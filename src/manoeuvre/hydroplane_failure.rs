@@ -7,6 +7,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::schedule::{CommandChange, Schedule};
 use super::start::manoeuvre_spec;
 
@@ -16,16 +17,23 @@ manoeuvre_spec! {
     /// jam_deg: 35, counter_after_s: 11, neutral_after_s: 40}`.
     "hydroplane_failure" => pub struct HydroplaneFailure {
         /// Approach speed [kn].
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Required],
         /// The stern plane that jams, 1-4 (delta1..delta4 of docs/model.md Sec. 1.4).
-        pub jammed_plane: u8,
+        pub jammed_plane: u8 ["", Required],
         /// Jam angle of that plane [deg] (absolute).
-        pub jam_deg: f64,
+        pub jam_deg: f64 ["deg", Required],
         /// Time of the counter manoeuvre, from the start of the run [s].
-        pub counter_after_s: f64,
+        pub counter_after_s: f64 ["s", Required],
         /// Time all planes return to the datum, from the start of the run [s]; after the
         /// counter manoeuvre.
-        pub neutral_after_s: f64,
+        pub neutral_after_s: f64 ["s", Required],
+    }
+}
+
+impl Kind for HydroplaneFailure {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Failure;
+    fn figure_family(&self) -> FigureFamily {
+        FigureFamily::Failure
     }
 }
 

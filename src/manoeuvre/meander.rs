@@ -5,6 +5,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::{Datum, manoeuvre_spec};
 use crate::physics::dynamics::Commands;
 use crate::physics::simulate::Control;
@@ -15,13 +16,20 @@ manoeuvre_spec! {
     /// `{speed_kn: 5, stern_deg: 5, bow_deg: -10, trim_deg: 5}`.
     "meander" => pub struct Meander {
         /// Approach speed [kn].
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Required],
         /// Stern-plane angle delta_s until the reset [deg].
-        pub stern_deg: f64,
+        pub stern_deg: f64 ["deg", Required],
         /// Bow-plane angle delta_b until the reset [deg].
-        pub bow_deg: f64,
+        pub bow_deg: f64 ["deg", Required],
         /// Pitch change that resets the planes [deg], > 0.
-        pub trim_deg: f64,
+        pub trim_deg: f64 ["deg", Required],
+    }
+}
+
+impl Kind for Meander {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Meander;
+    fn figure_family(&self) -> FigureFamily {
+        FigureFamily::Vertical
     }
 }
 

@@ -21,6 +21,28 @@
 //! | `pull_out` | [`pull_out`] | - |
 //! | `neutral_level_flight` | [`neutral_level_flight`](mod@neutral_level_flight) | ISO 13643-5 3.3 |
 //!
+//! Each kind declares in its own file, beside its command logic, everything the rest of subsim
+//! needs to know about it ([`registry`]): its name and keys with their units and defaults (the
+//! `manoeuvre_spec!` struct and its key table `KEYS`), its metric family and its figure family
+//! ([`Kind`]). The `kinds!` list below is the only list of kinds: it builds [`Manoeuvre`], its
+//! [`Manoeuvre::KINDS`] and [`Manoeuvre::REGISTRY`], and the schema, the `--set` reader, the
+//! metrics and the report read them from there.
+//!
+//! # Adding a kind
+//!
+//! A new kind touches three files:
+//! 1. `src/manoeuvre/<kind>.rs` (new): the `manoeuvre_spec!` struct (name, keys with unit and
+//!    default), `impl Plan` (checks and control) and `impl Kind` (metric and figure family);
+//! 2. `src/manoeuvre/mod.rs` (this file): its `pub mod` and `pub use` lines, one line in
+//!    `kinds!`, and a row in the table above;
+//! 3. `README.md`: a row in the manoeuvre table naming its keys.
+//!
+//! A kind without `impl Kind` or `impl Plan` does not compile; one whose serde defaults disagree
+//! with its key table, or that is missing from README.md, fails the registry tests
+//! (`manoeuvre::registry_tests`). A new metric or figure family is a variant of [`MetricFamily`]
+//! or [`FigureFamily`], and the compiler then points at the matches in `campaign::evaluate` and
+//! `report::figures` that must handle it.
+//!
 //! Every kind also takes the start keys of [`start`] (`depth_m`, `heading_deg`, `initial_rpm`,
 //! `start_trim`, `surface_limit_m`, `depth_limit_m`). Times are from the start of the run; the
 //! duration is a run setting ([`RunSettings`]), not a manoeuvre key. Signs follow docs/model.md
@@ -36,6 +58,9 @@ pub mod neutral_level_flight;
 mod pairs;
 mod prepare;
 pub mod pull_out;
+pub mod registry;
+#[cfg(test)]
+mod registry_tests;
 pub mod schedule;
 pub mod start;
 pub mod step_response;
@@ -52,8 +77,9 @@ pub use error::{ManoeuvreError, TrimFailure};
 pub use hydroplane_failure::HydroplaneFailure;
 pub use meander::Meander;
 pub use neutral_level_flight::NeutralLevelFlight;
-pub use prepare::{KindSeed, MAX_SAMPLES, Manoeuvre, MetricHints, Plane, PreparedRun, RunSettings};
+pub use prepare::{KindSeed, MAX_SAMPLES, MetricHints, Plane, PreparedRun, RunSettings};
 pub use pull_out::PullOut;
+pub use registry::{FigureFamily, Key, KeyDefault, Kind, KindInfo, MetricFamily};
 pub use start::{StartConditions, StartTrim};
 pub use step_response::StepResponse;
 pub use stern_plane_deflection::SternPlaneDeflection;
@@ -61,3 +87,17 @@ pub use straight_line::StraightLine;
 pub use trim::{NeutralTrim, neutral_level_flight};
 pub use turning_circle::TurningCircle;
 pub use zigzag::{SwitchOn, Zigzag, ZigzagPlane};
+
+registry::kinds!(
+    StraightLine,
+    Acceleration,
+    TurningCircle,
+    SternPlaneDeflection,
+    StepResponse,
+    Meander,
+    Zigzag,
+    ControlSystemFailure,
+    HydroplaneFailure,
+    PullOut,
+    NeutralLevelFlight,
+);

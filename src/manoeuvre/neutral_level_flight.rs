@@ -5,6 +5,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::manoeuvre_spec;
 use crate::physics::simulate::Constant;
 
@@ -13,10 +14,17 @@ manoeuvre_spec! {
     /// (`start_trim` may be omitted or `neutral`; `initial_rpm` is solved, not given).
     "neutral_level_flight" => pub struct NeutralLevelFlight {
         /// Speed [kn], > 0.
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Required],
         /// Bow-plane angle delta_b [deg] (default 0).
         #[serde(default)]
-        pub bow_deg: f64,
+        pub bow_deg: f64 ["deg", Value("0")],
+    }
+}
+
+impl Kind for NeutralLevelFlight {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Steps;
+    fn figure_family(&self) -> FigureFamily {
+        FigureFamily::Vertical
     }
 }
 

@@ -1,50 +1,22 @@
-//! The manoeuvre kinds as one enum, reading them (campaign YAML through serde, the command line
-//! through `--set key=value` pairs) and preparing a run: setup, control and what the metrics
-//! need to know.
+//! Reading a manoeuvre (campaign YAML through serde, the command line through `--set key=value`
+//! pairs) and preparing a run: setup, control and what the metrics need to know. The enum of the
+//! kinds is built by the registry ([`super::registry`]).
 
-use serde::de::{self, DeserializeSeed, Deserializer};
+use serde::de::{DeserializeSeed, Deserializer};
 
-use super::acceleration::Acceleration;
+use super::Manoeuvre;
 use super::check::Checker;
-use super::control_system_failure::ControlSystemFailure;
 use super::error::{ManoeuvreError, nearest};
-use super::hydroplane_failure::HydroplaneFailure;
-use super::meander::Meander;
-use super::neutral_level_flight::NeutralLevelFlight;
 use super::pairs::{Pairs, PairsError};
-use super::pull_out::PullOut;
-use super::start::{Start, StartConditions};
-use super::step_response::StepResponse;
-use super::stern_plane_deflection::SternPlaneDeflection;
-use super::straight_line::StraightLine;
+use super::registry::MetricFamily;
+use super::start::Start;
 use super::trim::NeutralTrim;
-use super::turning_circle::TurningCircle;
-use super::zigzag::Zigzag;
 use crate::physics::dynamics::ModelOptions;
 use crate::physics::integrator::SolverOptions;
 use crate::physics::simulate::{Control, RunSetup};
 use crate::physics::solver::default_solver;
 use crate::physics::state::N_STATES;
 use crate::physics::vessel::Vessel;
-
-/// One manoeuvre with its parameters. In YAML it is a single-key mapping from the kind to its
-/// keys (`turning_circle: {speed_kn: 5, rudder_deg: -20}`); see also
-/// [`Manoeuvre::deserialize_kind`] for a kind given beside its keys.
-#[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Manoeuvre {
-    StraightLine(StraightLine),
-    Acceleration(Acceleration),
-    TurningCircle(TurningCircle),
-    SternPlaneDeflection(SternPlaneDeflection),
-    StepResponse(StepResponse),
-    Meander(Meander),
-    Zigzag(Zigzag),
-    ControlSystemFailure(ControlSystemFailure),
-    HydroplaneFailure(HydroplaneFailure),
-    PullOut(PullOut),
-    NeutralLevelFlight(NeutralLevelFlight),
-}
 
 /// What each kind adds to a run: its control logic and limits, and its part of the hints.
 pub(crate) trait Plan {
@@ -82,59 +54,6 @@ impl Planned {
         }
     }
 }
-
-macro_rules! kinds {
-    ($($variant:ident),* $(,)?) => {
-        impl Manoeuvre {
-            /// The kind names, as in campaigns and on the command line.
-            pub const KINDS: &'static [&'static str] = &[$($variant::KIND),*];
-
-            /// This manoeuvre's kind name.
-            pub fn kind(&self) -> &'static str {
-                match self { $(Manoeuvre::$variant(_) => $variant::KIND),* }
-            }
-
-            /// The common start keys.
-            pub fn start(&self) -> StartConditions {
-                match self { $(Manoeuvre::$variant(m) => m.start()),* }
-            }
-
-            fn plan_of(&self) -> &dyn Plan {
-                match self { $(Manoeuvre::$variant(m) => m),* }
-            }
-
-            /// Deserializes the keys of the kind named `kind` from any serde deserializer (for a
-            /// campaign that gives the kind beside its keys); an unknown kind is the
-            /// deserializer's `unknown_variant` error.
-            pub fn deserialize_kind<'de, D: Deserializer<'de>>(
-                kind: &str,
-                deserializer: D,
-            ) -> Result<Manoeuvre, D::Error> {
-                use serde::Deserialize;
-                $(
-                    if kind == $variant::KIND {
-                        return $variant::deserialize(deserializer).map(Manoeuvre::$variant);
-                    }
-                )*
-                Err(de::Error::unknown_variant(kind, Manoeuvre::KINDS))
-            }
-        }
-    };
-}
-
-kinds!(
-    StraightLine,
-    Acceleration,
-    TurningCircle,
-    SternPlaneDeflection,
-    StepResponse,
-    Meander,
-    Zigzag,
-    ControlSystemFailure,
-    HydroplaneFailure,
-    PullOut,
-    NeutralLevelFlight,
-);
 
 /// A [`DeserializeSeed`] for the keys of one kind, for use in a campaign's own visitor
 /// (`map.next_value_seed(KindSeed(kind))`).
@@ -217,7 +136,6 @@ impl Manoeuvre {
             .resolve(&check, run.options, bow, always_neutral)?;
         let p = &vessel.data.propeller;
         let mut hints = MetricHints {
-            kind,
             approach_speed_mps: start.speed_mps,
             start_depth_m: start.depth_m,
             start_heading_rad: start.heading_rad,
@@ -225,7 +143,7 @@ impl Manoeuvre {
             rpm_command: start.datum.rpm,
             ndot_max_rpm_s: p.ndot_max_rpm_s,
             q_max_nm: p.q_max,
-            ..MetricHints::default()
+            ..MetricHints::new(kind, self.metric_family())
         };
         let ctx = Context {
             check,
@@ -347,10 +265,12 @@ pub enum Plane {
 
 /// Facts about a prepared manoeuvre that metric extraction needs besides the trajectory. SI
 /// units; angles relative to the datum unless stated.
-#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct MetricHints {
     /// The kind name.
     pub kind: &'static str,
+    /// The kind's metric family, which decides the metrics of the run.
+    pub family: MetricFamily,
     /// Approach speed u0 [m/s].
     pub approach_speed_mps: f64,
     /// z0(0) [m]; depth changes are measured from it.
@@ -380,4 +300,29 @@ pub struct MetricHints {
     pub ndot_max_rpm_s: f64,
     /// Largest shaft torque of the run [N m].
     pub q_max_nm: f64,
+}
+
+impl MetricHints {
+    /// The hints of a manoeuvre of `kind` (metric family `family`) with every other fact zero
+    /// or unset, to be filled in by the kind.
+    pub fn new(kind: &'static str, family: MetricFamily) -> MetricHints {
+        MetricHints {
+            kind,
+            family,
+            approach_speed_mps: 0.0,
+            start_depth_m: 0.0,
+            start_heading_rad: 0.0,
+            start_pitch_rad: 0.0,
+            order_time_s: 0.0,
+            plane: None,
+            deflection_rad: None,
+            check_angle_rad: None,
+            check_depth_m: None,
+            executes: None,
+            scheduled_times_s: Vec::new(),
+            rpm_command: 0.0,
+            ndot_max_rpm_s: 0.0,
+            q_max_nm: 0.0,
+        }
+    }
 }

@@ -3,6 +3,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Plane, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::schedule::Schedule;
 use super::start::manoeuvre_spec;
 
@@ -10,11 +11,18 @@ manoeuvre_spec! {
     /// `pull_out {speed_kn, rudder_deg, turn_s}`.
     "pull_out" => pub struct PullOut {
         /// Approach speed [kn].
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Required],
         /// Rudder angle delta_r during the turn [deg]; negative turns to starboard.
-        pub rudder_deg: f64,
+        pub rudder_deg: f64 ["deg", Required],
         /// Time the rudder returns amidships, from the start of the run [s].
-        pub turn_s: f64,
+        pub turn_s: f64 ["s", Required],
+    }
+}
+
+impl Kind for PullOut {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Turning;
+    fn figure_family(&self) -> FigureFamily {
+        FigureFamily::Horizontal
     }
 }
 

@@ -80,13 +80,22 @@ pub(crate) fn default_surface_limit_m() -> f64 {
 
 /// Declares the serde struct of one manoeuvre kind: the kind's own keys as written, followed by
 /// the common start keys (repeated in every struct rather than `#[serde(flatten)]`ed, which
-/// would spoil the error positions), plus `KIND` and `start()`. Each struct must declare
-/// `speed_kn` itself (its default differs between kinds).
+/// would spoil the error positions), plus `KIND`, the key table `KEYS` and `start()`. Each struct
+/// must declare `speed_kn` itself (its default differs between kinds).
+///
+/// Every own key states its unit and default after its type, for the key table:
+/// `pub rudder_deg: f64 ["deg", Required],`, `pub bow_deg: f64 ["deg", Value("0")],` or
+/// `pub executes: Option<u32> ["", Unset("unlimited")],` (a
+/// [`KeyDefault`](crate::manoeuvre::registry::KeyDefault)). A key that is not `Required` also
+/// needs its `#[serde(default)]`; a registry test checks that the two agree.
 macro_rules! manoeuvre_spec {
     (
         $(#[$meta:meta])*
         $kind:literal => pub struct $name:ident {
-            $( $(#[$fmeta:meta])* pub $field:ident : $ty:ty, )*
+            $(
+                $(#[$fmeta:meta])*
+                pub $field:ident : $ty:ty [$unit:literal, $default:ident $(($text:literal))?],
+            )*
         }
     ) => {
         $(#[$meta])*
@@ -119,6 +128,23 @@ macro_rules! manoeuvre_spec {
         impl $name {
             /// The kind's name in campaigns and on the command line.
             pub const KIND: &'static str = $kind;
+
+            /// The kind's keys with their units and defaults: its own, then the start keys.
+            pub const KEYS: &'static [$crate::manoeuvre::registry::Key] = &[
+                $(
+                    $crate::manoeuvre::registry::Key {
+                        name: stringify!($field),
+                        unit: $unit,
+                        default: $crate::manoeuvre::registry::KeyDefault::$default $(($text))?,
+                    },
+                )*
+                $crate::manoeuvre::registry::START_KEYS[0],
+                $crate::manoeuvre::registry::START_KEYS[1],
+                $crate::manoeuvre::registry::START_KEYS[2],
+                $crate::manoeuvre::registry::START_KEYS[3],
+                $crate::manoeuvre::registry::START_KEYS[4],
+                $crate::manoeuvre::registry::START_KEYS[5],
+            ];
 
             /// The common start keys.
             pub fn start(&self) -> $crate::manoeuvre::start::StartConditions {

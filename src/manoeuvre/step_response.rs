@@ -4,6 +4,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Plane, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::schedule::Schedule;
 use super::start::manoeuvre_spec;
 
@@ -12,12 +13,22 @@ manoeuvre_spec! {
     /// command line `steps=0:10,100:5,200:-5,300:-10`.
     "step_response" => pub struct StepResponse {
         /// Approach speed [kn].
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Required],
         /// The plane that is stepped.
-        pub plane: Plane,
+        pub plane: Plane ["", Required],
         /// `[t_s, deg]`: from time t_s (from the start of the run, strictly increasing) the
         /// plane stands at deg (relative to the datum).
-        pub steps: Vec<[f64; 2]>,
+        pub steps: Vec<[f64; 2]> ["[s, deg]", Required],
+    }
+}
+
+impl Kind for StepResponse {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Steps;
+    fn figure_family(&self) -> FigureFamily {
+        match self.plane {
+            Plane::Rudder => FigureFamily::Horizontal,
+            Plane::Stern | Plane::Bow => FigureFamily::Vertical,
+        }
     }
 }
 

@@ -4,6 +4,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Plane, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::manoeuvre_spec;
 use crate::physics::simulate::Constant;
 
@@ -11,9 +12,16 @@ manoeuvre_spec! {
     /// `stern_plane_deflection {speed_kn, stern_deg}`.
     "stern_plane_deflection" => pub struct SternPlaneDeflection {
         /// Approach speed [kn].
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Required],
         /// Stern-plane angle delta_s [deg]; positive dives.
-        pub stern_deg: f64,
+        pub stern_deg: f64 ["deg", Required],
+    }
+}
+
+impl Kind for SternPlaneDeflection {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Steps;
+    fn figure_family(&self) -> FigureFamily {
+        FigureFamily::Vertical
     }
 }
 

@@ -3,6 +3,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::manoeuvre_spec;
 use crate::physics::simulate::Constant;
 
@@ -10,7 +11,14 @@ manoeuvre_spec! {
     /// `straight_line {speed_kn}`.
     "straight_line" => pub struct StraightLine {
         /// Start speed [kn].
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Required],
+    }
+}
+
+impl Kind for StraightLine {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Steps;
+    fn figure_family(&self) -> FigureFamily {
+        FigureFamily::Vertical
     }
 }
 

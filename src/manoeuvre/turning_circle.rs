@@ -3,6 +3,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Plane, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::manoeuvre_spec;
 use crate::physics::simulate::Constant;
 
@@ -10,9 +11,16 @@ manoeuvre_spec! {
     /// `turning_circle {speed_kn, rudder_deg}`.
     "turning_circle" => pub struct TurningCircle {
         /// Approach speed [kn].
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Required],
         /// Rudder angle delta_r [deg]; negative turns to starboard.
-        pub rudder_deg: f64,
+        pub rudder_deg: f64 ["deg", Required],
+    }
+}
+
+impl Kind for TurningCircle {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Turning;
+    fn figure_family(&self) -> FigureFamily {
+        FigureFamily::Turning
     }
 }
 

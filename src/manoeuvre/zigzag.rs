@@ -16,6 +16,7 @@
 
 use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Plane, Planned};
+use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::{Datum, manoeuvre_spec};
 use crate::physics::dynamics::Commands;
 use crate::physics::simulate::Control;
@@ -48,24 +49,34 @@ manoeuvre_spec! {
     /// `{plane: vertical, deflection_deg: 5, switch_deg: 5}`.
     "zigzag" => pub struct Zigzag {
         /// Approach speed [kn].
-        pub speed_kn: f64,
+        pub speed_kn: f64 ["kn", Required],
         /// `horizontal` (rudder, heading) or `vertical` (stern planes, pitch or depth).
-        pub plane: ZigzagPlane,
+        pub plane: ZigzagPlane ["", Required],
         /// Plane deflection d [deg], ordered first with its sign; not 0.
-        pub deflection_deg: f64,
+        pub deflection_deg: f64 ["deg", Required],
         /// Heading or pitch change at which the plane is reversed [deg], > 0 (not with
         /// `switch_on: depth`).
         #[serde(default)]
-        pub switch_deg: Option<f64>,
+        pub switch_deg: Option<f64> ["deg", Unset("required unless switch_on: depth")],
         /// Number of plane executes including the first (default: unlimited).
         #[serde(default)]
-        pub executes: Option<u32>,
+        pub executes: Option<u32> ["", Unset("unlimited")],
         /// Vertical only: `pitch` (default) or `depth`.
         #[serde(default)]
-        pub switch_on: Option<SwitchOn>,
+        pub switch_on: Option<SwitchOn> ["", Unset("pitch (plane: vertical only)")],
         /// Depth change at which the plane is reversed [m], > 0 (only with `switch_on: depth`).
         #[serde(default)]
-        pub switch_m: Option<f64>,
+        pub switch_m: Option<f64> ["m", Unset("required with switch_on: depth")],
+    }
+}
+
+impl Kind for Zigzag {
+    const METRIC_FAMILY: MetricFamily = MetricFamily::Zigzag;
+    fn figure_family(&self) -> FigureFamily {
+        match self.plane {
+            ZigzagPlane::Horizontal => FigureFamily::ZigzagHorizontal,
+            ZigzagPlane::Vertical => FigureFamily::ZigzagVertical,
+        }
     }
 }
 

@@ -9,7 +9,10 @@
 //! | horizontal (`pull_out`, `step_response` on the rudder) | track, heading change and rudder, yaw rate |
 //! | failure (`control_system_failure`, `hydroplane_failure`) | depth, pitch, planes (and the four stern planes and heel for a jammed plane) |
 //! | acceleration (`acceleration`) | speed, shaft speed, torque |
-//! | vertical (everything else) | depth, pitch, planes |
+//! | vertical (`straight_line`, `stern_plane_deflection`, `meander`, `neutral_level_flight`, `step_response` on the stern or bow planes) | depth, pitch, planes |
+//!
+//! Each kind declares its family ([`crate::manoeuvre::Kind::figure_family`]); a case whose kind
+//! is not registered gets a note instead of figures.
 //!
 //! Depth plots show the case's surface and depth limits; a requirement on a plotted quantity
 //! (depth change, pitch, heel, overshoot) is drawn as a limit line. Angles are shown in degrees
@@ -20,6 +23,7 @@ use serde::Serialize;
 use super::record::{CaseRecord, num};
 use super::track::{Hull, track_figure};
 use super::zigzag::zigzag_figure;
+use crate::manoeuvre::Manoeuvre;
 use crate::manoeuvre::start::KNOT;
 use crate::physics::sample::Sample;
 use crate::plot::{LimitLine, LineChart, LineStyle, Series, decimate};
@@ -104,33 +108,16 @@ pub fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
     if lo <= hi { (lo, hi) } else { (0.0, 1.0) }
 }
 
-/// The manoeuvre family that decides the figures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Family {
-    Turning,
-    ZigzagHorizontal,
-    ZigzagVertical,
-    Horizontal,
-    Failure,
-    Acceleration,
-    Vertical,
-}
+/// The manoeuvre family that decides the figures: the figure family each kind declares.
+pub use crate::manoeuvre::FigureFamily as Family;
 
-impl Family {
-    /// The family of a case (its kind and, for zig-zags and steps, its plane).
-    pub fn of(case: &CaseRecord) -> Family {
-        let plane = case.params.get("plane").and_then(|v| v.as_str());
-        match case.kind.as_str() {
-            "turning_circle" => Family::Turning,
-            "zigzag" if plane == Some("vertical") => Family::ZigzagVertical,
-            "zigzag" => Family::ZigzagHorizontal,
-            "pull_out" => Family::Horizontal,
-            "step_response" if plane == Some("rudder") => Family::Horizontal,
-            "control_system_failure" | "hydroplane_failure" => Family::Failure,
-            "acceleration" => Family::Acceleration,
-            _ => Family::Vertical,
-        }
-    }
+/// The family of a case: its recorded kind and keys read back into the manoeuvre, whose kind
+/// declares the family (for zig-zags and steps from their plane). A kind that is not registered,
+/// or keys that no longer read, are an error naming the case, never another kind's figures.
+pub fn family_of(case: &CaseRecord) -> Result<Family, String> {
+    Manoeuvre::from_kind_value(&case.kind, &serde_json::Value::Object(case.params.clone()))
+        .map(|m| m.figure_family())
+        .map_err(|e| format!("case `{}`: no figures: {e}", case.id))
 }
 
 /// The trace figures of a section's shown cases; figures that cannot be drawn become notes.
@@ -145,7 +132,14 @@ pub fn trace_figures(shown: &[Shown<'_>], hull: Hull) -> (Vec<Figure>, Vec<Strin
         Err(e) => notes.push(e),
     };
     let kind = first.case.kind.as_str();
-    match Family::of(first.case) {
+    let family = match family_of(first.case) {
+        Ok(f) => f,
+        Err(e) => {
+            notes.push(e);
+            return (figures, notes);
+        }
+    };
+    match family {
         Family::Turning => {
             add(track_figure(shown, hull, true));
             add(depth_figure(shown));
@@ -476,21 +470,57 @@ mod tests {
 
     #[test]
     fn families_follow_kind_and_plane() {
-        let case = |kind: &str, plane: Option<&str>| {
-            let mut c = CaseRecord {
+        let case = |kind: &str, params: serde_json::Value| {
+            let c = CaseRecord {
                 kind: kind.into(),
+                params: params.as_object().cloned().unwrap_or_default(),
                 ..CaseRecord::default()
             };
-            if let Some(p) = plane {
-                c.params.insert("plane".into(), p.into());
-            }
-            Family::of(&c)
+            family_of(&c)
         };
-        assert_eq!(case("zigzag", Some("vertical")), Family::ZigzagVertical);
-        assert_eq!(case("zigzag", Some("horizontal")), Family::ZigzagHorizontal);
-        assert_eq!(case("step_response", Some("rudder")), Family::Horizontal);
-        assert_eq!(case("step_response", Some("bow")), Family::Vertical);
-        assert_eq!(case("meander", None), Family::Vertical);
-        assert_eq!(case("turning_circle", None), Family::Turning);
+        let zigzag = |plane: &str| {
+            case(
+                "zigzag",
+                serde_json::json!({"speed_kn": 5, "plane": plane, "deflection_deg": 5, "switch_deg": 5}),
+            )
+        };
+        let step = |plane: &str| {
+            case(
+                "step_response",
+                serde_json::json!({"speed_kn": 5, "plane": plane, "steps": [[0, 10]]}),
+            )
+        };
+        assert_eq!(zigzag("vertical"), Ok(Family::ZigzagVertical));
+        assert_eq!(zigzag("horizontal"), Ok(Family::ZigzagHorizontal));
+        assert_eq!(step("rudder"), Ok(Family::Horizontal));
+        assert_eq!(step("bow"), Ok(Family::Vertical));
+        let meander =
+            serde_json::json!({"speed_kn": 5, "stern_deg": 5, "bow_deg": -10, "trim_deg": 5});
+        assert_eq!(case("meander", meander), Ok(Family::Vertical));
+        let turn = serde_json::json!({"speed_kn": 5, "rudder_deg": -20});
+        assert_eq!(case("turning_circle", turn), Ok(Family::Turning));
+    }
+
+    #[test]
+    fn an_unregistered_kind_has_no_family_instead_of_falling_back() {
+        let c = CaseRecord {
+            id: "dive-1".into(),
+            kind: "depth_chnage".into(),
+            ..CaseRecord::default()
+        };
+        let e = family_of(&c).unwrap_err();
+        assert!(
+            e.starts_with("case `dive-1`: no figures: unknown manoeuvre kind `depth_chnage`"),
+            "{e}"
+        );
+        let shown = Shown {
+            case: &c,
+            samples: Vec::new(),
+            label: String::new(),
+            colour: 0,
+        };
+        let (figures, notes) = trace_figures(&[shown], Hull::default());
+        assert!(figures.is_empty());
+        assert_eq!(notes, vec![e]);
     }
 }
