@@ -119,7 +119,7 @@ impl Unit {
     pub fn to_internal(self, x: f64) -> f64 {
         match self {
             Unit::Degree | Unit::DegreePerSecond => x.to_radians(),
-            Unit::Knot => x * (1852.0 / 3600.0),
+            Unit::Knot => x * crate::physics::units::KNOT,
             Unit::KilonewtonMetre => x * 1000.0,
             Unit::Rps => x * 60.0,
             Unit::Second

@@ -28,8 +28,7 @@ pub use modes::{Mode, Plane, critical_speed, modes};
 use nalgebra::{SMatrix, SVector};
 use serde::Serialize;
 
-use crate::manoeuvre::NeutralTrim;
-use crate::manoeuvre::{ManoeuvreError, neutral_level_flight};
+use crate::physics::trim::{NeutralTrim, TrimError, neutral_level_flight};
 use crate::physics::dynamics::{Commands, Model, ModelOptions};
 use crate::physics::forces::planes::unmix;
 use crate::physics::state::{State, StateVector, idx};
@@ -144,7 +143,7 @@ pub fn linearise(
     depth_m: f64,
     options: ModelOptions,
     rel: f64,
-) -> Result<Linearisation, ManoeuvreError> {
+) -> Result<Linearisation, TrimError> {
     let trim = neutral_level_flight(vessel, speed_mps, 0.0, options)?;
     let mut x0 = SVector::<f64, NX>::zeros();
     x0[0] = speed_mps;

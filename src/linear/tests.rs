@@ -2,7 +2,7 @@ use super::*;
 use crate::physics::testing::flipper;
 use nalgebra::SVector;
 
-const KNOT: f64 = 1852.0 / 3600.0;
+use crate::physics::units::KNOT;
 
 /// The central differences agree with a second step size: the derivative is resolved.
 #[test]

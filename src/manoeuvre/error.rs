@@ -1,5 +1,8 @@
 //! The errors of reading and preparing a manoeuvre.
 
+pub use crate::physics::trim::TrimFailure;
+use crate::physics::trim::TrimError;
+
 /// Why a manoeuvre could not be read or prepared. Every message names the manoeuvre kind and,
 /// where there is one, the key (`zigzag: switch_deg: must be > 0, found -5`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -53,28 +56,14 @@ pub enum ManoeuvreError {
     },
 }
 
-/// Why [`neutral_level_flight`](super::trim::neutral_level_flight()) found no trim.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-pub enum TrimFailure {
-    /// The speed is not positive: at rest no hydrodynamic force can balance anything.
-    #[error("a trim needs a forward speed")]
-    NoSpeed,
-    /// Newton's method did not reach the tolerance.
-    #[error(
-        "Newton's method did not converge ({iterations} iterations, largest scaled residual {residual:.3e})"
-    )]
-    NotConverged { iterations: u32, residual: f64 },
-    /// The solution needs the stern planes beyond their limit.
-    #[error(
-        "the stern planes would have to stand at {ds_deg:.2} deg, beyond the limit of {limit_deg:.2} deg"
-    )]
-    PlaneLimit { ds_deg: f64, limit_deg: f64 },
-    /// The solution needs a shaft speed beyond the vessel's largest.
-    #[error("the shaft would have to turn at {rpm:.1} rpm, beyond n_max_rpm {limit_rpm:.1}")]
-    RpmLimit { rpm: f64, limit_rpm: f64 },
-    /// The solution lies at a pitch where the model does not apply.
-    #[error("the solution lies at a pitch of {theta_deg:.1} deg, beyond +-45 deg")]
-    PitchLimit { theta_deg: f64 },
+impl From<TrimError> for ManoeuvreError {
+    fn from(e: TrimError) -> Self {
+        ManoeuvreError::NoTrim {
+            speed_kn: e.speed_kn,
+            bow_deg: e.bow_deg,
+            reason: e.reason,
+        }
+    }
 }
 
 fn hint(suggestion: &Option<&'static str>) -> String {

@@ -19,8 +19,7 @@ use crate::physics::simulate::ValidityLimits;
 use crate::physics::state::{State, StateVector};
 use crate::physics::vessel::{SternConfiguration, Vessel};
 
-/// One knot in m/s (exactly 1852/3600, docs/model.md Sec. 1.2).
-pub const KNOT: f64 = 1852.0 / 3600.0;
+pub use crate::physics::units::KNOT;
 
 /// Default start depth [m] (docs/model.md Sec. 14).
 pub const DEFAULT_DEPTH_M: f64 = 200.0;

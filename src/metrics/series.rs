@@ -13,8 +13,7 @@ use std::f64::consts::PI;
 use crate::physics::roots::brent;
 use crate::physics::sample::Sample;
 
-/// One knot in m/s (exactly 1852/3600, docs/model.md Sec. 1.2); metrics in `_kn` divide by it once.
-pub(crate) const KNOT: f64 = 1852.0 / 3600.0;
+pub(crate) use crate::physics::units::KNOT;
 
 /// How a value between two output samples is reconstructed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]

@@ -85,6 +85,16 @@ pub trait ControlLaw {
     /// Overwrites the driven commands in `commands` for time `t`, plant state `s` and the law's
     /// states `x`, and writes the derivatives of its states into `dx`.
     fn commands(&self, t: f64, s: &State, x: &[f64], commands: &mut Commands, dx: &mut [f64]);
+
+    /// Names (with unit suffix) of the trace channels it adds after the contributions' channels
+    /// (e.g. its own commands and whether they saturate).
+    fn channels(&self) -> &[String] {
+        &[]
+    }
+
+    /// The values of its trace channels at time `t` for the piecewise-constant `commands`, plant
+    /// state `s` and its states `x`.
+    fn channel_values(&self, _t: f64, _s: &State, _x: &[f64], _commands: &Commands, _out: &mut [f64]) {}
 }
 
 /// Where each block of extra states sits in the tail of the integrated vector (offsets from the

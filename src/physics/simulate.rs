@@ -145,6 +145,10 @@ pub struct RunSummary {
     pub switches: Vec<SwitchRecord>,
     /// The time the run ended [s].
     pub t_end: f64,
+    /// Names of the extra trace channels of the samples ([`Sample::extra`]): the contributions',
+    /// then the control law's.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub channels: Vec<String>,
 }
 
 /// The outcome when state `y` at `t` is already beyond a validity limit.
@@ -197,7 +201,15 @@ pub fn simulate(
     if let Some(q) = setup.q_max {
         model.shaft.q_max = q;
     }
-    let n_channels: usize = model.extra.iter().map(|c| c.channels().len()).sum();
+    let mut channels: Vec<String> = model
+        .extra
+        .iter()
+        .flat_map(|c| c.channels().iter().cloned())
+        .collect();
+    if let Some(law) = control.law() {
+        channels.extend(law.channels().iter().cloned());
+    }
+    let n_channels = channels.len();
     let n_extra = model.layout.total();
     if n_extra > N_EXTRA_MAX || n_channels > N_EXTRA_CHANNELS {
         return RunSummary {
@@ -211,14 +223,17 @@ pub fn simulate(
             counters: Counters::default(),
             switches: Vec::new(),
             t_end: 0.0,
+            channels,
         };
     }
-    if n_extra == 0 {
+    let mut summary = if n_extra == 0 && n_channels == 0 {
         run::<N_STATES>(model, setup, setup.solver, setup.initial, control, sink)
     } else {
         let (solver, initial) = extend(&model, setup, control);
         run::<N_EXTENDED>(model, setup, solver, initial, control, sink)
-    }
+    };
+    summary.channels = channels;
+    summary
 }
 
 /// The solver settings and initial vector of a run with extra states: the plant's, then each
@@ -276,10 +291,16 @@ fn extend(
     (solver, y)
 }
 
-/// One output sample at `t`: the 26 channels of the plant and the contributions' channels.
-fn sample_at<const N: usize>(model: &Model<'_>, t: f64, y: &SVector<f64, N>) -> Sample {
+/// One output sample at `t`: the 26 channels of the plant, the contributions' channels and the
+/// control law's.
+fn sample_at<const N: usize>(
+    model: &Model<'_>,
+    law: Option<&dyn ControlLaw>,
+    t: f64,
+    y: &SVector<f64, N>,
+) -> Sample {
     let mut sample = Sample::from_state(model.vessel, t, y);
-    if N > N_STATES && !model.extra.is_empty() {
+    if N > N_STATES {
         let s = State::from_vector(y);
         let x = &y.as_slice()[N_STATES..];
         let mut at = 0;
@@ -291,6 +312,16 @@ fn sample_at<const N: usize>(model: &Model<'_>, t: f64, y: &SVector<f64, N>) -> 
                 &mut sample.extra[at..at + k],
             );
             at += k;
+        }
+        if let Some(law) = law {
+            let k = law.channels().len();
+            law.channel_values(
+                t,
+                &s,
+                &x[model.layout.law()],
+                &model.commands,
+                &mut sample.extra[at..at + k],
+            );
         }
     }
     sample
@@ -320,7 +351,7 @@ fn run<const N: usize>(
 
     let mut t = 0.0;
     let mut y = initial;
-    sink(&sample_at(&model, 0.0, &y));
+    sink(&sample_at(&model, control.law(), 0.0, &y));
     // Samples at k dt for k = 0 .. n_samples - 1, the last one clipped to the end time.
     let n_samples = ((t_end / dt - 1e-9).ceil().max(0.0) as usize).saturating_add(1);
     let sample_time = |k: usize| (k as f64 * dt).min(t_end);
@@ -389,7 +420,7 @@ fn run<const N: usize>(
             } else {
                 stepper.dense(ts)
             };
-            sink(&sample_at(&model, ts, &ys));
+            sink(&sample_at(&model, control.law(), ts, &ys));
             next_sample += 1;
         }
 
@@ -440,12 +471,13 @@ fn run<const N: usize>(
     if !matches!(outcome, Outcome::Completed | Outcome::Diverged { .. })
         && sample_time(next_sample - 1) < t
     {
-        sink(&sample_at(&model, t, &y));
+        sink(&sample_at(&model, control.law(), t, &y));
     }
     RunSummary {
         outcome,
         counters: stepper.counters(),
         switches,
         t_end: t,
+        channels: Vec::new(),
     }
 }
