@@ -62,6 +62,10 @@ struct RunArgs {
     /// A previous run's output folder: the report compares every metric with it.
     #[arg(long, value_name = "OLD_DIR")]
     baseline: Option<PathBuf>,
+    /// Which cases write trace.csv and trace.mcap: all, failed (failed or did not complete) or
+    /// none [default: the campaign's `traces:`, else all].
+    #[arg(long, value_name = "all|failed|none")]
+    traces: Option<subsim::campaign::spec::TraceMode>,
 }
 
 #[derive(Args)]
@@ -247,6 +251,7 @@ fn run(a: RunArgs) -> Result<u8, CommandError> {
         list: a.list,
         shard: a.shard,
         baseline: a.baseline,
+        traces: a.traces,
     };
     Ok(subsim::commands::run::run_campaign(&opts)?.exit_code)
 }

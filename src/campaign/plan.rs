@@ -13,7 +13,7 @@ use sha2::{Digest, Sha256};
 use super::evaluate::metric_names;
 use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
-use super::spec::{CampaignSpec, DefaultsSpec, ManoeuvreEntrySpec, RUN_KEYS};
+use super::spec::{CampaignSpec, DefaultsSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode};
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
 use crate::manoeuvre::{Manoeuvre, ManoeuvreError, RunSettings};
 use crate::physics::dynamics::ModelOptions;
@@ -138,6 +138,8 @@ pub struct Campaign {
     pub vessel: LoadedVessel,
     pub manoeuvres: Vec<ManoeuvrePlan>,
     pub cases: Vec<Case>,
+    /// Which cases write their traces (`traces:`, default all).
+    pub traces: TraceMode,
 }
 
 /// Default duration when neither the campaign nor the manoeuvre gives one [s].
@@ -371,6 +373,7 @@ fn plan(
             vessel,
             manoeuvres,
             cases,
+            traces: spec.traces.unwrap_or_default(),
         }),
         _ => Err(CampaignError::Invalid(list)),
     }

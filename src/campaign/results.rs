@@ -40,16 +40,38 @@ pub struct Results {
 /// `timings.json`: wall times, which differ between runs.
 #[derive(Debug, Clone, Serialize, Deserialize, Default)]
 pub struct Timings {
+    /// The whole `subsim run`, from start to the report written [s].
     pub wall_s: f64,
     pub jobs: usize,
+    /// Rendering the report [s] (0 for a merge, which renders none).
+    #[serde(default)]
+    pub report_s: f64,
     pub cases: Vec<CaseTiming>,
 }
 
-/// One case's wall time.
+/// One case's wall time and how it divides into stages.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CaseTiming {
     pub id: String,
+    /// The whole case [s].
     pub wall_s: f64,
+    /// Integration, sampling included [s].
+    #[serde(default)]
+    pub simulate_s: f64,
+    /// Metrics, reference comparison and localisation, verdicts [s].
+    #[serde(default)]
+    pub metrics_s: f64,
+    /// Writing trace.csv and trace.mcap (0 when the case keeps no trace) [s].
+    #[serde(default)]
+    pub write_s: f64,
+}
+
+/// The stage times of one case, kept with its result until timings.json is written.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimes {
+    pub simulate_s: f64,
+    pub metrics_s: f64,
+    pub write_s: f64,
 }
 
 impl Results {

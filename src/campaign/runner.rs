@@ -2,8 +2,11 @@
 //! the number of threads: every case is computed by one thread from its own inputs only, so the
 //! results are bit-identical for any `--jobs`.
 //!
-//! Each case streams its trace to `cases/<id>/trace.csv` and `trace.mcap` (atomic files) and keeps
-//! only its samples in memory while it runs; what outlives the case is its [`CaseResult`].
+//! Each case keeps its samples in memory while it runs (the metrics need them), is judged, and
+//! then writes `cases/<id>/trace.csv` and `trace.mcap` (atomic files) if the campaign's
+//! [`TraceMode`] keeps its trace: deciding after the verdicts costs nothing for `--traces failed`
+//! (no temporary trace files to delete), and the write time is measured apart from the physics.
+//! What outlives the case is its [`CaseResult`].
 
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -18,6 +21,8 @@ use super::limit::Context;
 use super::plan::{Campaign, Case};
 use super::reference::{LocalisationReport, ReferencePlan, reference_samples};
 use super::requirement::{Status, Verdict, evaluate};
+use super::results::StageTimes;
+use super::spec::TraceMode;
 use crate::compare::{Variant, apply_to_vessel, compare, localise, metric_check};
 use crate::metrics::Metrics;
 use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError};
@@ -51,6 +56,9 @@ pub struct CaseResult {
     /// Wall time [s] (written to timings.json, not results.json).
     #[serde(skip)]
     pub wall_s: f64,
+    /// Stage times [s] (written to timings.json, not results.json).
+    #[serde(skip)]
+    pub stages: StageTimes,
 }
 
 /// How a case ended.
@@ -183,6 +191,7 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
         comparison: None,
         localisation: None,
         wall_s: 0.0,
+        stages: StageTimes::default(),
     };
     let prepared = match case.spec.prepare(vessel, &case.run_settings()) {
         Ok(p) => p,
@@ -201,62 +210,96 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
     let dir = out.join("cases").join(&case.id);
     let mut samples: Vec<Sample> =
         Vec::with_capacity(((case.duration_s / case.sample_s) as usize).min(1 << 16) + 2);
-    let run = (|| -> Result<_, OutputError> {
-        std::fs::create_dir_all(&dir).map_err(|source| OutputError::Io {
-            path: dir.clone(),
-            action: "cannot create the case folder".into(),
-            source,
-        })?;
-        let mut csv = CsvTraceWriter::create(dir.join("trace.csv"))?;
-        let mut mcap = McapTraceWriter::create(dir.join("trace.mcap"))?;
-        let mut write_error = None;
-        let mut control = prepared.control;
-        let summary = simulate(vessel, &prepared.setup, control.as_mut(), &mut |s| {
-            if write_error.is_none()
-                && let Err(e) = csv.write_sample(s).and_then(|_| mcap.write_sample(s))
-            {
-                write_error = Some(e);
-            }
-            samples.push(*s);
-        });
-        if let Some(e) = write_error {
-            return Err(e);
-        }
-        csv.commit()?;
-        mcap.commit()?;
-        Ok(summary)
-    })();
-    match run {
-        Ok(summary) => {
-            result.counters = summary.counters;
-            result.metrics =
-                case_metrics(vessel.length(), &prepared.metric_hints, &samples, &summary);
-            let errored = matches!(summary.outcome, Outcome::Diverged { .. });
-            if let Some(r) = &plan.reference {
-                let (comparison, localisation) = verify(
-                    campaign,
-                    case,
-                    r,
-                    &prepared.metric_hints,
-                    &samples,
-                    &summary,
-                    &result.metrics,
-                );
-                result.comparison = Some(comparison);
-                result.localisation = localisation;
-            }
-            result.outcome = summary.outcome.into();
-            result.verdicts = judge(campaign, case, &result.metrics, errored);
-        }
-        Err(e) => {
-            result.outcome = CaseOutcome::Error {
-                message: e.to_string(),
-            };
-            result.verdicts = judge(campaign, case, &result.metrics, true);
-        }
+    let t_simulate = Instant::now();
+    let mut control = prepared.control;
+    let summary = simulate(vessel, &prepared.setup, control.as_mut(), &mut |s| {
+        samples.push(*s)
+    });
+    result.stages.simulate_s = t_simulate.elapsed().as_secs_f64();
+    let t_metrics = Instant::now();
+    result.counters = summary.counters;
+    result.metrics = case_metrics(vessel.length(), &prepared.metric_hints, &samples, &summary);
+    let errored = matches!(summary.outcome, Outcome::Diverged { .. });
+    if let Some(r) = &plan.reference {
+        let (comparison, localisation) = verify(
+            campaign,
+            case,
+            r,
+            &prepared.metric_hints,
+            &samples,
+            &summary,
+            &result.metrics,
+        );
+        result.comparison = Some(comparison);
+        result.localisation = localisation;
     }
+    result.outcome = summary.outcome.into();
+    result.verdicts = judge(campaign, case, &result.metrics, errored);
+    result.stages.metrics_s = t_metrics.elapsed().as_secs_f64();
+    let t_write = Instant::now();
+    let written = if keeps_trace(campaign.traces, &result) {
+        write_traces(&dir, &samples)
+    } else {
+        remove_stale_traces(&dir)
+    };
+    if let Err(e) = written {
+        // A case whose trace cannot be written is an error, judged as one.
+        result.outcome = CaseOutcome::Error {
+            message: e.to_string(),
+        };
+        result.metrics = Metrics::default();
+        result.counters = Counters::default();
+        result.comparison = None;
+        result.localisation = None;
+        result.verdicts = judge(campaign, case, &result.metrics, true);
+    }
+    result.stages.write_s = t_write.elapsed().as_secs_f64();
     result.wall_s = t0.elapsed().as_secs_f64();
     result
+}
+
+/// Whether a judged case keeps its trace under `mode`: `failed` keeps the cases that failed a
+/// required criterion or did not complete.
+fn keeps_trace(mode: TraceMode, result: &CaseResult) -> bool {
+    match mode {
+        TraceMode::All => true,
+        TraceMode::Failed => {
+            result.fails_required() || !matches!(result.outcome, CaseOutcome::Completed)
+        }
+        TraceMode::None => false,
+    }
+}
+
+/// Writes `trace.csv` and `trace.mcap` of `samples` into the case folder `dir`.
+fn write_traces(dir: &Path, samples: &[Sample]) -> Result<(), OutputError> {
+    std::fs::create_dir_all(dir).map_err(|source| OutputError::Io {
+        path: dir.to_path_buf(),
+        action: "cannot create the case folder".into(),
+        source,
+    })?;
+    let mut csv = CsvTraceWriter::create(dir.join("trace.csv"))?;
+    let mut mcap = McapTraceWriter::create(dir.join("trace.mcap"))?;
+    for s in samples {
+        csv.write_sample(s)?;
+        mcap.write_sample(s)?;
+    }
+    csv.commit()?;
+    mcap.commit()
+}
+
+/// Removes the traces an earlier run left in the case folder `dir`, so that a case without a
+/// trace in this run never shows an old one.
+fn remove_stale_traces(dir: &Path) -> Result<(), OutputError> {
+    for name in ["trace.csv", "trace.mcap"] {
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(OutputError::io(&path, "remove the previous run's trace", e));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// Compares a finished case with its legacy reference, and localises the discrepancy when asked.

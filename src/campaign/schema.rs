@@ -128,6 +128,7 @@ pub fn campaign_schema() -> Value {
             "name": {"type": "string"},
             "description": {"type": "string"},
             "vessel": {"type": "string", "description": "vessel data file, relative to the campaign file"},
+            "traces": {"enum": ["all", "failed", "none"], "description": "which cases write trace.csv and trace.mcap: all (default), failed (failed or did not complete), none"},
             "defaults": {
                 "type": "object", "additionalProperties": false,
                 "properties": {

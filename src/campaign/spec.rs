@@ -86,6 +86,48 @@ pub struct CampaignSpec {
     pub defaults: Option<Spanned<DefaultsSpec>>,
     /// The manoeuvres, each swept into cases.
     pub manoeuvres: Vec<Spanned<ManoeuvreEntrySpec>>,
+    /// Which cases keep `trace.csv` and `trace.mcap` (default `all`; `subsim run --traces`
+    /// overrides it).
+    #[serde(default)]
+    pub traces: Option<TraceMode>,
+}
+
+/// Which cases write their traces (`traces:` in the campaign, `--traces` on `subsim run`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TraceMode {
+    /// Every case (the default).
+    #[default]
+    All,
+    /// Only cases that failed a required criterion or did not complete (surfaced, depth limit,
+    /// diverged, error).
+    Failed,
+    /// No case: the fastest run; the report draws no trace figures and says so.
+    None,
+}
+
+impl TraceMode {
+    /// The word used in the campaign file and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TraceMode::All => "all",
+            TraceMode::Failed => "failed",
+            TraceMode::None => "none",
+        }
+    }
+}
+
+impl std::str::FromStr for TraceMode {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "all" => Ok(TraceMode::All),
+            "failed" => Ok(TraceMode::Failed),
+            "none" => Ok(TraceMode::None),
+            _ => Err(format!("`{s}`: expected one of all, failed, none")),
+        }
+    }
 }
 
 /// Run settings and start conditions shared by the manoeuvres.

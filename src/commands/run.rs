@@ -10,6 +10,7 @@ use super::CommandError;
 use crate::campaign::plan::{Campaign, Case, load_campaign};
 use crate::campaign::results::{CaseTiming, Results, Timings, exit_flags, write_all};
 use crate::campaign::runner::{CaseResult, run_cases};
+use crate::campaign::spec::TraceMode;
 use crate::output::OutputError;
 
 /// Options of `subsim run`.
@@ -28,6 +29,8 @@ pub struct RunOptions {
     pub shard: Option<String>,
     /// A previous run's output folder for the report's design-iteration section.
     pub baseline: Option<PathBuf>,
+    /// Which cases write their traces (overrides the campaign's `traces:`).
+    pub traces: Option<TraceMode>,
 }
 
 /// What `subsim run` returns: the exit code and the printed summary.
@@ -94,7 +97,11 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     if opts.jobs == Some(0) {
         return Err(CommandError::Input("--jobs: expected at least 1".into()));
     }
-    let campaign = load_campaign(&opts.campaign).map_err(|e| CommandError::Input(e.to_string()))?;
+    let mut campaign =
+        load_campaign(&opts.campaign).map_err(|e| CommandError::Input(e.to_string()))?;
+    if let Some(traces) = opts.traces {
+        campaign.traces = traces;
+    }
     for w in &campaign.vessel.warnings {
         eprintln!("warning: {w}");
     }
@@ -155,14 +162,18 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     let results = run_cases(&campaign, &cases, &out, jobs, &progress);
     let shard_text = shard.map(|(k, n)| format!("{k}/{n}"));
     let record = Results::new(&campaign, &results, shard_text);
-    let timings = Timings {
+    let mut timings = Timings {
         wall_s: t0.elapsed().as_secs_f64(),
         jobs,
+        report_s: 0.0,
         cases: results
             .iter()
             .map(|r| CaseTiming {
                 id: r.id.clone(),
                 wall_s: r.wall_s,
+                simulate_s: r.stages.simulate_s,
+                metrics_s: r.stages.metrics_s,
+                write_s: r.stages.write_s,
             })
             .collect(),
     };
@@ -173,7 +184,12 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         baseline: opts.baseline.clone(),
         ..Default::default()
     };
+    let t_report = Instant::now();
     let (report, rendered) = crate::report::write_report(&out, &report_opts)?;
+    // timings.json again, now with the report's time and the whole run's.
+    timings.report_s = t_report.elapsed().as_secs_f64();
+    timings.wall_s = t0.elapsed().as_secs_f64();
+    crate::output::write_json_atomic(out.join("timings.json"), &timings)?;
     for n in &rendered.notes {
         eprintln!("note: {n}");
     }

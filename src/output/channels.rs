@@ -179,17 +179,31 @@ const fn str_eq(a: &str, b: &str) -> bool {
 #[derive(Debug, Clone, Copy)]
 pub struct Num(pub f64);
 
-impl fmt::Display for Num {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl Num {
+    /// The text of the number, formatted in `buf` (or a constant for NaN and infinities).
+    pub fn text(self, buf: &mut ryu::Buffer) -> &str {
         let x = self.0;
-        if !x.is_finite() {
-            return write!(f, "{x}");
+        if x.is_nan() {
+            return "NaN";
+        }
+        if x.is_infinite() {
+            return if x > 0.0 { "inf" } else { "-inf" };
         }
         // ryu gives the same shortest round-trip digits as Rust's `{}` several times faster (float
         // formatting dominates writing large campaigns), positional for 1e-5 <= |x| < 1e16.
-        let mut buf = ryu::Buffer::new();
         let text = buf.format_finite(x);
-        f.write_str(text.strip_suffix(".0").unwrap_or(text))
+        text.strip_suffix(".0").unwrap_or(text)
+    }
+
+    /// Append the text to `out` without going through `fmt` (the CSV writer's hot path).
+    pub fn push_to(self, buf: &mut ryu::Buffer, out: &mut Vec<u8>) {
+        out.extend_from_slice(self.text(buf).as_bytes());
+    }
+}
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.text(&mut ryu::Buffer::new()))
     }
 }
 

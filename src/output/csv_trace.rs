@@ -16,10 +16,22 @@ use crate::physics::sample::Sample;
 
 /// Streams samples to a trace CSV; the file appears under its name on [`finish`](TraceSink::finish)
 /// (or [`commit`](Self::commit)).
-#[derive(Debug)]
 pub struct CsvTraceWriter {
     file: AtomicFile,
     rows: u64,
+    /// The row being formatted.
+    line: Vec<u8>,
+    /// ryu's digit buffer, reused for every number.
+    digits: ryu::Buffer,
+}
+
+impl std::fmt::Debug for CsvTraceWriter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CsvTraceWriter")
+            .field("file", &self.file)
+            .field("rows", &self.rows)
+            .finish_non_exhaustive()
+    }
 }
 
 impl CsvTraceWriter {
@@ -31,7 +43,12 @@ impl CsvTraceWriter {
     /// Write into an already opened atomic file (e.g. one with `sync_on_commit(true)`).
     pub fn from_file(mut file: AtomicFile) -> Result<Self, OutputError> {
         writeln!(file, "{CSV_HEADER}").map_err(|e| OutputError::io(file.path(), "write", e))?;
-        Ok(CsvTraceWriter { file, rows: 0 })
+        Ok(CsvTraceWriter {
+            file,
+            rows: 0,
+            line: Vec::with_capacity(512),
+            digits: ryu::Buffer::new(),
+        })
     }
 
     /// The final path.
@@ -53,14 +70,17 @@ impl CsvTraceWriter {
         Ok(())
     }
 
+    /// The row is formatted into one reused line buffer and handed to the file in one write.
     fn write_row(&mut self, s: &Sample) -> std::io::Result<()> {
+        self.line.clear();
         for (i, c) in CHANNELS.iter().enumerate() {
             if i > 0 {
-                self.file.write_all(b",")?;
+                self.line.push(b',');
             }
-            write!(self.file, "{}", Num(c.value(s)))?;
+            Num(c.value(s)).push_to(&mut self.digits, &mut self.line);
         }
-        self.file.write_all(b"\n")
+        self.line.push(b'\n');
+        self.file.write_all(&self.line)
     }
 
     /// Flush and move the file into place.

@@ -1,104 +1,110 @@
-//! `trace.mcap`: the trace as four Foxglove-readable topics ([`TOPICS`]), one JSON message per
-//! topic and sample, each with a `jsonschema` schema generated from the same channel table as
-//! the messages, so field names, units and descriptions cannot drift apart.
+//! `trace.mcap`: the trace as protobuf messages with their schemas embedded (encoding `protobuf`,
+//! a serialized `google.protobuf.FileDescriptorSet` per schema), which Foxglove decodes without
+//! any `.proto` file at hand.
 //!
-//! Log and publish time are the simulation time in ns; every message also carries
-//! `timestamp: {sec, nsec}` (the Foxglove time layout). Chunks are zstd-compressed on the calling
-//! thread (`compression_threads(0)`): a campaign writes one file per rayon task, and a zstd worker
-//! pool per writer would oversubscribe the cores. Messages are formatted by hand from
-//! [`CHANNELS`]: numbers in shortest round-trip form, `null` for NaN and infinities.
+//! - `/tf`: `foxglove.FrameTransform` from frame `world` to frame `boat`, so that Foxglove's 3D
+//!   panel can follow the boat. Foxglove frames are z-up, the model's are z-down: both the earth
+//!   frame and the body frame are turned half a turn about their x axis ([`world_pose`](super::world_pose()),
+//!   docs/traces.md).
+//! - `/pose`, `/velocity`, `/planes`, `/propulsion` ([`TOPICS`]): messages of subsim's own schemas
+//!   (`subsim.Pose`, ...) whose fields are the trace channels in file units, named as in the CSV
+//!   header (field 1 is the `google.protobuf.Timestamp`, then one `double` per channel from
+//!   field 2 on), generated from the same channel table as the CSV, so names and units cannot
+//!   drift apart. NaN and infinities are written as they are (protobuf doubles carry them).
+//!
+//! Log and publish time are the simulation time in ns; every message also carries it as
+//! `timestamp`. Chunks are zstd-compressed on the calling thread (`compression_threads(0)`): a
+//! campaign writes one file per rayon task, and a zstd worker pool per writer would oversubscribe
+//! the cores. Messages are encoded into one reused buffer: no allocation per sample.
 
 use std::collections::BTreeMap;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use mcap::records::MessageHeader;
 use mcap::{Compression, WriteOptions, Writer};
-use serde_json::{Value, json};
 
 use super::atomic::AtomicFile;
-use super::channels::{CHANNELS, Channel, Num, channel_index as ch};
+use super::channels::{CHANNELS, Channel, channel_index as ch};
+use super::protobuf::{
+    self, Field, FieldType, MessageType, file_descriptor_set, put_double, put_message,
+    put_timestamp, timestamp_type,
+};
+use super::world_pose::{BOAT_FRAME, WORLD_FRAME, world_pose};
 use super::{OutputError, TraceSink};
 use crate::physics::sample::Sample;
 
-/// One MCAP topic: a group of trace channels published together.
+/// The topic of the boat's pose as a `foxglove.FrameTransform`.
+pub const TF_TOPIC: &str = "/tf";
+/// Schema name of [`TF_TOPIC`].
+pub const FRAME_TRANSFORM: &str = "foxglove.FrameTransform";
+/// One MCAP topic of subsim's own schema: a group of trace channels published together.
 #[derive(Debug)]
 pub struct Topic {
     /// Topic name, e.g. `/pose`.
     pub topic: &'static str,
     /// Schema name, e.g. `subsim.Pose`.
     pub schema_name: &'static str,
-    /// One-line description, stored in the schema.
+    /// One-line description.
     pub description: &'static str,
     /// Indices into [`CHANNELS`], in message field order.
     channels: &'static [usize],
 }
 
 impl Topic {
-    /// The channels of this topic, in field order.
+    /// The channels of this topic, in field order (field numbers 2, 3, ...).
     pub fn fields(&self) -> impl Iterator<Item = &'static Channel> + '_ {
         self.channels.iter().map(|&i| &CHANNELS[i])
     }
 
-    /// The JSON Schema of this topic's messages.
-    pub fn schema(&self) -> Value {
-        let mut properties = serde_json::Map::new();
-        properties.insert(
-            "timestamp".into(),
-            json!({
-                "title": "time",
-                "description": "simulation time",
-                "type": "object",
-                "properties": {
-                    "sec": {"type": "integer", "minimum": 0},
-                    "nsec": {"type": "integer", "minimum": 0, "maximum": 999_999_999}
-                },
-                "required": ["sec", "nsec"]
-            }),
-        );
-        let mut required = vec![Value::from("timestamp")];
-        for c in self.fields() {
-            properties.insert(
-                c.name.into(),
-                // A single type: Foxglove's schema parser rejects type arrays such as
-                // ["number", "null"], so the null written for NaN/inf is left undeclared.
-                json!({
-                    "type": "number",
-                    "description": format!("{} (null if not finite)", c.description)
-                }),
-            );
-            required.push(c.name.into());
+    /// The protobuf message type: `timestamp` (1), then one `double` per channel.
+    pub fn message_type(&self) -> MessageType {
+        let name = self
+            .schema_name
+            .strip_prefix("subsim.")
+            .unwrap_or(self.schema_name);
+        let mut fields = vec![Field {
+            name: "timestamp",
+            number: 1,
+            ty: FieldType::Message(".google.protobuf.Timestamp"),
+        }];
+        fields.extend(self.fields().zip(2..).map(|(c, number)| Field {
+            name: c.name,
+            number,
+            ty: FieldType::Double,
+        }));
+        MessageType {
+            file: self.proto_file(),
+            package: "subsim",
+            name,
+            imports: vec!["google/protobuf/timestamp.proto"],
+            fields,
         }
-        json!({
-            "$schema": "https://json-schema.org/draft/2020-12/schema",
-            "title": self.schema_name,
-            "description": self.description,
-            "type": "object",
-            "properties": properties,
-            "required": required
-        })
     }
 
-    /// Append this topic's JSON message for `s` at time `stamp` to `out`.
-    fn write_message(&self, out: &mut Vec<u8>, stamp: Stamp, s: &Sample) -> std::io::Result<()> {
-        write!(
-            out,
-            "{{\"timestamp\":{{\"sec\":{},\"nsec\":{}}}",
-            stamp.sec, stamp.nsec
-        )?;
-        for c in self.fields() {
-            let v = c.value(s);
-            if v.is_finite() {
-                write!(out, ",\"{}\":{}", c.name, Num(v))?;
-            } else {
-                write!(out, ",\"{}\":null", c.name)?;
-            }
+    fn proto_file(&self) -> &'static str {
+        match self.topic {
+            "/pose" => "subsim/Pose.proto",
+            "/velocity" => "subsim/Velocity.proto",
+            "/planes" => "subsim/Planes.proto",
+            _ => "subsim/Propulsion.proto",
         }
-        out.write_all(b"}")
+    }
+
+    /// The schema data: a `FileDescriptorSet` with `google/protobuf/timestamp.proto` and this
+    /// topic's file.
+    pub fn schema(&self) -> Vec<u8> {
+        file_descriptor_set(&[&timestamp_type(), &self.message_type()])
+    }
+
+    /// Append this topic's message for `s` at time `stamp` to `out`.
+    fn write_message(&self, out: &mut Vec<u8>, scratch: &mut Vec<u8>, stamp: Stamp, s: &Sample) {
+        put_timestamp(out, scratch, 1, stamp.sec, stamp.nsec);
+        for (c, number) in self.fields().zip(2..) {
+            put_double(out, number, c.value(s));
+        }
     }
 }
-
-/// The topics of `trace.mcap`, in channel-id order.
+/// The topics of subsim's own schemas, in channel-id order after [`TF_TOPIC`].
 pub static TOPICS: [Topic; 4] = [
     Topic {
         topic: "/pose",
@@ -150,7 +156,7 @@ pub static TOPICS: [Topic; 4] = [
     },
 ];
 
-/// A simulation time as MCAP log time (ns) and as Foxglove `{sec, nsec}`.
+/// A simulation time as MCAP log time (ns) and as protobuf `Timestamp` (seconds, nanos).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct Stamp {
     ns: u64,
@@ -159,8 +165,8 @@ struct Stamp {
 }
 
 impl Stamp {
-    /// `t` [s] rounded to the nearest ns; `None` unless 0 <= t < 2^32 s (Foxglove's `sec` is a
-    /// uint32).
+    /// `t` [s] rounded to the nearest ns; `None` unless 0 <= t < 2^32 s (Foxglove's time
+    /// seconds are a uint32).
     fn from_seconds(t: f64) -> Option<Stamp> {
         if !(0.0..4_294_967_296.0).contains(&t) {
             return None;
@@ -174,14 +180,37 @@ impl Stamp {
     }
 }
 
+/// Append the `foxglove.FrameTransform` of `s` to `out`.
+fn write_frame_transform(out: &mut Vec<u8>, scratch: &mut Vec<u8>, stamp: Stamp, s: &Sample) {
+    let pose = world_pose(s);
+    put_timestamp(out, scratch, 1, stamp.sec, stamp.nsec);
+    protobuf::put_bytes(out, 2, WORLD_FRAME.as_bytes());
+    protobuf::put_bytes(out, 3, BOAT_FRAME.as_bytes());
+    put_message(out, scratch, 4, |m| {
+        for (v, number) in pose.translation.iter().zip(1..) {
+            put_double(m, number, *v);
+        }
+    });
+    put_message(out, scratch, 5, |m| {
+        for (v, number) in pose.rotation.iter().zip(1..) {
+            put_double(m, number, *v);
+        }
+    });
+}
+
+/// Number of channels (topics) in `trace.mcap`: `/tf` and [`TOPICS`].
+const N_CHANNELS: usize = 1 + TOPICS.len();
+
 /// Streams samples to `trace.mcap`; the file appears under its name on
 /// [`finish`](TraceSink::finish) (or [`commit`](Self::commit)).
 pub struct McapTraceWriter {
     path: PathBuf,
     writer: Writer<AtomicFile>,
-    channel_ids: [u16; 4],
+    /// `/tf` first, then [`TOPICS`] in order.
+    channel_ids: [u16; N_CHANNELS],
     samples: u32,
     buf: Vec<u8>,
+    scratch: Vec<u8>,
 }
 
 impl std::fmt::Debug for McapTraceWriter {
@@ -214,18 +243,19 @@ impl McapTraceWriter {
             .create(file)
             .map_err(mcap_error)?;
         let no_metadata = BTreeMap::new();
-        let mut channel_ids = [0u16; 4];
-        for (id, topic) in channel_ids.iter_mut().zip(&TOPICS) {
-            let schema =
-                serde_json::to_vec(&topic.schema()).map_err(|source| OutputError::Json {
-                    path: path.clone(),
-                    source,
-                })?;
+        let mut channel_ids = [0u16; N_CHANNELS];
+        let schemas = std::iter::once((
+            FRAME_TRANSFORM,
+            TF_TOPIC,
+            protobuf::frame_transform_schema(),
+        ))
+        .chain(TOPICS.iter().map(|t| (t.schema_name, t.topic, t.schema())));
+        for (id, (schema_name, topic, schema)) in channel_ids.iter_mut().zip(schemas) {
             let schema_id = writer
-                .add_schema(topic.schema_name, "jsonschema", &schema)
+                .add_schema(schema_name, "protobuf", &schema)
                 .map_err(mcap_error)?;
             *id = writer
-                .add_channel(schema_id, topic.topic, "json", &no_metadata)
+                .add_channel(schema_id, topic, "protobuf", &no_metadata)
                 .map_err(mcap_error)?;
         }
         Ok(McapTraceWriter {
@@ -233,7 +263,8 @@ impl McapTraceWriter {
             writer,
             channel_ids,
             samples: 0,
-            buf: Vec::with_capacity(512),
+            buf: Vec::with_capacity(256),
+            scratch: Vec::with_capacity(64),
         })
     }
 
@@ -253,11 +284,12 @@ impl McapTraceWriter {
             path: self.path.clone(),
             t: s.t,
         })?;
-        for (topic, &channel_id) in TOPICS.iter().zip(&self.channel_ids) {
+        for (k, &channel_id) in self.channel_ids.iter().enumerate() {
             self.buf.clear();
-            topic
-                .write_message(&mut self.buf, stamp, s)
-                .map_err(|e| OutputError::io(&self.path, "format a message", e))?;
+            match k.checked_sub(1) {
+                None => write_frame_transform(&mut self.buf, &mut self.scratch, stamp, s),
+                Some(i) => TOPICS[i].write_message(&mut self.buf, &mut self.scratch, stamp, s),
+            }
             let header = MessageHeader {
                 channel_id,
                 sequence: self.samples,
@@ -300,14 +332,7 @@ mod tests {
     use super::*;
     use crate::output::atomic::tests::scratch_dir;
     use crate::output::csv_trace::tests::random_samples;
-
-    /// serde_json parses floats fast but not always correctly rounded (1 ulp off without its
-    /// `float_roundtrip` feature), so read-back values are compared to 2 ulp; the text itself is
-    /// the shortest round-trip form (checked bit for bit in `channels`).
-    fn assert_json_value(parsed: Option<f64>, expected: f64, what: &str) {
-        let close = parsed.is_some_and(|p| (p - expected).abs() <= 4.5e-16 * expected.abs());
-        assert!(close, "{what}: parsed {parsed:?}, expected {expected:?}");
-    }
+    use crate::output::protobuf::tests::{Value, decode};
 
     fn write_mcap(path: &Path, samples: &[Sample]) {
         let mut w = McapTraceWriter::create(path).expect("create");
@@ -316,6 +341,20 @@ mod tests {
         }
         assert_eq!(w.samples() as usize, samples.len());
         w.commit().expect("commit");
+    }
+
+    fn double(v: &Value) -> f64 {
+        match v {
+            Value::Fixed64(bits) => f64::from_bits(*bits),
+            other => panic!("expected a double, found {other:?}"),
+        }
+    }
+
+    fn nested(v: &Value) -> Vec<(u32, Value)> {
+        match v {
+            Value::Bytes(b) => decode(b),
+            other => panic!("expected a message, found {other:?}"),
+        }
     }
 
     #[test]
@@ -331,70 +370,76 @@ mod tests {
     }
 
     #[test]
-    fn messages_match_their_schema() {
-        let s = random_samples(7, 1)[0];
+    fn messages_carry_every_channel_bit_for_bit() {
+        let mut s = random_samples(7, 1)[0];
+        s.n = f64::NAN;
+        s.thrust = f64::NEG_INFINITY;
         let stamp = Stamp::from_seconds(12.25).expect("stamp");
         for topic in &TOPICS {
             let mut buf = Vec::new();
-            topic.write_message(&mut buf, stamp, &s).expect("format");
-            let msg: Value = serde_json::from_slice(&buf).expect("valid JSON");
-            let schema = topic.schema();
-            let props = schema["properties"].as_object().expect("properties");
-            let mut keys: Vec<&String> = msg.as_object().expect("object").keys().collect();
-            let mut expected: Vec<&String> = props.keys().collect();
-            keys.sort();
-            expected.sort();
-            assert_eq!(keys, expected, "{}", topic.topic);
-            assert_eq!(msg["timestamp"], json!({"sec": 12, "nsec": 250_000_000}));
-            for c in topic.fields() {
-                assert_json_value(msg[c.name].as_f64(), c.value(&s), c.name);
-            }
-        }
-    }
-
-    /// Foxglove builds its datatypes from the schema and supports only a subset of JSON Schema:
-    /// an object root, `properties`, and one string `type` per field (number -> float64,
-    /// integer -> uint32, object -> nested). Keep every schema inside that subset.
-    #[test]
-    fn schemas_stay_inside_what_foxglove_parses() {
-        fn check(schema: &Value, path: &str) {
-            assert_eq!(schema["type"], "object", "{path}");
-            let props = schema["properties"].as_object().expect("properties");
-            for (name, field) in props {
-                let ty = field["type"].as_str();
-                assert!(
-                    matches!(ty, Some("number" | "integer" | "object")),
-                    "{path}.{name}: type {}",
-                    field["type"]
+            topic.write_message(&mut buf, &mut Vec::new(), stamp, &s);
+            let fields = decode(&buf);
+            assert_eq!(fields.len(), 1 + topic.fields().count(), "{}", topic.topic);
+            assert_eq!(fields[0].0, 1);
+            assert_eq!(
+                nested(&fields[0].1),
+                [(1, Value::Varint(12)), (2, Value::Varint(250_000_000))]
+            );
+            for ((number, value), c) in fields[1..].iter().zip(topic.fields()) {
+                let expected = c.value(&s);
+                assert_eq!(
+                    double(value).to_bits(),
+                    expected.to_bits(),
+                    "{} field {number}",
+                    c.name
                 );
-                if ty == Some("object") {
-                    check(field, &format!("{path}.{name}"));
-                }
             }
-        }
-        for topic in &TOPICS {
-            let schema = topic.schema();
-            check(&schema, topic.topic);
-            let ts = &schema["properties"]["timestamp"]["properties"];
-            assert_eq!(ts["sec"]["type"], "integer");
-            assert_eq!(ts["nsec"]["type"], "integer");
+            let numbers: Vec<u32> = fields.iter().map(|(n, _)| *n).collect();
+            let expected: Vec<u32> = (1..=fields.len() as u32).collect();
+            assert_eq!(numbers, expected);
         }
     }
 
     #[test]
-    fn non_finite_values_become_null() {
-        let s = Sample {
-            n: f64::NAN,
-            thrust: f64::NEG_INFINITY,
-            ..Sample::default()
-        };
+    fn schemas_declare_the_fields_the_messages_carry() {
+        for topic in &TOPICS {
+            let t = topic.message_type();
+            assert_eq!(t.full_name(), topic.schema_name);
+            assert_eq!(t.fields[0].name, "timestamp");
+            let names: Vec<&str> = t.fields[1..].iter().map(|f| f.name).collect();
+            let channels: Vec<&str> = topic.fields().map(|c| c.name).collect();
+            assert_eq!(names, channels);
+            assert!(t.fields[1..].iter().all(|f| f.ty == FieldType::Double));
+            // The set holds the timestamp file first, then this topic's file, which imports it.
+            let set = decode(&topic.schema());
+            assert_eq!(set.len(), 2);
+        }
+    }
+
+    #[test]
+    fn frame_transform_message_holds_the_world_pose() {
+        let s = random_samples(11, 1)[0];
         let mut buf = Vec::new();
-        let stamp = Stamp::from_seconds(0.0).expect("stamp");
-        TOPICS[3].write_message(&mut buf, stamp, &s).expect("fmt");
-        assert_eq!(
-            String::from_utf8_lossy(&buf),
-            "{\"timestamp\":{\"sec\":0,\"nsec\":0},\"n_rpm\":null,\"J\":0,\"T_N\":null,\"Q_Nm\":0}"
-        );
+        let stamp = Stamp::from_seconds(3.5).expect("stamp");
+        write_frame_transform(&mut buf, &mut Vec::new(), stamp, &s);
+        let fields = decode(&buf);
+        let numbers: Vec<u32> = fields.iter().map(|(n, _)| *n).collect();
+        assert_eq!(numbers, [1, 2, 3, 4, 5]);
+        assert_eq!(fields[1].1, Value::Bytes(b"world".to_vec()));
+        assert_eq!(fields[2].1, Value::Bytes(b"boat".to_vec()));
+        let pose = world_pose(&s);
+        let t: Vec<f64> = nested(&fields[3].1)
+            .iter()
+            .map(|(_, v)| double(v))
+            .collect();
+        let q: Vec<f64> = nested(&fields[4].1)
+            .iter()
+            .map(|(_, v)| double(v))
+            .collect();
+        assert_eq!(t, pose.translation);
+        assert_eq!(q, pose.rotation);
+        let norm: f64 = q.iter().map(|c| c * c).sum();
+        assert!((norm - 1.0).abs() < 1e-14, "{norm}");
     }
 
     #[test]
@@ -419,9 +464,9 @@ mod tests {
         let summary = mcap::Summary::read(&bytes)
             .expect("summary parses")
             .expect("summary present");
-        assert_eq!(summary.channels.len(), 4);
+        assert_eq!(summary.channels.len(), N_CHANNELS);
         let stats = summary.stats.as_ref().expect("statistics");
-        assert_eq!(stats.message_count, 4 * samples.len() as u64);
+        assert_eq!(stats.message_count, (N_CHANNELS * samples.len()) as u64);
         assert_eq!(stats.message_start_time, 0);
         assert_eq!(stats.message_end_time, 149_500_000_000);
         assert!(!summary.chunk_indexes.is_empty());
@@ -432,23 +477,27 @@ mod tests {
                 .all(|c| c.compression == "zstd")
         );
         for channel in summary.channels.values() {
-            assert_eq!(channel.message_encoding, "json");
+            assert_eq!(channel.message_encoding, "protobuf");
             let schema = channel.schema.as_ref().expect("schema");
-            assert_eq!(schema.encoding, "jsonschema");
+            assert_eq!(schema.encoding, "protobuf");
+            if channel.topic == TF_TOPIC {
+                assert_eq!(schema.name, FRAME_TRANSFORM);
+                assert_eq!(&schema.data[..], protobuf::frame_transform_schema());
+                continue;
+            }
             let topic = TOPICS
                 .iter()
                 .find(|t| t.topic == channel.topic)
                 .expect("known topic");
             assert_eq!(schema.name, topic.schema_name);
-            let parsed: Value = serde_json::from_slice(&schema.data).expect("schema JSON");
-            assert_eq!(parsed, topic.schema());
+            assert_eq!(&schema.data[..], topic.schema());
         }
 
         let messages: Vec<mcap::Message> = mcap::MessageStream::new(&bytes)
             .expect("stream")
             .collect::<Result<_, _>>()
             .expect("messages decode");
-        assert_eq!(messages.len(), 4 * samples.len());
+        assert_eq!(messages.len(), N_CHANNELS * samples.len());
         let k = 17;
         let pose = messages
             .iter()
@@ -456,13 +505,16 @@ mod tests {
             .expect("pose message of sample 17");
         assert_eq!(pose.log_time, 8_500_000_000);
         assert_eq!(pose.publish_time, pose.log_time);
-        let msg: Value = serde_json::from_slice(&pose.data).expect("JSON");
-        assert_json_value(
-            msg["psi_deg"].as_f64(),
-            samples[k as usize].psi.to_degrees(),
-            "psi_deg",
+        let fields = decode(&pose.data);
+        // /pose: timestamp, x0_m, y0_m, z0_m, phi_deg, theta_deg, psi_deg
+        assert_eq!(
+            double(&fields[6].1).to_bits(),
+            samples[k as usize].psi.to_degrees().to_bits()
         );
-        assert_eq!(msg["timestamp"], json!({"sec": 8, "nsec": 500_000_000}));
+        assert_eq!(
+            nested(&fields[0].1),
+            [(1, Value::Varint(8)), (2, Value::Varint(500_000_000))]
+        );
     }
 
     #[test]

@@ -7,8 +7,10 @@
 //!   length; [`FanOut`] feeds several sinks at once.
 //! - [`CsvTraceWriter`] / [`read_trace_csv`]: the 26-channel CSV layout of docs/model.md Sec. 12
 //!   ([`CSV_HEADER`]), numbers in shortest round-trip form, so output is deterministic.
-//! - [`McapTraceWriter`]: `trace.mcap` for Foxglove, JSON messages with `jsonschema` schemas on
-//!   `/pose`, `/velocity`, `/planes` and `/propulsion`, log time = simulation time.
+//! - [`McapTraceWriter`]: `trace.mcap` for Foxglove, protobuf messages with their schemas
+//!   embedded: the boat's pose as `foxglove.FrameTransform` on `/tf` ([`world_pose`], z up), and
+//!   the channels on `/pose`, `/velocity`, `/planes` and `/propulsion`; log time = simulation
+//!   time (docs/traces.md).
 //! - [`AtomicFile`], [`write_atomic`], [`write_json_atomic`]: every file is written to
 //!   `<name>.tmp-<pid>-<seq>` in the target directory and renamed on commit; a writer dropped
 //!   before commit removes its temporary file, so a reader never sees a half-written file under
@@ -21,13 +23,16 @@ pub mod channels;
 mod csv_trace;
 pub mod junit;
 mod mcap_trace;
+mod protobuf;
+mod world_pose;
 
 use std::path::{Path, PathBuf};
 
 pub use atomic::{AtomicFile, write_atomic, write_json_atomic};
 pub use channels::{CHANNELS, CSV_HEADER, Channel};
 pub use csv_trace::{CsvTraceWriter, parse_trace_csv, read_trace_csv};
-pub use mcap_trace::{McapTraceWriter, TOPICS};
+pub use mcap_trace::{FRAME_TRANSFORM, McapTraceWriter, TF_TOPIC, TOPICS};
+pub use world_pose::{BOAT_FRAME, WORLD_FRAME, WorldPose, world_pose};
 
 use crate::physics::sample::Sample;
 
