@@ -14,6 +14,7 @@
 //! | SVG line charts (verification figures, report) | [`plot`] |
 //! | HTML campaign report from results.json and traces | [`report`] |
 
+pub mod autopilot;
 pub mod campaign;
 pub mod commands;
 pub mod compare;

@@ -2,14 +2,16 @@
 //! ([`crate::linear`]), with Bryson's rule for the weights (each state and input weighted by the
 //! inverse square of its largest acceptable value, [`WEIGHTS`]).
 //!
-//! - Depth and pitch: states [w - w_trim, q, theta - theta_ref, z0 - z_ref, int (z0 - z_ref) dt],
-//!   inputs [delta_s, delta_b]: the block of rows and columns w, q, theta, z0 of A and the
-//!   delta_s, delta_b columns of B, augmented with the integral of the depth error.
-//! - Heading: states [v, p, r - r_ref, phi - phi_trim, psi - psi_ref, int (psi - psi_ref) dt],
-//!   input [delta_r]: the block v, p, r, phi, psi, augmented with the heading-error integral.
+//! - Depth and pitch: states [w - w_trim, q, theta - theta_ref, z0 - z_ref, int (z0 - z_ref) dt,
+//!   delta_s - datum, delta_b - datum], inputs the commands [delta_s_c, delta_b_c]: the block of
+//!   rows and columns w, q, theta, z0 of A, the delta_s, delta_b columns of B, the integral of the
+//!   depth error, and the plane lag delta' = (delta_c - delta)/T_r of docs/model.md Sec. 9.3
+//!   (its rate limit is left out).
+//! - Heading: states [v, p, r - r_ref, phi - phi_trim, psi - psi_ref, int (psi - psi_ref) dt,
+//!   delta_r - datum], input [delta_r_c]: the block v, p, r, phi, psi, the heading-error integral
+//!   and the rudder lag.
 //!
-//! The design model leaves out the plane lags and the sail delay (see [`crate::linear`]); the
-//! weights keep the bandwidth well below the plane rate limits.
+//! The sail delay is treated quasi-steadily (see [`crate::linear`]).
 
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -19,19 +21,39 @@ use crate::linear::{Linearisation, LqrError, lqr};
 /// Largest acceptable values of Bryson's rule, SI (angles in rad).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Weights {
-    /// Depth loop: w [m/s], q [rad/s], theta [rad], z [m], int z [m s], delta_s, delta_b [rad].
-    pub depth: [f64; 7],
-    /// Heading loop: v [m/s], p [rad/s], r [rad/s], phi [rad], psi [rad], int psi [rad s],
-    /// delta_r [rad].
-    pub heading: [f64; 7],
+    /// Depth loop states: w [m/s], q [rad/s], theta [rad], z [m], int z [m s], delta_s,
+    /// delta_b [rad]; then the commands delta_s_c, delta_b_c [rad].
+    pub depth: [f64; 9],
+    /// Heading loop states: v [m/s], p [rad/s], r [rad/s], phi [rad], psi [rad], int psi
+    /// [rad s], delta_r [rad]; then the command delta_r_c [rad].
+    pub heading: [f64; 8],
 }
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The weights of `gains: auto`.
 pub const WEIGHTS: Weights = Weights {
-    depth: [0.5, 0.5 * DEG, 3.0 * DEG, 0.5, 20.0, 15.0 * DEG, 15.0 * DEG],
-    heading: [1.0, 2.0 * DEG, 0.3 * DEG, 10.0 * DEG, 1.0 * DEG, 30.0 * DEG, 10.0 * DEG],
+    depth: [
+        0.5,
+        0.5 * DEG,
+        1.5 * DEG,
+        0.2,
+        10.0,
+        20.0 * DEG,
+        30.0 * DEG,
+        15.0 * DEG,
+        25.0 * DEG,
+    ],
+    heading: [
+        1.0,
+        2.0 * DEG,
+        0.3 * DEG,
+        10.0 * DEG,
+        1.0 * DEG,
+        30.0 * DEG,
+        20.0 * DEG,
+        10.0 * DEG,
+    ],
 };
 
 /// State-feedback gains: each command deviation is minus the row times the state errors.
@@ -41,19 +63,27 @@ pub struct Gains {
     pub method: &'static str,
     /// Speed the gains were designed for [m/s] (auto).
     pub design_speed_mps: Option<f64>,
-    /// delta_s row over [w, q, theta, z, int z] [rad per SI unit].
-    pub stern: [f64; 5],
-    /// delta_b row over [w, q, theta, z, int z].
-    pub bow: [f64; 5],
-    /// delta_r row over [v, p, r, phi, psi, int psi].
-    pub rudder: [f64; 6],
+    /// delta_s row over [w, q, theta, z, int z, delta_s, delta_b] [rad per SI unit].
+    pub stern: [f64; 7],
+    /// delta_b row over [w, q, theta, z, int z, delta_s, delta_b].
+    pub bow: [f64; 7],
+    /// delta_r row over [v, p, r, phi, psi, int psi, delta_r].
+    pub rudder: [f64; 7],
     /// The weights (auto).
     pub weights: Option<Weights>,
 }
 
-fn block(lin: &Linearisation, states: &[usize], inputs: &[usize]) -> (DMatrix<f64>, DMatrix<f64>) {
-    let n = states.len() + 1;
+/// The design model of one loop: `states` of the linearisation, the integral of the last one,
+/// and the planes `inputs` as lagged states (time constant `tr`) driven by their commands.
+fn block(
+    lin: &Linearisation,
+    states: &[usize],
+    inputs: &[usize],
+    tr: f64,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let k = states.len();
     let m = inputs.len();
+    let n = k + 1 + m;
     let mut a = DMatrix::<f64>::zeros(n, n);
     let mut b = DMatrix::<f64>::zeros(n, m);
     for (i, &si) in states.iter().enumerate() {
@@ -61,13 +91,24 @@ fn block(lin: &Linearisation, states: &[usize], inputs: &[usize]) -> (DMatrix<f6
             a[(i, j)] = lin.a[(si, sj)];
         }
         for (j, &uj) in inputs.iter().enumerate() {
-            b[(i, j)] = lin.b[(si, uj)];
+            a[(i, k + 1 + j)] = lin.b[(si, uj)];
         }
     }
     // the integral of the last state's error
-    a[(n - 1, n - 2)] = 1.0;
+    a[(k, k - 1)] = 1.0;
+    for j in 0..m {
+        a[(k + 1 + j, k + 1 + j)] = -1.0 / tr;
+        b[(k + 1 + j, j)] = 1.0 / tr;
+    }
     (a, b)
 }
+
+/// The linear states of the depth loop (w, q, theta, z0) and its inputs (delta_s, delta_b).
+const DEPTH_STATES: [usize; 4] = [2, 4, 7, 9];
+const DEPTH_INPUTS: [usize; 2] = [1, 2];
+/// The linear states of the heading loop (v, p, r, phi, psi) and its input (delta_r).
+const HEADING_STATES: [usize; 5] = [1, 3, 5, 6, 8];
+const HEADING_INPUTS: [usize; 1] = [0];
 
 fn bryson(max: &[f64]) -> DMatrix<f64> {
     DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
@@ -77,14 +118,15 @@ fn bryson(max: &[f64]) -> DMatrix<f64> {
 }
 
 /// Designs the depth and heading gains on `lin` with `weights`.
-pub fn design(lin: &Linearisation, weights: &Weights) -> Result<Gains, LqrError> {
-    let (a, b) = block(lin, &[2, 4, 7, 9], &[1, 2]);
-    let q = bryson(&weights.depth[..5]);
-    let r = bryson(&weights.depth[5..]);
+/// `tr` is the plane time constant T_r [s].
+pub fn design(lin: &Linearisation, tr: f64, weights: &Weights) -> Result<Gains, LqrError> {
+    let (a, b) = block(lin, &DEPTH_STATES, &DEPTH_INPUTS, tr);
+    let q = bryson(&weights.depth[..7]);
+    let r = bryson(&weights.depth[7..]);
     let (k, _) = lqr(&a, &b, &q, &r)?;
-    let (ah, bh) = block(lin, &[1, 3, 5, 6, 8], &[0]);
-    let qh = bryson(&weights.heading[..6]);
-    let rh = bryson(&weights.heading[6..]);
+    let (ah, bh) = block(lin, &HEADING_STATES, &HEADING_INPUTS, tr);
+    let qh = bryson(&weights.heading[..7]);
+    let rh = bryson(&weights.heading[7..]);
     let (kh, _) = lqr(&ah, &bh, &qh, &rh)?;
     Ok(Gains {
         method: "lqr",
@@ -111,14 +153,20 @@ mod tests {
         let v = flipper();
         for kn in [4.0, 8.0, 16.0] {
             let lin = linearise(&v, kn * KNOT, 150.0, ModelOptions::default(), 1e-6).unwrap();
-            let g = design(&lin, &WEIGHTS).unwrap();
-            // u = -K x with x_z = +1 m too deep
-            assert!(-g.stern[3] < 0.0, "{kn} kn: stern {:?}", g.stern);
+            let g = design(&lin, v.data.control_surfaces.tr, &WEIGHTS).unwrap();
+            // u = -K x. Too deep (x_z = +1 m): the bow planes rise (> 0). Bow down
+            // (x_theta = -1 rad): the stern planes put the bow up (delta_s = K_theta < 0).
             assert!(-g.bow[3] > 0.0, "{kn} kn: bow {:?}", g.bow);
-            // heading to port of the order (psi > psi_ref) asks for starboard rudder (< 0)
-            assert!(-g.rudder[4] < 0.0, "{kn} kn: rudder {:?}", g.rudder);
-            let (a, b) = block(&lin, &[2, 4, 7, 9], &[1, 2]);
-            let k = DMatrix::from_row_slice(2, 5, &[g.stern, g.bow].concat());
+            assert!(g.stern[2] < 0.0, "{kn} kn: stern {:?}", g.stern);
+            // heading to starboard of the order (psi > psi_ref) asks for port rudder (> 0)
+            assert!(-g.rudder[4] > 0.0, "{kn} kn: rudder {:?}", g.rudder);
+            let (a, b) = block(
+                &lin,
+                &DEPTH_STATES,
+                &DEPTH_INPUTS,
+                v.data.control_surfaces.tr,
+            );
+            let k = DMatrix::from_row_slice(2, 7, &[g.stern, g.bow].concat());
             let cl = &a - &b * k;
             assert!(cl.complex_eigenvalues().iter().all(|l| l.re < 0.0));
         }

@@ -16,7 +16,7 @@ pub enum ControlSpec {
     #[default]
     Off,
     /// The autopilots of [`Orders`].
-    On(Orders),
+    On(Box<Orders>),
 }
 
 /// What the autopilots hold or follow.
@@ -66,15 +66,15 @@ pub enum GainsSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExplicitGains {
-    /// delta_s row over [w, q, theta, z, int z] [rad per SI unit].
+    /// delta_s row over [w, q, theta, z, int z, delta_s, delta_b] [rad per SI unit].
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub stern: Option<[f64; 5]>,
-    /// delta_b row over [w, q, theta, z, int z].
+    pub stern: Option<[f64; 7]>,
+    /// delta_b row over [w, q, theta, z, int z, delta_s, delta_b].
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub bow: Option<[f64; 5]>,
-    /// delta_r row over [v, p, r, phi, psi, int psi].
+    pub bow: Option<[f64; 7]>,
+    /// delta_r row over [v, p, r, phi, psi, int psi, delta_r].
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rudder: Option<[f64; 6]>,
+    pub rudder: Option<[f64; 7]>,
 }
 
 impl Serialize for Order {
@@ -209,7 +209,7 @@ impl<'de> Deserialize<'de> for ControlSpec {
                     }
                     seen.push(key);
                 }
-                Ok(ControlSpec::On(o))
+                Ok(ControlSpec::On(Box::new(o)))
             }
         }
         d.deserialize_any(V)

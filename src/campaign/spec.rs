@@ -156,6 +156,8 @@ pub struct DefaultsSpec {
     pub surface_limit_m: Option<f64>,
     /// The run ends at "depth limit" below this depth [m].
     pub depth_limit_m: Option<f64>,
+    /// The autopilots (`off` or `{depth: hold, ...}`), for the kinds that take them.
+    pub control: Option<crate::autopilot::ControlSpec>,
 }
 
 impl DefaultsSpec {
@@ -178,6 +180,11 @@ impl DefaultsSpec {
         if let Some(x) = self.depth_limit_m {
             v.push(("depth_limit_m", num(x)));
         }
+        if let Some(c) = &self.control
+            && let Ok(x) = serde_json::to_value(c)
+        {
+            v.push(("control", x));
+        }
         v
     }
 
@@ -195,6 +202,7 @@ impl DefaultsSpec {
             start_trim: self.start_trim.clone().or_else(|| base.start_trim.clone()),
             surface_limit_m: self.surface_limit_m.or(base.surface_limit_m),
             depth_limit_m: self.depth_limit_m.or(base.depth_limit_m),
+            control: self.control.clone().or_else(|| base.control.clone()),
         }
     }
 }

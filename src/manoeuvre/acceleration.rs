@@ -6,6 +6,7 @@ use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Planned};
 use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::manoeuvre_spec;
+use crate::autopilot::Modes;
 use crate::physics::simulate::Constant;
 
 manoeuvre_spec! {
@@ -34,6 +35,13 @@ impl Kind for Acceleration {
 }
 
 impl Plan for Acceleration {
+    fn free_modes(&self) -> Modes {
+        Modes {
+            rudder: true,
+            stern: true,
+            bow: true,
+        }
+    }
     fn plan(&self, ctx: &Context, hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
         let rpm = ctx.check.rpm("rpm", self.rpm)?;
         let ndot_max = self

@@ -11,6 +11,7 @@ use super::pairs::{Pairs, PairsError};
 use super::registry::MetricFamily;
 use super::start::Start;
 use super::trim::NeutralTrim;
+use crate::autopilot::{AutopilotRecord, ControlSpec, Modes, Orders, StartPoint, Steered};
 use crate::physics::dynamics::ModelOptions;
 use crate::physics::integrator::SolverOptions;
 use crate::physics::simulate::{Control, RunSetup};
@@ -27,6 +28,15 @@ pub(crate) trait Plan {
     }
     /// Checks the kind's own keys and builds its control from the resolved start.
     fn plan(&self, ctx: &Context, hints: &mut MetricHints) -> Result<Planned, ManoeuvreError>;
+    /// The modes the kind leaves to an autopilot (`control`); none for the open-loop definitions.
+    fn free_modes(&self) -> Modes {
+        Modes::default()
+    }
+    /// The autopilot orders a closed-loop kind always runs with (`None` for the others, which
+    /// run the campaign's `control`).
+    fn own_orders(&self) -> Option<Orders> {
+        None
+    }
 }
 
 /// What [`Plan::plan`] sees.
@@ -149,7 +159,8 @@ impl Manoeuvre {
             check,
             start: &start,
         };
-        let planned = plan.plan(&ctx, &mut hints)?;
+        let mut planned = plan.plan(&ctx, &mut hints)?;
+        let autopilot = steer(self, plan, &start, vessel, run, &mut hints, &mut planned)?;
         if let Some(n) = planned.ndot_max {
             hints.ndot_max_rpm_s = n;
         }
@@ -172,8 +183,64 @@ impl Manoeuvre {
             control: planned.control,
             trim: start.trim,
             metric_hints: hints,
+            autopilot,
         })
     }
+}
+
+/// Puts the autopilot of the case's `control` (or of a closed-loop kind's own orders) on the
+/// modes the kind leaves free, wrapping the kind's control; `control: off` on a closed-loop
+/// kind and any `control` on an open-loop one are input errors naming the `control` key.
+fn steer(
+    m: &Manoeuvre,
+    plan: &dyn Plan,
+    start: &super::start::Start,
+    vessel: &Vessel,
+    run: &RunSettings,
+    hints: &mut MetricHints,
+    planned: &mut Planned,
+) -> Result<Option<AutopilotRecord>, ManoeuvreError> {
+    let kind = m.kind();
+    let bad = |message: String| ManoeuvreError::BadValue {
+        kind,
+        key: "control".to_string(),
+        message,
+    };
+    let spec = m.start().control;
+    let orders = match (plan.own_orders(), spec) {
+        (Some(_), Some(ControlSpec::Off)) => {
+            return Err(bad(
+                "this kind is closed loop by definition: `control: off` is not allowed".into(),
+            ));
+        }
+        (Some(own), Some(ControlSpec::On(o))) => Orders {
+            pitch_max_deg: o.pitch_max_deg,
+            rudder_max_deg: o.rudder_max_deg,
+            gains: o.gains,
+            ..own
+        },
+        (Some(own), None) => own,
+        (None, Some(ControlSpec::On(o))) if o.depth.is_some() || o.heading.is_some() => *o,
+        (None, _) => return Ok(None),
+    };
+    let point = StartPoint {
+        speed_mps: start.speed_mps,
+        depth_m: start.depth_m,
+        heading_rad: start.heading_rad,
+        datum: [start.datum.rudder, start.datum.stern, start.datum.bow],
+    };
+    let (law, record) =
+        crate::autopilot::build(&orders, vessel, run.options, point, plan.free_modes())
+            .map_err(|e| bad(e.to_string()))?;
+    hints.ordered_depth_m = record.ordered_depth_m;
+    hints.ordered_heading_rad = record.ordered_heading_deg.map(f64::to_radians);
+    hints.pitch_max_rad = Some(orders.pitch_max_deg.to_radians());
+    let inner = std::mem::replace(
+        &mut planned.control,
+        Box::new(crate::physics::simulate::Constant(Default::default())),
+    );
+    planned.control = Box::new(Steered { inner, law });
+    Ok(Some(record))
 }
 
 /// Settings of a run that are not manoeuvre parameters.
@@ -239,6 +306,8 @@ pub struct PreparedRun {
     pub trim: Option<NeutralTrim>,
     /// What the metrics need to know about the manoeuvre.
     pub metric_hints: MetricHints,
+    /// The autopilot the run steers with (its orders and gains), when `control` is on.
+    pub autopilot: Option<AutopilotRecord>,
 }
 
 impl std::fmt::Debug for PreparedRun {
@@ -300,6 +369,12 @@ pub struct MetricHints {
     pub ndot_max_rpm_s: f64,
     /// Largest shaft torque of the run [N m].
     pub q_max_nm: f64,
+    /// The depth the autopilot holds or goes to [m], when it steers the depth.
+    pub ordered_depth_m: Option<f64>,
+    /// The heading the autopilot holds or turns to [rad], when it steers the heading.
+    pub ordered_heading_rad: Option<f64>,
+    /// The autopilot's pitch limit [rad], when it steers.
+    pub pitch_max_rad: Option<f64>,
 }
 
 impl MetricHints {
@@ -323,6 +398,9 @@ impl MetricHints {
             rpm_command: 0.0,
             ndot_max_rpm_s: 0.0,
             q_max_nm: 0.0,
+            ordered_depth_m: None,
+            ordered_heading_rad: None,
+            pitch_max_rad: None,
         }
     }
 }

@@ -6,6 +6,7 @@ use super::prepare::{Context, MetricHints, Plan, Plane, Planned};
 use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::schedule::Schedule;
 use super::start::manoeuvre_spec;
+use crate::autopilot::Modes;
 
 manoeuvre_spec! {
     /// `pull_out {speed_kn, rudder_deg, turn_s}`.
@@ -27,6 +28,13 @@ impl Kind for PullOut {
 }
 
 impl Plan for PullOut {
+    fn free_modes(&self) -> Modes {
+        Modes {
+            rudder: false,
+            stern: true,
+            bow: true,
+        }
+    }
     fn plan(&self, ctx: &Context, hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
         let dr = ctx.check.angle("rudder_deg", self.rudder_deg)?;
         let turn = ctx.check.time("turn_s", self.turn_s)?;

@@ -92,7 +92,7 @@ impl Key {
 
 /// The start keys every kind takes after its own (see [`crate::manoeuvre::start`]), in the
 /// order of the struct fields `manoeuvre_spec!` adds.
-pub const START_KEYS: [Key; 6] = [
+pub const START_KEYS: [Key; 7] = [
     Key {
         name: "depth_m",
         unit: "m",
@@ -122,6 +122,11 @@ pub const START_KEYS: [Key; 6] = [
         name: "depth_limit_m",
         unit: "m",
         default: KeyDefault::Unset("no depth limit"),
+    },
+    Key {
+        name: "control",
+        unit: "",
+        default: KeyDefault::Unset("off (open loop)"),
     },
 ];
 

@@ -64,10 +64,12 @@ impl<'de> de::Deserializer<'de> for Filled<'_> {
         visitor: V,
     ) -> Result<V::Value, DeError> {
         let omit = self.omit;
+        // `control` is a map or `off`, not a number: the filler leaves it out (its default,
+        // `off`, is what serde gives; the autopilot spec has its own tests)
         visitor.visit_map(FilledMap {
             fields: fields
                 .iter()
-                .filter(move |f| **f != omit)
+                .filter(move |f| **f != omit && **f != "control")
                 .copied()
                 .collect(),
         })

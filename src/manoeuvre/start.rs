@@ -51,7 +51,7 @@ pub enum StartTrim {
 }
 
 /// The start keys common to every kind, in the units of their names.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct StartConditions {
     /// Start (approach) speed u0 [kn].
     pub speed_kn: f64,
@@ -67,6 +67,8 @@ pub struct StartConditions {
     pub surface_limit_m: f64,
     /// Depth limit [m].
     pub depth_limit_m: Option<f64>,
+    /// The autopilots (`control`); `None` is `off`.
+    pub control: Option<crate::autopilot::ControlSpec>,
 }
 
 pub(crate) fn default_depth_m() -> f64 {
@@ -122,6 +124,10 @@ macro_rules! manoeuvre_spec {
             /// The run ends at the depth limit when z0 goes below this depth [m] (default none).
             #[serde(default, skip_serializing_if = "Option::is_none")]
             pub depth_limit_m: Option<f64>,
+            /// The autopilots: `off` (default) or `{depth: hold | M, heading: hold | DEG, ...}`
+            /// ([`crate::autopilot`]); accepted by the kinds that leave a mode free.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            pub control: Option<$crate::autopilot::ControlSpec>,
         }
 
         impl $name {
@@ -143,6 +149,7 @@ macro_rules! manoeuvre_spec {
                 $crate::manoeuvre::registry::START_KEYS[3],
                 $crate::manoeuvre::registry::START_KEYS[4],
                 $crate::manoeuvre::registry::START_KEYS[5],
+                $crate::manoeuvre::registry::START_KEYS[6],
             ];
 
             /// The common start keys.
@@ -155,6 +162,7 @@ macro_rules! manoeuvre_spec {
                     start_trim: self.start_trim,
                     surface_limit_m: self.surface_limit_m,
                     depth_limit_m: self.depth_limit_m,
+                    control: self.control.clone(),
                 }
             }
         }
@@ -376,6 +384,7 @@ mod tests {
             start_trim: None,
             surface_limit_m: DEFAULT_SURFACE_LIMIT_M,
             depth_limit_m: None,
+            control: None,
         }
     }
 

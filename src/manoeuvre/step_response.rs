@@ -7,6 +7,7 @@ use super::prepare::{Context, MetricHints, Plan, Plane, Planned};
 use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::schedule::Schedule;
 use super::start::manoeuvre_spec;
+use crate::autopilot::Modes;
 
 manoeuvre_spec! {
     /// `step_response {speed_kn, plane: rudder|stern|bow, steps: [[t_s, deg], ...]}`; on the
@@ -33,6 +34,16 @@ impl Kind for StepResponse {
 }
 
 impl Plan for StepResponse {
+    /// The steps drive one plane; the autopilot gets the other modes (a depth autopilot needs
+    /// both the stern and the bow planes, so steps on either leave it only the heading).
+    fn free_modes(&self) -> Modes {
+        let rudder_steps = self.plane == Plane::Rudder;
+        Modes {
+            rudder: !rudder_steps,
+            stern: rudder_steps,
+            bow: rudder_steps,
+        }
+    }
     fn plan(&self, ctx: &Context, hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
         let check = &ctx.check;
         if self.steps.is_empty() {

@@ -5,6 +5,7 @@ use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Planned};
 use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::manoeuvre_spec;
+use crate::autopilot::Modes;
 use crate::physics::simulate::Constant;
 
 manoeuvre_spec! {
@@ -23,6 +24,13 @@ impl Kind for StraightLine {
 }
 
 impl Plan for StraightLine {
+    fn free_modes(&self) -> Modes {
+        Modes {
+            rudder: true,
+            stern: true,
+            bow: true,
+        }
+    }
     fn plan(&self, ctx: &Context, _hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
         Ok(Planned::new(Constant(ctx.start.datum.commands())))
     }

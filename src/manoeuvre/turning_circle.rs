@@ -5,6 +5,7 @@ use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Plane, Planned};
 use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::manoeuvre_spec;
+use crate::autopilot::Modes;
 use crate::physics::simulate::Constant;
 
 manoeuvre_spec! {
@@ -25,6 +26,13 @@ impl Kind for TurningCircle {
 }
 
 impl Plan for TurningCircle {
+    fn free_modes(&self) -> Modes {
+        Modes {
+            rudder: false,
+            stern: true,
+            bow: true,
+        }
+    }
     fn plan(&self, ctx: &Context, hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
         let dr = ctx.check.angle("rudder_deg", self.rudder_deg)?;
         hints.plane = Some(Plane::Rudder);

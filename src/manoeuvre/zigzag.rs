@@ -18,6 +18,7 @@ use super::error::ManoeuvreError;
 use super::prepare::{Context, MetricHints, Plan, Plane, Planned};
 use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::start::{Datum, manoeuvre_spec};
+use crate::autopilot::Modes;
 use crate::physics::dynamics::Commands;
 use crate::physics::simulate::Control;
 use crate::physics::state::State;
@@ -89,6 +90,14 @@ enum Switching {
 }
 
 impl Plan for Zigzag {
+    fn free_modes(&self) -> Modes {
+        let horizontal = self.plane == ZigzagPlane::Horizontal;
+        Modes {
+            rudder: !horizontal,
+            stern: horizontal,
+            bow: horizontal,
+        }
+    }
     fn plan(&self, ctx: &Context, hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
         let check = &ctx.check;
         let start = ctx.start;

@@ -17,7 +17,7 @@ pub mod sample;
 pub mod simulate;
 pub mod solver;
 pub mod state;
+pub(crate) mod testing;
 pub mod trim;
 pub mod units;
-pub(crate) mod testing;
 pub mod vessel;
