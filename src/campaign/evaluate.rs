@@ -7,9 +7,9 @@
 
 use crate::manoeuvre::{Manoeuvre, MetricFamily, MetricHints, Plane as OrderPlane};
 use crate::metrics::{
-    AccelerationParams, FailureParams, MeanderParams, Metrics, Plane, Quantity, StepParams,
-    TurningCircleParams, ZigZagParams, acceleration, extrema, failure, meander, steps,
-    turning_circle, zigzag,
+    AccelerationParams, ClosedLoopParams, FailureParams, MeanderParams, Metrics, Plane, Quantity,
+    StepParams, TurningCircleParams, ZigZagParams, acceleration, closed_loop, extrema, failure,
+    meander, steps, turning_circle, zigzag,
 };
 use crate::physics::sample::Sample;
 use crate::physics::simulate::{RunSummary, SwitchRecord};
@@ -21,7 +21,26 @@ pub fn case_metrics(
     samples: &[Sample],
     summary: &RunSummary,
 ) -> Metrics {
-    family_metrics(length_m, hints, samples, &summary.switches)
+    let saturated = summary
+        .channels
+        .iter()
+        .position(|c| c == crate::autopilot::CHANNELS[crate::autopilot::SATURATED]);
+    family_metrics(length_m, hints, samples, &summary.switches, saturated)
+}
+
+/// The closed-loop metrics' parameters of a case steered by the autopilot, if it is.
+fn closed_loop_params(hints: &MetricHints, saturated: Option<usize>) -> Option<ClosedLoopParams> {
+    if hints.ordered_depth_m.is_none() && hints.ordered_heading_rad.is_none() {
+        return None;
+    }
+    Some(ClosedLoopParams {
+        held_depth_m: hints
+            .ordered_depth_m
+            .filter(|_| hints.depth_target_m.is_none()),
+        depth_target_m: hints.depth_target_m,
+        heading_target_rad: hints.heading_target_rad,
+        saturated_channel: saturated,
+    })
 }
 
 fn family_metrics(
@@ -29,8 +48,10 @@ fn family_metrics(
     hints: &MetricHints,
     samples: &[Sample],
     switches: &[SwitchRecord],
+    saturated: Option<usize>,
 ) -> Metrics {
     let mut m = match hints.family {
+        MetricFamily::ClosedLoop => Metrics::new(),
         MetricFamily::Turning => turning_circle(
             samples,
             &TurningCircleParams {
@@ -67,6 +88,9 @@ fn family_metrics(
         ),
         MetricFamily::Steps => steps(samples, switches, &StepParams::default()),
     };
+    if let Some(p) = closed_loop_params(hints, saturated) {
+        m.extend(closed_loop(samples, &p));
+    }
     for q in [
         Some(Quantity::DEPTH),
         Quantity::by_name("theta_deg"),
@@ -103,13 +127,23 @@ pub fn metric_names(kind: &str) -> Vec<String> {
         return Vec::new();
     };
     let mut names: Vec<String> = Vec::new();
-    // A zig-zag's names depend on its plane: offer both.
+    // A zig-zag's names depend on its plane: offer both. The closed-loop metrics come with the
+    // autopilot: offered for every family whose kinds may steer (and the closed-loop kinds'
+    // change metrics for them).
+    let steers = !matches!(
+        info.metric_family,
+        MetricFamily::Failure | MetricFamily::Meander
+    );
+    let change = info.metric_family == MetricFamily::ClosedLoop;
     for plane in [None, Some(OrderPlane::Stern)] {
         let hints = MetricHints {
             plane,
+            ordered_depth_m: steers.then_some(0.0),
+            depth_target_m: (change && info.kind == "depth_change").then_some(0.0),
+            heading_target_rad: (change && info.kind == "course_change").then_some(0.0),
             ..MetricHints::new(info.kind, info.metric_family)
         };
-        for n in family_metrics(1.0, &hints, &[], &[]).names() {
+        for n in family_metrics(1.0, &hints, &[], &[], Some(0)).names() {
             if !names.iter().any(|x| x == n) {
                 names.push(n.to_string());
             }
@@ -135,6 +169,7 @@ mod tests {
                 MetricFamily::Acceleration => "time_to_90pct_speed_s",
                 MetricFamily::Meander => "planes_reset_at_s",
                 MetricFamily::Steps => "steady_depth_rate_mps",
+                MetricFamily::ClosedLoop => "time_to_90pct_s",
             };
             assert!(has(own), "{}: no {own} in {names:?}", info.kind);
         }

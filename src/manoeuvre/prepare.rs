@@ -11,7 +11,7 @@ use super::pairs::{Pairs, PairsError};
 use super::registry::MetricFamily;
 use super::start::Start;
 use super::trim::NeutralTrim;
-use crate::autopilot::{AutopilotRecord, ControlSpec, Modes, Orders, StartPoint, Steered};
+use crate::autopilot::{AutopilotRecord, ControlSpec, Modes, Order, Orders, StartPoint, Steered};
 use crate::physics::dynamics::ModelOptions;
 use crate::physics::integrator::SolverOptions;
 use crate::physics::simulate::{Control, RunSetup};
@@ -207,14 +207,22 @@ fn steer(
         message,
     };
     let spec = m.start().control;
-    let orders = match (plan.own_orders(), spec) {
+    let own = plan.own_orders();
+    let change = own.as_ref().map(|o| {
+        (
+            matches!(o.depth, Some(Order::Value(_))),
+            matches!(o.heading, Some(Order::Value(_))),
+        )
+    });
+    let orders = match (own, spec) {
         (Some(_), Some(ControlSpec::Off)) => {
             return Err(bad(
                 "this kind is closed loop by definition: `control: off` is not allowed".into(),
             ));
         }
+        // a closed-loop kind's own orders and pitch limit; `control` may set the gains and
+        // the rudder limit
         (Some(own), Some(ControlSpec::On(o))) => Orders {
-            pitch_max_deg: o.pitch_max_deg,
             rudder_max_deg: o.rudder_max_deg,
             gains: o.gains,
             ..own
@@ -235,6 +243,13 @@ fn steer(
     hints.ordered_depth_m = record.ordered_depth_m;
     hints.ordered_heading_rad = record.ordered_heading_deg.map(f64::to_radians);
     hints.pitch_max_rad = Some(orders.pitch_max_deg.to_radians());
+    if let Some((depth, heading)) = change {
+        hints.depth_target_m = record.ordered_depth_m.filter(|_| depth);
+        hints.heading_target_rad = record
+            .ordered_heading_deg
+            .map(f64::to_radians)
+            .filter(|_| heading);
+    }
     let inner = std::mem::replace(
         &mut planned.control,
         Box::new(crate::physics::simulate::Constant(Default::default())),
@@ -375,6 +390,10 @@ pub struct MetricHints {
     pub ordered_heading_rad: Option<f64>,
     /// The autopilot's pitch limit [rad], when it steers.
     pub pitch_max_rad: Option<f64>,
+    /// The ordered depth of a depth change [m] (the `depth_change` kind).
+    pub depth_target_m: Option<f64>,
+    /// The ordered heading of a course change [rad] (the `course_change` kind).
+    pub heading_target_rad: Option<f64>,
 }
 
 impl MetricHints {
@@ -401,6 +420,8 @@ impl MetricHints {
             ordered_depth_m: None,
             ordered_heading_rad: None,
             pitch_max_rad: None,
+            depth_target_m: None,
+            heading_target_rad: None,
         }
     }
 }

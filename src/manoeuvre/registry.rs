@@ -30,6 +30,8 @@ pub enum MetricFamily {
     Meander,
     /// Step-response metrics (steady values and times after each step).
     Steps,
+    /// Only the closed-loop metrics (depth or course change by the autopilot).
+    ClosedLoop,
 }
 
 /// Which time-series figures a kind's section shows.

@@ -23,6 +23,7 @@
 //! | step responses, straight line | [`steps()`] | [`steps`](mod@steps) |
 //! | meander (decay of the pitch oscillation) | [`meander`] | [`steps`](mod@steps) |
 //! | value at a time, min/max, successive peaks of any channel | [`at_time`], [`extrema()`], [`peak_metrics`] | [`extrema`](mod@extrema) |
+//! | closed loop: depth error, plane saturation, depth/course change | [`closed_loop()`] | [`closed_loop`](mod@closed_loop) |
 //! | linear stability criteria, stern-plane reversal speed | [`analytic`](fn@analytic) | [`analytic`](mod@analytic) |
 //!
 //! Between output samples, crossing instants and values are interpolated linearly (the
@@ -32,6 +33,7 @@
 //! sample and its neighbours ([`Series::refine`]).
 
 pub mod analytic;
+pub mod closed_loop;
 pub mod excursion;
 pub mod extrema;
 pub mod named;
@@ -48,6 +50,7 @@ pub use analytic::{
     analytic, depth_rate_per_stern_plane, horizontal_stability, stern_plane_reversal_speed,
     vertical_stability,
 };
+pub use closed_loop::{ClosedLoopParams, closed_loop};
 pub use excursion::{AccelerationParams, FailureParams, acceleration, failure};
 pub use extrema::{Quantity, at_time, extrema, peak_metrics, peaks, value_at};
 pub use named::named;
