@@ -28,7 +28,7 @@ use super::spec::OrderedMap;
 use crate::compare::{
     ChannelCheck, LegacyUnits, ReferenceSeries, Tolerance, Variant, read_reference,
 };
-use crate::output::Channel;
+use crate::physics::channels::Channel;
 use crate::physics::coefficients::{COEFFICIENT_KEYS, UNUSED_KEYS};
 use crate::physics::sample::Sample;
 use crate::physics::vessel::Vessel;
@@ -141,7 +141,7 @@ pub fn plan_reference(
         let at = tol.referenced;
         let key = format!("channels.{channel}");
         if Channel::by_name(channel).is_none() || channel == "t_s" {
-            let names: Vec<&str> = crate::output::CHANNELS
+            let names: Vec<&str> = crate::physics::channels::CHANNELS
                 .iter()
                 .map(|c| c.name)
                 .filter(|n| *n != "t_s")

@@ -21,7 +21,7 @@ use std::fmt;
 
 use super::series::{ReferenceSeries, Resampler};
 use super::verdict::{CompareError, reference_channel};
-use crate::output::Channel;
+use crate::physics::channels::Channel;
 use crate::physics::coefficients::{COEFFICIENT_KEYS, Coefficients, UNUSED_KEYS};
 use crate::physics::dynamics::ModelOptions;
 use crate::physics::sample::Sample;

@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::output::{CHANNELS, Channel};
+use crate::physics::channels::{CHANNELS, Channel};
 use crate::physics::sample::Sample;
 
 /// A reference time series in SI units (angles rad, rates rad/s, torque N m, n rpm), keyed by

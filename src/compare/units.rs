@@ -371,7 +371,10 @@ mod tests {
         for c in &LEGACY_COLUMNS {
             assert_eq!(c.standard_unit.quantity(), c.quantity, "{}", c.name);
             if let Some(ch) = c.channel {
-                assert!(crate::output::Channel::by_name(ch).is_some(), "{ch}");
+                assert!(
+                    crate::physics::channels::Channel::by_name(ch).is_some(),
+                    "{ch}"
+                );
             }
         }
         let kept = LEGACY_COLUMNS

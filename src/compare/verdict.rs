@@ -11,8 +11,8 @@
 //! SI once, here, with the channel's own conversion ([`Channel::scale`]).
 
 use super::series::{ReferenceSeries, ResampleError, Resampler, range_on};
-use crate::output::channels::Scale;
-use crate::output::{CHANNELS, Channel};
+use crate::physics::channels::Scale;
+use crate::physics::channels::{CHANNELS, Channel};
 use crate::physics::sample::Sample;
 
 /// How close a channel must be, in the channel's user unit.

@@ -15,7 +15,7 @@ use std::fmt;
 
 use super::series::{KNOT, Peak, Series, unwrap_angle};
 use super::value::Metrics;
-use crate::output::channels::Channel;
+use crate::physics::channels::Channel;
 use crate::physics::sample::Sample;
 
 #[derive(Clone, Copy)]

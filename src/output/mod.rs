@@ -19,7 +19,6 @@
 //! Every error is an [`OutputError`] naming the file.
 
 mod atomic;
-pub mod channels;
 mod csv_trace;
 pub mod junit;
 mod mcap_trace;
@@ -28,8 +27,8 @@ mod world_pose;
 
 use std::path::{Path, PathBuf};
 
+pub use crate::physics::channels::{self, CHANNELS, CSV_HEADER, Channel};
 pub use atomic::{AtomicFile, write_atomic, write_json_atomic};
-pub use channels::{CHANNELS, CSV_HEADER, Channel};
 pub use csv_trace::{CsvTraceWriter, parse_trace_csv, read_trace_csv};
 pub use mcap_trace::{FRAME_TRANSFORM, McapTraceWriter, TF_TOPIC, TOPICS};
 pub use world_pose::{BOAT_FRAME, WORLD_FRAME, WorldPose, world_pose};

@@ -94,7 +94,15 @@ pub trait ControlLaw {
 
     /// The values of its trace channels at time `t` for the piecewise-constant `commands`, plant
     /// state `s` and its states `x`.
-    fn channel_values(&self, _t: f64, _s: &State, _x: &[f64], _commands: &Commands, _out: &mut [f64]) {}
+    fn channel_values(
+        &self,
+        _t: f64,
+        _s: &State,
+        _x: &[f64],
+        _commands: &Commands,
+        _out: &mut [f64],
+    ) {
+    }
 }
 
 /// Where each block of extra states sits in the tail of the integrated vector (offsets from the

@@ -5,8 +5,11 @@
 //! - [`state`]: the 18 states and their flat-vector mapping;
 //! - [`coefficients`]: the prime coefficients, one field per data-set key;
 //! - [`roots`]: Brent's method;
-//! - [`sample`]: the 26 output channels.
+//! - [`sample`]: the 26 output channels;
+//! - [`channels`]: their table (names in file order, file units, the one SI <-> file conversion),
+//!   which the trace files, the metrics and the comparison all look channels up in.
 
+pub mod channels;
 pub mod coefficients;
 pub mod contribution;
 pub mod dynamics;
@@ -17,7 +20,7 @@ pub mod sample;
 pub mod simulate;
 pub mod solver;
 pub mod state;
+pub(crate) mod testing;
 pub mod trim;
 pub mod units;
-pub(crate) mod testing;
 pub mod vessel;

@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use super::figures::{Figure, MAX_POINTS, render};
 use super::record::{CaseRecord, CaseView, num};
-use crate::output::{CHANNELS, Channel};
+use crate::physics::channels::{CHANNELS, Channel};
 use crate::physics::sample::Sample;
 use crate::plot::{LineChart, LineStyle, Series, decimate};
 

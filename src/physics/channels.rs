@@ -6,7 +6,7 @@
 
 use std::fmt;
 
-use crate::physics::sample::Sample;
+use super::sample::Sample;
 
 /// The header line of a trace CSV (docs/model.md Sec. 12), without line terminator.
 pub const CSV_HEADER: &str = "t_s,x0_m,y0_m,z0_m,phi_deg,theta_deg,psi_deg,u_mps,v_mps,w_mps,\
