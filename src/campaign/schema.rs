@@ -117,3 +117,40 @@ pub fn campaign_schema() -> Value {
         }}
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manoeuvre::Manoeuvre;
+
+    #[test]
+    fn every_kind_has_a_schema_entry_with_its_keys_and_metrics() {
+        let schema = campaign_schema();
+        let entry = &schema["properties"]["manoeuvres"]["items"];
+        let kinds = entry["properties"]["kind"]["enum"].as_array().unwrap();
+        let variants = entry["allOf"].as_array().unwrap();
+        assert_eq!(variants.len(), Manoeuvre::KINDS.len());
+        for info in Manoeuvre::REGISTRY {
+            assert!(kinds.iter().any(|k| k == info.kind), "{}", info.kind);
+            let v = variants
+                .iter()
+                .find(|v| v["if"]["properties"]["kind"]["const"] == info.kind)
+                .unwrap_or_else(|| panic!("{}: no schema entry", info.kind));
+            let with = &v["then"]["properties"]["with"]["properties"];
+            for key in info.keys {
+                assert!(with.get(key.name).is_some(), "{}: {}", info.kind, key.name);
+            }
+            let metrics = &v["then"]["properties"]["requirements"]["items"]["properties"]["metric"];
+            let metrics = metrics["enum"].as_array().unwrap();
+            assert!(
+                metrics.iter().any(|m| m == "max_depth_change_m"),
+                "{}",
+                info.kind
+            );
+            assert_eq!(
+                metrics.len(),
+                crate::campaign::evaluate::metric_names(info.kind).len()
+            );
+        }
+    }
+}

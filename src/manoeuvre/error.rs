@@ -1,7 +1,7 @@
 //! The errors of reading and preparing a manoeuvre.
 
-pub use crate::physics::trim::TrimFailure;
 use crate::physics::trim::TrimError;
+pub use crate::physics::trim::TrimFailure;
 
 /// Why a manoeuvre could not be read or prepared. Every message names the manoeuvre kind and,
 /// where there is one, the key (`zigzag: switch_deg: must be > 0, found -5`).

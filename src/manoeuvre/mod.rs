@@ -60,7 +60,7 @@ mod prepare;
 pub mod pull_out;
 pub mod registry;
 #[cfg(test)]
-mod registry_tests;
+pub(crate) mod registry_tests;
 pub mod schedule;
 pub mod start;
 pub mod step_response;

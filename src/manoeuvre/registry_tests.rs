@@ -1,8 +1,8 @@
 //! The registry's completeness tests: every kind in [`Manoeuvre::KINDS`] has a key table that
-//! agrees with its serde struct (names, order, which keys are required, the stated defaults), a
-//! schema entry, metrics of its family, a figure family the report finds from a recorded case,
+//! agrees with its serde struct (names, order, which keys are required, the stated defaults),
 //! and a row in README.md's manoeuvre table and in this module's kind table. A step forgotten
-//! when adding a kind fails here.
+//! when adding a kind fails here. The stages above check their own part with [`filled`]: the
+//! schema entry (`campaign::schema`) and the figure family (`report::figures`).
 
 use serde::de::value::Error as DeError;
 use serde::de::{self, DeserializeSeed, IntoDeserializer, MapAccess, Visitor};
@@ -46,8 +46,8 @@ fn serde_fields(kind: &str) -> Vec<&'static str> {
 
 /// A kind's struct with every field given a value of its type (1 for numbers, the first variant
 /// for enums, empty lists) except `omit`, which is left out.
-struct Filled<'a> {
-    omit: &'a str,
+pub(crate) struct Filled<'a> {
+    pub(crate) omit: &'a str,
 }
 
 impl<'de> de::Deserializer<'de> for Filled<'_> {
@@ -150,7 +150,7 @@ impl<'de> de::Deserializer<'de> for Filler {
 }
 
 /// The kind's keys as serde writes them back, with `omit` left out when read.
-fn filled(kind: &str, omit: &str) -> Result<serde_json::Map<String, Value>, String> {
+pub(crate) fn filled(kind: &str, omit: &str) -> Result<serde_json::Map<String, Value>, String> {
     let m = Manoeuvre::deserialize_kind(kind, Filled { omit }).map_err(|e| e.to_string())?;
     let mut tagged = serde_json::to_value(&m).map_err(|e| e.to_string())?;
     let Some(body) = tagged.get_mut(kind).and_then(Value::as_object_mut) else {
@@ -224,53 +224,6 @@ fn every_key_table_default_is_what_serde_does_with_the_key_left_out() {
                 }
             }
         }
-    }
-}
-
-#[test]
-fn every_kind_has_a_schema_entry_with_its_keys_and_metrics() {
-    let schema = crate::campaign::schema::campaign_schema();
-    let entry = &schema["properties"]["manoeuvres"]["items"];
-    let kinds = entry["properties"]["kind"]["enum"].as_array().unwrap();
-    let variants = entry["allOf"].as_array().unwrap();
-    assert_eq!(variants.len(), Manoeuvre::KINDS.len());
-    for info in Manoeuvre::REGISTRY {
-        assert!(kinds.iter().any(|k| k == info.kind), "{}", info.kind);
-        let v = variants
-            .iter()
-            .find(|v| v["if"]["properties"]["kind"]["const"] == info.kind)
-            .unwrap_or_else(|| panic!("{}: no schema entry", info.kind));
-        let with = &v["then"]["properties"]["with"]["properties"];
-        for key in info.keys {
-            assert!(with.get(key.name).is_some(), "{}: {}", info.kind, key.name);
-        }
-        let metrics = &v["then"]["properties"]["requirements"]["items"]["properties"]["metric"];
-        let metrics = metrics["enum"].as_array().unwrap();
-        assert!(
-            metrics.iter().any(|m| m == "max_depth_change_m"),
-            "{}",
-            info.kind
-        );
-        assert_eq!(
-            metrics.len(),
-            crate::campaign::evaluate::metric_names(info.kind).len()
-        );
-    }
-}
-
-#[test]
-fn every_kind_has_a_figure_family_found_from_its_recorded_case() {
-    use crate::report::figures::family_of;
-    use crate::report::record::CaseRecord;
-    for kind in Manoeuvre::KINDS {
-        let m = Manoeuvre::deserialize_kind(kind, Filled { omit: "" }).unwrap();
-        let case = CaseRecord {
-            id: format!("{kind}-1"),
-            kind: kind.to_string(),
-            params: filled(kind, "").unwrap(),
-            ..CaseRecord::default()
-        };
-        assert_eq!(family_of(&case), Ok(m.figure_family()), "{kind}");
     }
 }
 

@@ -523,4 +523,21 @@ mod tests {
         assert!(figures.is_empty());
         assert_eq!(notes, vec![e]);
     }
+
+    #[test]
+    fn every_kind_has_a_figure_family_found_from_its_recorded_case() {
+        use crate::manoeuvre::Manoeuvre;
+        use crate::manoeuvre::registry_tests::{Filled, filled};
+        use crate::report::record::CaseRecord;
+        for kind in Manoeuvre::KINDS {
+            let m = Manoeuvre::deserialize_kind(kind, Filled { omit: "" }).unwrap();
+            let case = CaseRecord {
+                id: format!("{kind}-1"),
+                kind: kind.to_string(),
+                params: filled(kind, "").unwrap(),
+                ..CaseRecord::default()
+            };
+            assert_eq!(family_of(&case), Ok(m.figure_family()), "{kind}");
+        }
+    }
 }
