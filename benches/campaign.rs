@@ -4,8 +4,9 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use subsim::campaign::files::write_all;
 use subsim::campaign::plan::load_campaign;
-use subsim::campaign::results::{Results, Timings, write_all};
+use subsim::campaign::results::{Results, Timings};
 use subsim::campaign::runner::run_cases;
 
 fn thesis_campaign(c: &mut Criterion) {

@@ -1,7 +1,8 @@
 //! Requirement campaigns, in documented passes: parse ([`spec`]: the YAML as written, with
 //! positions) -> validate and plan ([`plan`]: every problem at once, then the ordered, fully
-//! resolved cases) -> run ([`runner`]: parallel, ordered by case) -> record ([`results`]:
-//! results.json, timings.json, junit.xml).
+//! resolved cases) -> run ([`runner`]: parallel, ordered by case; [`case_result`]: what a case
+//! leaves) -> record ([`results`]: the results.json record; [`files`]: results.json,
+//! timings.json, junit.xml).
 //!
 //! - [`record`]: one case's record ([`record::CaseRecord`]) and the rules every reader of it
 //!   shares: its pass / fail / error status, the totals, the outcome text, the exit code.
@@ -14,7 +15,9 @@
 //! - [`evaluate`]: which metrics a case of each manoeuvre kind gets.
 //! - [`schema`]: the JSON Schema of the format (`subsim schema`).
 
+pub mod case_result;
 pub mod evaluate;
+pub mod files;
 pub mod junit;
 pub mod limit;
 pub mod plan;

@@ -12,12 +12,9 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize, Serializer};
 
-use super::junit::junit_report;
+pub use super::case_result::{CaseResult, StageTimes};
 use super::plan::Campaign;
 use super::record::{CaseRecord, Totals, totals};
-use super::runner::CaseResult;
-use crate::output::junit::write_junit;
-use crate::output::{OutputError, write_json_atomic};
 use crate::physics::vessel::Vessel;
 
 /// `results.json`.
@@ -189,14 +186,6 @@ pub struct CaseTiming {
     pub write_s: f64,
 }
 
-/// The stage times of one case, kept with its result until timings.json is written.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct StageTimes {
-    pub simulate_s: f64,
-    pub metrics_s: f64,
-    pub write_s: f64,
-}
-
 impl Results {
     /// The record of `results` (sorted by case index) of `campaign`.
     pub fn new(campaign: &Campaign, results: &[CaseResult], shard: Option<String>) -> Results {
@@ -248,14 +237,6 @@ impl Results {
             message: e.inner().to_string(),
         })
     }
-}
-
-/// Writes results.json, timings.json and junit.xml into `out`.
-pub fn write_all(out: &Path, results: &Results, timings: &Timings) -> Result<(), OutputError> {
-    write_json_atomic(out.join("results.json"), results)?;
-    write_json_atomic(out.join("timings.json"), timings)?;
-    write_junit(out.join("junit.xml"), &junit_report(results))?;
-    Ok(())
 }
 
 #[cfg(test)]

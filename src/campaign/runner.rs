@@ -16,6 +16,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde_json::{Map, Value};
 
+pub use super::case_result::{CaseResult, StageTimes};
 use super::evaluate::case_metrics;
 use super::limit::Context;
 use super::plan::{Campaign, Case};
@@ -23,7 +24,6 @@ pub use super::record::CaseOutcome;
 use super::record::CaseRecord;
 use super::reference::{LocalisationReport, ReferencePlan, reference_samples};
 use super::requirement::{Verdict, evaluate};
-use super::results::StageTimes;
 use super::spec::TraceMode;
 use crate::compare::{Variant, apply_to_vessel, compare, localise, metric_check};
 use crate::metrics::Metrics;
@@ -31,16 +31,6 @@ use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError};
 use crate::physics::integrator::Counters;
 use crate::physics::sample::Sample;
 use crate::physics::simulate::{Outcome, simulate};
-
-/// What a case produced: its record (results.json) and its wall time (timings.json).
-#[derive(Debug, Clone)]
-pub struct CaseResult {
-    pub record: CaseRecord,
-    /// Wall time [s].
-    pub wall_s: f64,
-    /// Stage times [s] (timings.json).
-    pub stages: StageTimes,
-}
 
 /// Runs `cases` (a subset of `campaign.cases`, e.g. one shard) on `jobs` threads, writing case
 /// folders under `out/cases/`; `progress` is called once per finished case (any order).

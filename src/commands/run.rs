@@ -7,9 +7,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::CommandError;
+use crate::campaign::files::write_all;
 use crate::campaign::plan::{Campaign, Case, load_campaign};
 use crate::campaign::record::{CaseRecord, CaseStatus};
-use crate::campaign::results::{CaseTiming, Results, Timings, write_all};
+use crate::campaign::results::{CaseTiming, Results, Timings};
 use crate::campaign::runner::{CaseResult, run_cases};
 use crate::campaign::spec::TraceMode;
 use crate::output::OutputError;
