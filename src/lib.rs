@@ -1,18 +1,25 @@
 //! subsim: a declarative test-campaign runner over a 6-DOF submarine manoeuvring simulator
 //! (S. Thune, *Simulation of Submarine Manoeuvring*, KTH 2015, as restated in docs/model.md).
 //!
-//! Data flows one way:
+//! Data flows one way. The modules in layer order, lowest first: a module uses only the modules
+//! listed before it (tests/module_graph.rs checks this, and that no files of a module form a
+//! circle):
 //!
 //! | stage | module |
 //! |---|---|
+//! | YAML reading with positions (the parse pass of vessel files and campaigns) | [`yaml`] |
+//! | model (forces), integrator, simulation loop, trim, the sample and its channel table | [`physics`] |
 //! | vessel data file -> validated vessel | [`dataset`] |
-//! | model (forces), integrator, simulation loop | [`physics`] |
+//! | output file formats and sinks (CSV, MCAP, JSON, JUnit XML; atomic writes) | [`output`] |
+//! | linearised model (modes, LQR) | [`linear`] |
+//! | autopilots (control laws designed on the linear model) | `autopilot` |
 //! | manoeuvres (command logic, start conditions) | [`manoeuvre`] |
-//! | output (CSV, MCAP, JSON; atomic writes) | [`output`] |
+//! | metrics of a trajectory | [`metrics`] |
 //! | reference series: reading, comparison, discrepancy localisation | [`compare`] |
-//! | subcommands of the binary | [`commands`] |
+//! | campaigns: spec, plan, prepare-and-run of a case, verdicts, results, JUnit mapping | [`campaign`] |
 //! | SVG line charts (verification figures, report) | [`plot`] |
 //! | HTML campaign report from results.json and traces | [`report`] |
+//! | subcommands of the binary | [`commands`] |
 
 pub mod campaign;
 pub mod commands;

@@ -98,7 +98,12 @@ fn no_cycle_between_top_level_modules() {
 const KNOWN_CIRCLES: &[&[&str]] = &[
     &["campaign::limit", "campaign::limit::syntax"],
     &["campaign::reference", "campaign::spec"],
-    &["dataset::load", "dataset::read", "dataset::validate", "dataset::walk"],
+    &[
+        "dataset::load",
+        "dataset::read",
+        "dataset::validate",
+        "dataset::walk",
+    ],
     &["manoeuvre", "manoeuvre::registry"],
     &[
         "physics::contribution",
@@ -131,7 +136,10 @@ fn no_circle_of_files_inside_a_module() {
         .collect();
     let all = cycles(edges.iter());
     let gone: Vec<&Vec<String>> = known.iter().filter(|c| !all.contains(c)).collect();
-    assert!(gone.is_empty(), "no longer circles, remove from KNOWN_CIRCLES: {gone:?}");
+    assert!(
+        gone.is_empty(),
+        "no longer circles, remove from KNOWN_CIRCLES: {gone:?}"
+    );
     let found: Vec<Vec<String>> = all.into_iter().filter(|c| !known.contains(c)).collect();
     let detail: Vec<String> = found
         .iter()
@@ -231,10 +239,18 @@ fn inline_modules_resolve_super_to_their_file() {
         ("a", "pub mod x;\npub mod y;"),
         (
             "a::x",
-            "pub fn f() {}\n#[cfg(test)]\nmod tests { use super::f; use super::super::y::g; }",
+            "pub fn f() {}\nmod inner { use super::f; use super::super::y::g; }",
         ),
-        ("a::y", "pub fn g() {}"),
+        (
+            "a::y",
+            "pub fn g() {}\n#[cfg(test)]\nmod tests { use crate::a::x::f; }",
+        ),
     ]);
     let edges: Vec<(String, String)> = lib.file_edges().into_keys().collect();
     assert_eq!(edges, vec![("a::x".to_string(), "a::y".to_string())]);
+    assert!(
+        lib.refs
+            .iter()
+            .any(|r| r.from == "a::y" && r.to == "a::x" && r.in_test)
+    );
 }
