@@ -28,10 +28,10 @@ pub use modes::{Mode, Plane, critical_speed, modes};
 use nalgebra::{SMatrix, SVector};
 use serde::Serialize;
 
-use crate::physics::trim::{NeutralTrim, TrimError, neutral_level_flight};
 use crate::physics::dynamics::{Commands, Model, ModelOptions};
 use crate::physics::forces::planes::unmix;
 use crate::physics::state::{State, StateVector, idx};
+use crate::physics::trim::{NeutralTrim, TrimError, neutral_level_flight};
 use crate::physics::vessel::Vessel;
 
 /// Number of linear states.
