@@ -345,7 +345,7 @@ impl Crate {
                 if file.exists() {
                     sources.push((vec![name.clone()], file));
                 }
-                walk(&src.join(name), &[name.clone()], &mut sources);
+                walk(&src.join(name), std::slice::from_ref(name), &mut sources);
             }
         }
         let root = src.parent().unwrap_or(src);
