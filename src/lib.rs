@@ -12,7 +12,7 @@
 //! | vessel data file -> validated vessel | [`dataset`] |
 //! | output file formats and sinks (CSV, MCAP, JSON, JUnit XML; atomic writes) | [`output`] |
 //! | linearised model (modes, LQR) | [`linear`] |
-//! | autopilots (control laws designed on the linear model) | `autopilot` |
+//! | autopilots (control laws designed on the linear model) | [`autopilot`] |
 //! | manoeuvres (command logic, start conditions) | [`manoeuvre`] |
 //! | metrics of a trajectory | [`metrics`] |
 //! | reference series: reading, comparison, discrepancy localisation | [`compare`] |

@@ -131,7 +131,10 @@ pub fn design(lin: &Linearisation, tr: f64, weights: &Weights) -> Result<Gains, 
     Ok(Gains {
         method: "lqr",
         design_speed_mps: Some(lin.speed_mps),
-        stern: std::array::from_fn(|j| k[(0, j)]),
+        // the stern planes on pitch: their depth terms are left to the bow planes and the
+        // pitch reference (near the stern-plane reversal speed the stern planes' depth effect
+        // is weak and of uncertain sign)
+        stern: std::array::from_fn(|j| if j == 3 || j == 4 { 0.0 } else { k[(0, j)] }),
         bow: std::array::from_fn(|j| k[(1, j)]),
         rudder: std::array::from_fn(|j| kh[(0, j)]),
         weights: Some(*weights),

@@ -20,6 +20,8 @@
 //! | `hydroplane_failure` | [`hydroplane_failure`] | Sec 7.3 |
 //! | `pull_out` | [`pull_out`] | - |
 //! | `neutral_level_flight` | [`neutral_level_flight`](mod@neutral_level_flight) | ISO 13643-5 3.3 |
+//! | `depth_change` | [`depth_change`] | - (closed loop) |
+//! | `course_change` | [`course_change`] | - (closed loop) |
 //!
 //! Each kind declares in its own file, beside its command logic, everything the rest of subsim
 //! needs to know about it ([`registry`]): its name and keys with their units and defaults (the
@@ -44,13 +46,15 @@
 //! `report::figures` that must handle it.
 //!
 //! Every kind also takes the start keys of [`start`] (`depth_m`, `heading_deg`, `initial_rpm`,
-//! `start_trim`, `surface_limit_m`, `depth_limit_m`). Times are from the start of the run; the
+//! `start_trim`, `surface_limit_m`, `depth_limit_m`, `control`). Times are from the start of the run; the
 //! duration is a run setting ([`RunSettings`]), not a manoeuvre key. Signs follow docs/model.md
 //! Sec. 1.3: negative rudder turns to starboard, positive stern planes dive.
 
 pub mod acceleration;
 mod check;
 pub mod control_system_failure;
+pub mod course_change;
+pub mod depth_change;
 pub mod error;
 pub mod hydroplane_failure;
 pub mod meander;
@@ -73,6 +77,8 @@ pub mod zigzag;
 
 pub use acceleration::Acceleration;
 pub use control_system_failure::ControlSystemFailure;
+pub use course_change::CourseChange;
+pub use depth_change::DepthChange;
 pub use error::{ManoeuvreError, TrimFailure};
 pub use hydroplane_failure::HydroplaneFailure;
 pub use meander::Meander;
@@ -100,4 +106,6 @@ registry::kinds!(
     HydroplaneFailure,
     PullOut,
     NeutralLevelFlight,
+    DepthChange,
+    CourseChange,
 );
