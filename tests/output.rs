@@ -131,12 +131,9 @@ fn a_run_writes_csv_mcap_and_run_json() {
         .map(|c| c.topic.as_str())
         .collect();
     topics.sort_unstable();
-    assert_eq!(
-        topics,
-        ["/planes", "/pose", "/propulsion", "/tf", "/velocity"]
-    );
+    assert_eq!(topics, ["/sample", "/tf"]);
     let stats = summary.stats.expect("statistics");
-    assert_eq!(stats.message_count, 5 * 401);
+    assert_eq!(stats.message_count, 2 * 401);
     assert_eq!(stats.message_end_time, 200_000_000_000);
 
     let run: serde_json::Value =

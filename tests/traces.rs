@@ -1,6 +1,7 @@
-//! The traces a run writes: the pose on `/tf` of `trace.mcap` (decoded here with a minimal
-//! protobuf reader) against `trace.csv` at the same times, and which cases keep their traces
-//! under `--traces all|failed|none` (and the campaign's `traces:`).
+//! The traces a run writes: the pose on `/tf` and the channels on `/sample` of `trace.mcap`
+//! (decoded here with a minimal protobuf reader) against `trace.csv` at the same times, and
+//! which cases keep their traces under `--traces all|failed|none` (and the campaign's
+//! `traces:`).
 
 mod common;
 
@@ -221,6 +222,28 @@ fn tf_pose_matches_trace_csv() {
                     expected[i][j]
                 );
             }
+        }
+    }
+    // `/sample` carries every CSV column, bit for bit (the CSV's numbers round-trip), in
+    // header order from field 2 on.
+    let samples: Vec<mcap::Message> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(Result::unwrap)
+        .filter(|m| m.channel.topic == "/sample")
+        .collect();
+    assert_eq!(samples.len(), rows.len());
+    assert_eq!(
+        samples[0].channel.schema.as_ref().unwrap().name,
+        "subsim.Sample"
+    );
+    for (m, row) in samples.iter().zip(&rows) {
+        let fields = decode(&m.data);
+        assert_eq!(fields.len(), 1 + header.len());
+        for (k, name) in header.iter().enumerate() {
+            let Wire::Fixed64(bits) = field(&fields, k as u32 + 2) else {
+                panic!("{name}: not a double")
+            };
+            assert_eq!(*bits, row[k].to_bits(), "{name} at t = {}", row[0]);
         }
     }
     // The turn heels the boat and turns it through more than a full circle: the check saw every

@@ -149,7 +149,7 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
     stages.metrics_s = t_metrics.elapsed().as_secs_f64();
     let t_write = Instant::now();
     let written = if keeps_trace(campaign.traces, &result) {
-        write_traces(&dir, &samples)
+        write_traces(&dir, &samples, &summary.channels)
     } else {
         remove_stale_traces(&dir)
     };
@@ -196,15 +196,16 @@ fn keeps_trace(mode: TraceMode, result: &CaseRecord) -> bool {
     }
 }
 
-/// Writes `trace.csv` and `trace.mcap` of `samples` into the case folder `dir`.
-fn write_traces(dir: &Path, samples: &[Sample]) -> Result<(), OutputError> {
+/// Writes `trace.csv` and `trace.mcap` of `samples`, whose extra channels are named `channels`,
+/// into the case folder `dir`.
+fn write_traces(dir: &Path, samples: &[Sample], channels: &[String]) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir).map_err(|source| OutputError::Io {
         path: dir.to_path_buf(),
         action: "cannot create the case folder".into(),
         source,
     })?;
-    let mut csv = CsvTraceWriter::create(dir.join("trace.csv"))?;
-    let mut mcap = McapTraceWriter::create(dir.join("trace.mcap"))?;
+    let mut csv = CsvTraceWriter::create_with_channels(dir.join("trace.csv"), channels)?;
+    let mut mcap = McapTraceWriter::create_with_channels(dir.join("trace.mcap"), channels)?;
     for s in samples {
         csv.write_sample(s)?;
         mcap.write_sample(s)?;

@@ -10,19 +10,46 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
 
 use super::atomic::AtomicFile;
+use super::buffers;
 use super::channels::{CHANNELS, CSV_HEADER, Num};
 use super::{OutputError, TraceSink};
-use crate::physics::sample::Sample;
+use crate::physics::sample::{N_EXTRA_CHANNELS, Sample};
 
 /// Streams samples to a trace CSV; the file appears under its name on [`finish`](TraceSink::finish)
 /// (or [`commit`](Self::commit)).
+///
+/// The text is assembled in memory and handed to the file in one write on commit. A column whose
+/// value has the same bits as in the previous row reuses that row's text instead of formatting
+/// the number again (the control surfaces, the propeller speed and other held values change
+/// rarely); the bytes are those of [`Num`] either way.
 pub struct CsvTraceWriter {
     file: AtomicFile,
     rows: u64,
-    /// The row being formatted.
-    line: Vec<u8>,
+    /// The file's text so far.
+    text: Vec<u8>,
     /// ryu's digit buffer, reused for every number.
     digits: ryu::Buffer,
+    /// Per column: the previous row's value (bits) and its text.
+    previous: Vec<Column>,
+    /// Number of extra channels after the 26.
+    n_extra: usize,
+}
+
+/// The last value written in a column and its text (at most 24 bytes: [`Num`]'s longest).
+#[derive(Clone, Copy)]
+struct Column {
+    bits: u64,
+    len: u8,
+    text: [u8; 24],
+}
+
+impl Column {
+    /// A column with no previous row (`len` 0: every number has some text).
+    const EMPTY: Column = Column {
+        bits: 0,
+        len: 0,
+        text: [0; 24],
+    };
 }
 
 impl std::fmt::Debug for CsvTraceWriter {
@@ -35,19 +62,51 @@ impl std::fmt::Debug for CsvTraceWriter {
 }
 
 impl CsvTraceWriter {
-    /// Start writing `path` (no fsync on commit).
+    /// Start writing `path` (no fsync on commit), the 26 channels only.
     pub fn create(path: impl AsRef<Path>) -> Result<Self, OutputError> {
         Self::from_file(AtomicFile::create(path)?)
     }
 
+    /// Start writing `path` for a run with the extra channels `extra` (header names as given,
+    /// [`Sample::extra`] in this order, written as they are), appended after the 26 columns.
+    pub fn create_with_channels(
+        path: impl AsRef<Path>,
+        extra: &[String],
+    ) -> Result<Self, OutputError> {
+        Self::with_channels(AtomicFile::create(path)?, extra)
+    }
+
     /// Write into an already opened atomic file (e.g. one with `sync_on_commit(true)`).
-    pub fn from_file(mut file: AtomicFile) -> Result<Self, OutputError> {
-        writeln!(file, "{CSV_HEADER}").map_err(|e| OutputError::io(file.path(), "write", e))?;
+    pub fn from_file(file: AtomicFile) -> Result<Self, OutputError> {
+        Self::with_channels(file, &[])
+    }
+
+    /// Write into an already opened atomic file, with the extra channels `extra`.
+    pub fn with_channels(file: AtomicFile, extra: &[String]) -> Result<Self, OutputError> {
+        if extra.len() > N_EXTRA_CHANNELS {
+            return Err(OutputError::io(
+                file.path(),
+                "write",
+                std::io::Error::other(format!(
+                    "{} extra channels, at most {N_EXTRA_CHANNELS} are supported",
+                    extra.len()
+                )),
+            ));
+        }
+        let mut text = buffers::take(256 << 10);
+        text.extend_from_slice(CSV_HEADER.as_bytes());
+        for name in extra {
+            text.push(b',');
+            text.extend_from_slice(name.as_bytes());
+        }
+        text.push(b'\n');
         Ok(CsvTraceWriter {
             file,
             rows: 0,
-            line: Vec::with_capacity(512),
+            text,
             digits: ryu::Buffer::new(),
+            previous: vec![Column::EMPTY; CHANNELS.len() + extra.len()],
+            n_extra: extra.len(),
         })
     }
 
@@ -63,29 +122,37 @@ impl CsvTraceWriter {
 
     /// Append one row.
     pub fn write_sample(&mut self, s: &Sample) -> Result<(), OutputError> {
-        self.write_row(s).map_err(|e| {
-            OutputError::io(self.file.path(), format!("write row {}", self.rows + 1), e)
-        })?;
+        let values = CHANNELS
+            .iter()
+            .map(|c| c.value(s))
+            .chain(s.extra[..self.n_extra].iter().copied());
+        for (i, (x, column)) in values.zip(self.previous.iter_mut()).enumerate() {
+            if i > 0 {
+                self.text.push(b',');
+            }
+            if column.len == 0 || x.to_bits() != column.bits {
+                let t = Num(x).text(&mut self.digits).as_bytes();
+                column.bits = x.to_bits();
+                column.len = t.len() as u8;
+                column.text[..t.len()].copy_from_slice(t);
+            }
+            self.text
+                .extend_from_slice(&column.text[..usize::from(column.len)]);
+        }
+        self.text.push(b'\n');
         self.rows += 1;
         Ok(())
     }
 
-    /// The row is formatted into one reused line buffer and handed to the file in one write.
-    fn write_row(&mut self, s: &Sample) -> std::io::Result<()> {
-        self.line.clear();
-        for (i, c) in CHANNELS.iter().enumerate() {
-            if i > 0 {
-                self.line.push(b',');
-            }
-            Num(c.value(s)).push_to(&mut self.digits, &mut self.line);
-        }
-        self.line.push(b'\n');
-        self.file.write_all(&self.line)
-    }
-
-    /// Flush and move the file into place.
+    /// Write the text, flush and move the file into place.
     pub fn commit(self) -> Result<(), OutputError> {
-        self.file.commit()
+        let CsvTraceWriter { mut file, text, .. } = self;
+        let written = file
+            .write_all(&text)
+            .map_err(|e| OutputError::io(file.path(), "write", e));
+        buffers::give(text);
+        written?;
+        file.commit()
     }
 }
 

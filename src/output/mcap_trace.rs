@@ -1,160 +1,111 @@
 //! `trace.mcap`: the trace as protobuf messages with their schemas embedded (encoding `protobuf`,
 //! a serialized `google.protobuf.FileDescriptorSet` per schema), which Foxglove decodes without
-//! any `.proto` file at hand.
+//! any `.proto` file at hand. Two messages per sample:
 //!
 //! - `/tf`: `foxglove.FrameTransform` from frame `world` to frame `boat`, so that Foxglove's 3D
 //!   panel can follow the boat. Foxglove frames are z-up, the model's are z-down: both the earth
 //!   frame and the body frame are turned half a turn about their x axis ([`world_pose`](super::world_pose()),
 //!   docs/traces.md).
-//! - `/pose`, `/velocity`, `/planes`, `/propulsion` ([`TOPICS`]): messages of subsim's own schemas
-//!   (`subsim.Pose`, ...) whose fields are the trace channels in file units, named as in the CSV
-//!   header (field 1 is the `google.protobuf.Timestamp`, then one `double` per channel from
-//!   field 2 on), generated from the same channel table as the CSV, so names and units cannot
-//!   drift apart. NaN and infinities are written as they are (protobuf doubles carry them).
+//! - `/sample` ([`SAMPLE_TOPIC`]): `subsim.Sample`, every trace channel in file units, named as in
+//!   the CSV header: field 1 is the `google.protobuf.Timestamp`, then one `double` per channel of
+//!   [`CHANNELS`] from field 2 on, then the run's extra channels (named as given, their unit in
+//!   the name). Schema and message come from the same channel table as the CSV, so names and
+//!   units cannot drift apart. NaN and infinities are written as they are.
 //!
 //! Log and publish time are the simulation time in ns; every message also carries it as
-//! `timestamp`. Chunks are zstd-compressed on the calling thread (`compression_threads(0)`): a
-//! campaign writes one file per rayon task, and a zstd worker pool per writer would oversubscribe
-//! the cores. Messages are encoded into one reused buffer: no allocation per sample.
+//! `timestamp`. The file is assembled in memory ([`McapFile`]: whole chunks compressed in one
+//! zstd call on the calling thread) and written in one piece on commit. Messages are encoded into
+//! one reused buffer: no allocation per sample.
 
-use std::collections::BTreeMap;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use mcap::records::MessageHeader;
-use mcap::{Compression, WriteOptions, Writer};
-
 use super::atomic::AtomicFile;
-use super::channels::{CHANNELS, Channel, channel_index as ch};
+use super::buffers;
+use super::channels::CHANNELS;
+use super::mcap_file::McapFile;
 use super::protobuf::{
     self, Field, FieldType, MessageType, file_descriptor_set, put_double, put_message,
     put_timestamp, timestamp_type,
 };
 use super::world_pose::{BOAT_FRAME, WORLD_FRAME, world_pose};
 use super::{OutputError, TraceSink};
-use crate::physics::sample::Sample;
+use crate::physics::sample::{N_EXTRA_CHANNELS, Sample};
 
 /// The topic of the boat's pose as a `foxglove.FrameTransform`.
 pub const TF_TOPIC: &str = "/tf";
 /// Schema name of [`TF_TOPIC`].
 pub const FRAME_TRANSFORM: &str = "foxglove.FrameTransform";
-/// One MCAP topic of subsim's own schema: a group of trace channels published together.
-#[derive(Debug)]
-pub struct Topic {
-    /// Topic name, e.g. `/pose`.
-    pub topic: &'static str,
-    /// Schema name, e.g. `subsim.Pose`.
-    pub schema_name: &'static str,
-    /// One-line description.
-    pub description: &'static str,
-    /// Indices into [`CHANNELS`], in message field order.
-    channels: &'static [usize],
+/// The topic of every channel of a sample.
+pub const SAMPLE_TOPIC: &str = "/sample";
+/// Schema name of [`SAMPLE_TOPIC`].
+pub const SAMPLE_SCHEMA: &str = "subsim.Sample";
+
+/// Field number of the first channel of `subsim.Sample` (`t_s`); channel k of [`CHANNELS`] is
+/// field `FIRST_FIELD + k`, extra channel j field `FIRST_FIELD + 26 + j`.
+const FIRST_FIELD: u32 = 2;
+
+/// A protobuf field name for the channel name `name`: letters, digits and `_` kept, anything
+/// else `_`, and a leading `_` before a digit (protobuf identifiers start with a letter or `_`).
+fn field_name(name: &str) -> String {
+    let mut out: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
+        out.insert(0, '_');
+    }
+    out
 }
 
-impl Topic {
-    /// The channels of this topic, in field order (field numbers 2, 3, ...).
-    pub fn fields(&self) -> impl Iterator<Item = &'static Channel> + '_ {
-        self.channels.iter().map(|&i| &CHANNELS[i])
-    }
-
-    /// The protobuf message type: `timestamp` (1), then one `double` per channel.
-    pub fn message_type(&self) -> MessageType {
-        let name = self
-            .schema_name
-            .strip_prefix("subsim.")
-            .unwrap_or(self.schema_name);
-        let mut fields = vec![Field {
-            name: "timestamp",
-            number: 1,
-            ty: FieldType::Message(".google.protobuf.Timestamp"),
-        }];
-        fields.extend(self.fields().zip(2..).map(|(c, number)| Field {
-            name: c.name,
-            number,
-            ty: FieldType::Double,
-        }));
-        MessageType {
-            file: self.proto_file(),
-            package: "subsim",
-            name,
-            imports: vec!["google/protobuf/timestamp.proto"],
-            fields,
-        }
-    }
-
-    fn proto_file(&self) -> &'static str {
-        match self.topic {
-            "/pose" => "subsim/Pose.proto",
-            "/velocity" => "subsim/Velocity.proto",
-            "/planes" => "subsim/Planes.proto",
-            _ => "subsim/Propulsion.proto",
-        }
-    }
-
-    /// The schema data: a `FileDescriptorSet` with `google/protobuf/timestamp.proto` and this
-    /// topic's file.
-    pub fn schema(&self) -> Vec<u8> {
-        file_descriptor_set(&[&timestamp_type(), &self.message_type()])
-    }
-
-    /// Append this topic's message for `s` at time `stamp` to `out`.
-    fn write_message(&self, out: &mut Vec<u8>, scratch: &mut Vec<u8>, stamp: Stamp, s: &Sample) {
-        put_timestamp(out, scratch, 1, stamp.sec, stamp.nsec);
-        for (c, number) in self.fields().zip(2..) {
-            put_double(out, number, c.value(s));
-        }
+/// The `subsim.Sample` message type of a run whose extra channels are named `extra`.
+pub fn sample_type(extra: &[String]) -> MessageType {
+    let mut fields = vec![Field {
+        name: "timestamp".into(),
+        number: 1,
+        ty: FieldType::Message(".google.protobuf.Timestamp"),
+    }];
+    let names = CHANNELS
+        .iter()
+        .map(|c| c.name.to_string())
+        .chain(extra.iter().map(|n| field_name(n)));
+    fields.extend(names.zip(FIRST_FIELD..).map(|(name, number)| Field {
+        name: name.into(),
+        number,
+        ty: FieldType::Double,
+    }));
+    MessageType {
+        file: "subsim/Sample.proto",
+        package: "subsim",
+        name: "Sample",
+        imports: vec!["google/protobuf/timestamp.proto"],
+        fields,
     }
 }
-/// The topics of subsim's own schemas, in channel-id order after [`TF_TOPIC`].
-pub static TOPICS: [Topic; 4] = [
-    Topic {
-        topic: "/pose",
-        schema_name: "subsim.Pose",
-        description: "earth-fixed position and Euler angles",
-        channels: &[
-            ch("x0_m"),
-            ch("y0_m"),
-            ch("z0_m"),
-            ch("phi_deg"),
-            ch("theta_deg"),
-            ch("psi_deg"),
-        ],
-    },
-    Topic {
-        topic: "/velocity",
-        schema_name: "subsim.Velocity",
-        description: "body-frame velocities and rates, total speed, drift angle",
-        channels: &[
-            ch("u_mps"),
-            ch("v_mps"),
-            ch("w_mps"),
-            ch("p_degps"),
-            ch("q_degps"),
-            ch("r_degps"),
-            ch("V_mps"),
-            ch("beta_deg"),
-        ],
-    },
-    Topic {
-        topic: "/planes",
-        schema_name: "subsim.Planes",
-        description: "control-surface deflections and the mixed rudder/stern-plane angles",
-        channels: &[
-            ch("delta1_deg"),
-            ch("delta2_deg"),
-            ch("delta3_deg"),
-            ch("delta4_deg"),
-            ch("deltab_deg"),
-            ch("dr_deg"),
-            ch("ds_deg"),
-        ],
-    },
-    Topic {
-        topic: "/propulsion",
-        schema_name: "subsim.Propulsion",
-        description: "propeller speed, advance ratio, thrust and torque",
-        channels: &[ch("n_rpm"), ch("J"), ch("T_N"), ch("Q_Nm")],
-    },
-];
+
+/// Append the `subsim.Sample` message of `s` (with `n_extra` extra channels) to `out`.
+fn write_sample_message(
+    out: &mut Vec<u8>,
+    scratch: &mut Vec<u8>,
+    stamp: Stamp,
+    s: &Sample,
+    n_extra: usize,
+) {
+    put_timestamp(out, scratch, 1, stamp.sec, stamp.nsec);
+    let values = CHANNELS
+        .iter()
+        .map(|c| c.value(s))
+        .chain(s.extra[..n_extra].iter().copied());
+    for (v, number) in values.zip(FIRST_FIELD..) {
+        put_double(out, number, v);
+    }
+}
 
 /// A simulation time as MCAP log time (ns) and as protobuf `Timestamp` (seconds, nanos).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -198,16 +149,15 @@ fn write_frame_transform(out: &mut Vec<u8>, scratch: &mut Vec<u8>, stamp: Stamp,
     });
 }
 
-/// Number of channels (topics) in `trace.mcap`: `/tf` and [`TOPICS`].
-const N_CHANNELS: usize = 1 + TOPICS.len();
-
 /// Streams samples to `trace.mcap`; the file appears under its name on
 /// [`finish`](TraceSink::finish) (or [`commit`](Self::commit)).
 pub struct McapTraceWriter {
-    path: PathBuf,
-    writer: Writer<AtomicFile>,
-    /// `/tf` first, then [`TOPICS`] in order.
-    channel_ids: [u16; N_CHANNELS],
+    file: AtomicFile,
+    mcap: McapFile,
+    /// Channel ids of `/tf` and `/sample`.
+    tf: u16,
+    sample: u16,
+    n_extra: usize,
     samples: u32,
     buf: Vec<u8>,
     scratch: Vec<u8>,
@@ -216,61 +166,72 @@ pub struct McapTraceWriter {
 impl std::fmt::Debug for McapTraceWriter {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("McapTraceWriter")
-            .field("path", &self.path)
+            .field("path", &self.file.path())
             .field("samples", &self.samples)
             .finish_non_exhaustive()
     }
 }
 
 impl McapTraceWriter {
-    /// Start writing `path` (no fsync on commit).
+    /// Start writing `path` (no fsync on commit), the 26 channels only.
     pub fn create(path: impl AsRef<Path>) -> Result<Self, OutputError> {
         Self::from_file(AtomicFile::create(path)?)
     }
 
+    /// Start writing `path` for a run with the extra channels `extra` (at most
+    /// [`N_EXTRA_CHANNELS`], [`Sample::extra`] in this order).
+    pub fn create_with_channels(
+        path: impl AsRef<Path>,
+        extra: &[String],
+    ) -> Result<Self, OutputError> {
+        Self::with_channels(AtomicFile::create(path)?, extra)
+    }
+
     /// Write into an already opened atomic file (e.g. one with `sync_on_commit(true)`).
     pub fn from_file(file: AtomicFile) -> Result<Self, OutputError> {
-        let path = file.path().to_path_buf();
-        let mcap_error = |source| OutputError::Mcap {
-            path: path.clone(),
-            source,
-        };
-        let mut writer = WriteOptions::new()
-            .compression(Some(Compression::Zstd))
-            .compression_level(1)
-            .compression_threads(0)
-            .library(concat!("subsim ", env!("CARGO_PKG_VERSION")))
-            .create(file)
-            .map_err(mcap_error)?;
-        let no_metadata = BTreeMap::new();
-        let mut channel_ids = [0u16; N_CHANNELS];
-        let schemas = std::iter::once((
-            FRAME_TRANSFORM,
-            TF_TOPIC,
-            protobuf::frame_transform_schema(),
-        ))
-        .chain(TOPICS.iter().map(|t| (t.schema_name, t.topic, t.schema())));
-        for (id, (schema_name, topic, schema)) in channel_ids.iter_mut().zip(schemas) {
-            let schema_id = writer
-                .add_schema(schema_name, "protobuf", &schema)
-                .map_err(mcap_error)?;
-            *id = writer
-                .add_channel(schema_id, topic, "protobuf", &no_metadata)
-                .map_err(mcap_error)?;
+        Self::with_channels(file, &[])
+    }
+
+    /// Write into an already opened atomic file, with the extra channels `extra`.
+    pub fn with_channels(file: AtomicFile, extra: &[String]) -> Result<Self, OutputError> {
+        if extra.len() > N_EXTRA_CHANNELS {
+            return Err(OutputError::io(
+                file.path(),
+                "write",
+                std::io::Error::other(format!(
+                    "{} extra channels, at most {N_EXTRA_CHANNELS} are supported",
+                    extra.len()
+                )),
+            ));
         }
+        let mut mcap = McapFile::new(concat!("subsim ", env!("CARGO_PKG_VERSION")), 64 << 10);
+        let tf_schema = mcap.add_schema(
+            FRAME_TRANSFORM,
+            "protobuf",
+            protobuf::frame_transform_schema(),
+        );
+        let tf = mcap.add_channel(tf_schema, TF_TOPIC, "protobuf");
+        let sample_schema = mcap.add_schema(
+            SAMPLE_SCHEMA,
+            "protobuf",
+            file_descriptor_set(&[&timestamp_type(), &sample_type(extra)]),
+        );
+        let sample = mcap.add_channel(sample_schema, SAMPLE_TOPIC, "protobuf");
         Ok(McapTraceWriter {
-            path,
-            writer,
-            channel_ids,
+            file,
+            mcap,
+            tf,
+            sample,
+            n_extra: extra.len(),
             samples: 0,
-            buf: Vec::with_capacity(256),
+            buf: Vec::with_capacity(512),
             scratch: Vec::with_capacity(64),
         })
     }
 
     /// The final path.
     pub fn path(&self) -> &Path {
-        &self.path
+        self.file.path()
     }
 
     /// Samples written so far.
@@ -278,42 +239,42 @@ impl McapTraceWriter {
         self.samples
     }
 
-    /// Append one message per topic for `s`.
+    fn io_error(&self, e: std::io::Error) -> OutputError {
+        OutputError::io(self.file.path(), "write", e)
+    }
+
+    /// Append the `/tf` and `/sample` messages of `s`.
     pub fn write_sample(&mut self, s: &Sample) -> Result<(), OutputError> {
         let stamp = Stamp::from_seconds(s.t).ok_or_else(|| OutputError::Time {
-            path: self.path.clone(),
+            path: PathBuf::from(self.file.path()),
             t: s.t,
         })?;
-        for (k, &channel_id) in self.channel_ids.iter().enumerate() {
-            self.buf.clear();
-            match k.checked_sub(1) {
-                None => write_frame_transform(&mut self.buf, &mut self.scratch, stamp, s),
-                Some(i) => TOPICS[i].write_message(&mut self.buf, &mut self.scratch, stamp, s),
-            }
-            let header = MessageHeader {
-                channel_id,
-                sequence: self.samples,
-                log_time: stamp.ns,
-                publish_time: stamp.ns,
-            };
-            self.writer
-                .write_to_known_channel(&header, &self.buf)
-                .map_err(|source| OutputError::Mcap {
-                    path: self.path.clone(),
-                    source,
-                })?;
-        }
+        self.buf.clear();
+        write_frame_transform(&mut self.buf, &mut self.scratch, stamp, s);
+        self.mcap
+            .write_message(self.tf, self.samples, stamp.ns, &self.buf)
+            .map_err(|e| self.io_error(e))?;
+        self.buf.clear();
+        write_sample_message(&mut self.buf, &mut self.scratch, stamp, s, self.n_extra);
+        self.mcap
+            .write_message(self.sample, self.samples, stamp.ns, &self.buf)
+            .map_err(|e| self.io_error(e))?;
         self.samples = self.samples.wrapping_add(1);
         Ok(())
     }
 
     /// Write the summary section and move the file into place.
-    pub fn commit(mut self) -> Result<(), OutputError> {
-        self.writer.finish().map_err(|source| OutputError::Mcap {
-            path: self.path.clone(),
-            source,
-        })?;
-        self.writer.into_inner().commit()
+    pub fn commit(self) -> Result<(), OutputError> {
+        let McapTraceWriter { mut file, mcap, .. } = self;
+        let bytes = mcap
+            .finish()
+            .map_err(|e| OutputError::io(file.path(), "compress", e))?;
+        let written = file
+            .write_all(&bytes)
+            .map_err(|e| OutputError::io(file.path(), "write", e));
+        buffers::give(bytes);
+        written?;
+        file.commit()
     }
 }
 
@@ -334,8 +295,8 @@ mod tests {
     use crate::output::csv_trace::tests::random_samples;
     use crate::output::protobuf::tests::{Value, decode};
 
-    fn write_mcap(path: &Path, samples: &[Sample]) {
-        let mut w = McapTraceWriter::create(path).expect("create");
+    fn write_mcap(path: &Path, samples: &[Sample], extra: &[String]) {
+        let mut w = McapTraceWriter::create_with_channels(path, extra).expect("create");
         for s in samples {
             w.write_sample(s).expect("write");
         }
@@ -358,62 +319,49 @@ mod tests {
     }
 
     #[test]
-    fn topics_cover_every_channel_but_time_once() {
-        let mut seen: Vec<&str> = TOPICS
-            .iter()
-            .flat_map(|t| t.fields().map(|c| c.name))
-            .collect();
-        seen.sort_unstable();
-        let mut all: Vec<&str> = CHANNELS.iter().skip(1).map(|c| c.name).collect();
-        all.sort_unstable();
-        assert_eq!(seen, all);
-    }
-
-    #[test]
-    fn messages_carry_every_channel_bit_for_bit() {
+    fn sample_message_carries_every_channel_bit_for_bit() {
         let mut s = random_samples(7, 1)[0];
         s.n = f64::NAN;
         s.thrust = f64::NEG_INFINITY;
+        s.extra[0] = 4.25;
+        s.extra[1] = -1e-300;
         let stamp = Stamp::from_seconds(12.25).expect("stamp");
-        for topic in &TOPICS {
-            let mut buf = Vec::new();
-            topic.write_message(&mut buf, &mut Vec::new(), stamp, &s);
-            let fields = decode(&buf);
-            assert_eq!(fields.len(), 1 + topic.fields().count(), "{}", topic.topic);
-            assert_eq!(fields[0].0, 1);
+        let mut buf = Vec::new();
+        write_sample_message(&mut buf, &mut Vec::new(), stamp, &s, 2);
+        let fields = decode(&buf);
+        assert_eq!(fields.len(), 1 + CHANNELS.len() + 2);
+        assert_eq!(
+            nested(&fields[0].1),
+            [(1, Value::Varint(12)), (2, Value::Varint(250_000_000))]
+        );
+        for ((number, value), c) in fields[1..].iter().zip(&CHANNELS) {
             assert_eq!(
-                nested(&fields[0].1),
-                [(1, Value::Varint(12)), (2, Value::Varint(250_000_000))]
+                double(value).to_bits(),
+                c.value(&s).to_bits(),
+                "{} field {number}",
+                c.name
             );
-            for ((number, value), c) in fields[1..].iter().zip(topic.fields()) {
-                let expected = c.value(&s);
-                assert_eq!(
-                    double(value).to_bits(),
-                    expected.to_bits(),
-                    "{} field {number}",
-                    c.name
-                );
-            }
-            let numbers: Vec<u32> = fields.iter().map(|(n, _)| *n).collect();
-            let expected: Vec<u32> = (1..=fields.len() as u32).collect();
-            assert_eq!(numbers, expected);
         }
+        assert_eq!(double(&fields[27].1), 4.25);
+        assert_eq!(double(&fields[28].1), -1e-300);
+        let numbers: Vec<u32> = fields.iter().map(|(n, _)| *n).collect();
+        let expected: Vec<u32> = (1..=fields.len() as u32).collect();
+        assert_eq!(numbers, expected);
     }
 
     #[test]
-    fn schemas_declare_the_fields_the_messages_carry() {
-        for topic in &TOPICS {
-            let t = topic.message_type();
-            assert_eq!(t.full_name(), topic.schema_name);
-            assert_eq!(t.fields[0].name, "timestamp");
-            let names: Vec<&str> = t.fields[1..].iter().map(|f| f.name).collect();
-            let channels: Vec<&str> = topic.fields().map(|c| c.name).collect();
-            assert_eq!(names, channels);
-            assert!(t.fields[1..].iter().all(|f| f.ty == FieldType::Double));
-            // The set holds the timestamp file first, then this topic's file, which imports it.
-            let set = decode(&topic.schema());
-            assert_eq!(set.len(), 2);
-        }
+    fn schema_declares_the_fields_the_message_carries() {
+        let extra = ["pitch_error_deg".to_string(), "9 bad-name".to_string()];
+        let t = sample_type(&extra);
+        assert_eq!(t.full_name(), SAMPLE_SCHEMA);
+        assert_eq!(t.fields[0].name, "timestamp");
+        let names: Vec<&str> = t.fields[1..].iter().map(|f| f.name.as_ref()).collect();
+        let mut expected: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
+        expected.extend(["pitch_error_deg", "_9_bad_name"]);
+        assert_eq!(names, expected);
+        assert!(t.fields[1..].iter().all(|f| f.ty == FieldType::Double));
+        let numbers: Vec<u32> = t.fields.iter().map(|f| f.number).collect();
+        assert_eq!(numbers, (1..=29).collect::<Vec<u32>>());
     }
 
     #[test]
@@ -458,15 +406,16 @@ mod tests {
         let dir = scratch_dir("mcap_read_back");
         let path = dir.join("trace.mcap");
         let samples = random_samples(99, 300);
-        write_mcap(&path, &samples);
+        let extra = vec!["clock_s".to_string()];
+        write_mcap(&path, &samples, &extra);
         let bytes = std::fs::read(&path).expect("read");
 
         let summary = mcap::Summary::read(&bytes)
             .expect("summary parses")
             .expect("summary present");
-        assert_eq!(summary.channels.len(), N_CHANNELS);
+        assert_eq!(summary.channels.len(), 2);
         let stats = summary.stats.as_ref().expect("statistics");
-        assert_eq!(stats.message_count, (N_CHANNELS * samples.len()) as u64);
+        assert_eq!(stats.message_count, (2 * samples.len()) as u64);
         assert_eq!(stats.message_start_time, 0);
         assert_eq!(stats.message_end_time, 149_500_000_000);
         assert!(!summary.chunk_indexes.is_empty());
@@ -483,38 +432,37 @@ mod tests {
             if channel.topic == TF_TOPIC {
                 assert_eq!(schema.name, FRAME_TRANSFORM);
                 assert_eq!(&schema.data[..], protobuf::frame_transform_schema());
-                continue;
+            } else {
+                assert_eq!(channel.topic, SAMPLE_TOPIC);
+                assert_eq!(schema.name, SAMPLE_SCHEMA);
+                let expected = file_descriptor_set(&[&timestamp_type(), &sample_type(&extra)]);
+                assert_eq!(&schema.data[..], expected);
             }
-            let topic = TOPICS
-                .iter()
-                .find(|t| t.topic == channel.topic)
-                .expect("known topic");
-            assert_eq!(schema.name, topic.schema_name);
-            assert_eq!(&schema.data[..], topic.schema());
         }
 
         let messages: Vec<mcap::Message> = mcap::MessageStream::new(&bytes)
             .expect("stream")
             .collect::<Result<_, _>>()
             .expect("messages decode");
-        assert_eq!(messages.len(), N_CHANNELS * samples.len());
+        assert_eq!(messages.len(), 2 * samples.len());
         let k = 17;
-        let pose = messages
+        let sample = messages
             .iter()
-            .find(|m| m.channel.topic == "/pose" && m.sequence == k)
-            .expect("pose message of sample 17");
-        assert_eq!(pose.log_time, 8_500_000_000);
-        assert_eq!(pose.publish_time, pose.log_time);
-        let fields = decode(&pose.data);
-        // /pose: timestamp, x0_m, y0_m, z0_m, phi_deg, theta_deg, psi_deg
+            .find(|m| m.channel.topic == SAMPLE_TOPIC && m.sequence == k)
+            .expect("sample message of sample 17");
+        assert_eq!(sample.log_time, 8_500_000_000);
+        assert_eq!(sample.publish_time, sample.log_time);
+        let fields = decode(&sample.data);
+        // timestamp, then t_s, x0_m, ..., psi_deg (channel 6, field 8)
         assert_eq!(
-            double(&fields[6].1).to_bits(),
+            double(&fields[7].1).to_bits(),
             samples[k as usize].psi.to_degrees().to_bits()
         );
         assert_eq!(
             nested(&fields[0].1),
             [(1, Value::Varint(8)), (2, Value::Varint(500_000_000))]
         );
+        assert_eq!(fields.len(), 1 + CHANNELS.len() + 1);
     }
 
     #[test]
@@ -522,8 +470,8 @@ mod tests {
         let dir = scratch_dir("mcap_determinism");
         let samples = random_samples(3, 200);
         let (a, b) = (dir.join("a.mcap"), dir.join("b.mcap"));
-        write_mcap(&a, &samples);
-        write_mcap(&b, &samples);
+        write_mcap(&a, &samples, &[]);
+        write_mcap(&b, &samples, &[]);
         let (a, b) = (std::fs::read(a).expect("a"), std::fs::read(b).expect("b"));
         assert!(a.len() > 100);
         assert_eq!(a, b);
@@ -541,6 +489,15 @@ mod tests {
         }
         assert!(!path.exists());
         assert_eq!(std::fs::read_dir(&dir).expect("dir").count(), 0);
+    }
+
+    #[test]
+    fn too_many_extra_channels_are_an_error() {
+        let dir = scratch_dir("mcap_too_many");
+        let names: Vec<String> = (0..=N_EXTRA_CHANNELS).map(|k| format!("c{k}")).collect();
+        let err = McapTraceWriter::create_with_channels(dir.join("trace.mcap"), &names)
+            .expect_err("17 channels");
+        assert!(err.to_string().contains("at most 16"), "{err}");
     }
 
     #[test]

@@ -9,8 +9,9 @@
 //!   ([`CSV_HEADER`]), numbers in shortest round-trip form, so output is deterministic.
 //! - [`McapTraceWriter`]: `trace.mcap` for Foxglove, protobuf messages with their schemas
 //!   embedded: the boat's pose as `foxglove.FrameTransform` on `/tf` ([`world_pose`], z up), and
-//!   the channels on `/pose`, `/velocity`, `/planes` and `/propulsion`; log time = simulation
-//!   time (docs/traces.md).
+//!   every channel (the 26 and the run's extra channels) as `subsim.Sample` on `/sample`; log
+//!   time = simulation time (docs/traces.md). Written with a small MCAP writer of its own
+//!   (`mcap_file`) that compresses whole chunks in one call.
 //! - [`AtomicFile`], [`write_atomic`], [`write_json_atomic`]: every file is written to
 //!   `<name>.tmp-<pid>-<seq>` in the target directory and renamed on commit; a writer dropped
 //!   before commit removes its temporary file, so a reader never sees a half-written file under
@@ -19,9 +20,11 @@
 //! Every error is an [`OutputError`] naming the file.
 
 mod atomic;
+mod buffers;
 pub mod channels;
 mod csv_trace;
 pub mod junit;
+mod mcap_file;
 mod mcap_trace;
 mod protobuf;
 mod world_pose;
@@ -31,7 +34,9 @@ use std::path::{Path, PathBuf};
 pub use atomic::{AtomicFile, write_atomic, write_json_atomic};
 pub use channels::{CHANNELS, CSV_HEADER, Channel};
 pub use csv_trace::{CsvTraceWriter, parse_trace_csv, read_trace_csv};
-pub use mcap_trace::{FRAME_TRANSFORM, McapTraceWriter, TF_TOPIC, TOPICS};
+pub use mcap_trace::{
+    FRAME_TRANSFORM, McapTraceWriter, SAMPLE_SCHEMA, SAMPLE_TOPIC, TF_TOPIC, sample_type,
+};
 pub use world_pose::{BOAT_FRAME, WORLD_FRAME, WorldPose, world_pose};
 
 use crate::physics::sample::Sample;

@@ -100,9 +100,10 @@ impl FieldType {
 }
 
 /// One field of a message type: name, number, type (singular, proto3).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Field {
-    pub name: &'static str,
+    /// Field name (a protobuf identifier).
+    pub name: std::borrow::Cow<'static, str>,
     pub number: u32,
     pub ty: FieldType,
 }
@@ -178,12 +179,12 @@ pub fn timestamp_type() -> MessageType {
         imports: Vec::new(),
         fields: vec![
             Field {
-                name: "seconds",
+                name: "seconds".into(),
                 number: 1,
                 ty: FieldType::Int64,
             },
             Field {
-                name: "nanos",
+                name: "nanos".into(),
                 number: 2,
                 ty: FieldType::Int32,
             },
@@ -202,7 +203,7 @@ fn foxglove_doubles(name: &'static str, file: &'static str, names: &[&'static st
             .iter()
             .zip(1..)
             .map(|(&name, number)| Field {
-                name,
+                name: name.into(),
                 number,
                 ty: FieldType::Double,
             })
@@ -230,27 +231,27 @@ pub fn frame_transform_schema() -> Vec<u8> {
         ],
         fields: vec![
             Field {
-                name: "timestamp",
+                name: "timestamp".into(),
                 number: 1,
                 ty: FieldType::Message(".google.protobuf.Timestamp"),
             },
             Field {
-                name: "parent_frame_id",
+                name: "parent_frame_id".into(),
                 number: 2,
                 ty: FieldType::String,
             },
             Field {
-                name: "child_frame_id",
+                name: "child_frame_id".into(),
                 number: 3,
                 ty: FieldType::String,
             },
             Field {
-                name: "translation",
+                name: "translation".into(),
                 number: 4,
                 ty: FieldType::Message(".foxglove.Vector3"),
             },
             Field {
-                name: "rotation",
+                name: "rotation".into(),
                 number: 5,
                 ty: FieldType::Message(".foxglove.Quaternion"),
             },
