@@ -1,9 +1,10 @@
 # yaml-language-server: $schema=../docs/campaign.schema.json
 # Nightly requirement review of Flipper Topolino (L = 62 m): turning circles both sides at 4-16 kn
-# and 10-35 deg, 10/10 and 20/20 zig-zags, vertical zig-zags, meanders at increasing speed, and
-# stern-plane jam recovery at several speeds and depths, all from the neutral-trim start
-# (above ~8 kn the boat does not hold depth with the planes at zero). Cases that surface or reach
-# the depth limit fail the requirements whose metric they could not reach, as in a real review.
+# and 10-35 deg and 10/10 and 20/20 zig-zags at ordered depth (depth autopilot on, as real trials
+# are run), depth changes and course changes with the autopilots, open-loop vertical zig-zags and
+# meanders at increasing speed, and stern-plane jam recovery at several speeds and depths, all
+# from the neutral-trim start. Cases that surface or reach the depth limit fail the requirements
+# whose metric they could not reach, as in a real review.
 name: nightly
 description: Requirement review of Flipper Topolino (IMO MSC.137(76)-style limits, depth safety)
 vessel: ../coefficients/flipper_topolino.yaml
@@ -16,15 +17,18 @@ defaults:
 manoeuvres:
   - name: turning-circle
     kind: turning_circle
+    with: {control: {depth: hold}}
     sweep: {speed_kn: [4, 8, 12, 16], rudder_deg: [-35, -20, -10, 10, 20, 35]}
     requirements:
       - {id: REQ-TURN-01, metric: tactical_diameter_m, limit: "<= 5 L", source: "IMO MSC.137(76) 5.3.1.2"}
+      - {id: REQ-TURN-05, metric: max_depth_error_m, limit: "<= 3 m", source: "depth keeping at ordered depth (design spec 3.3)"}
+      - {id: REQ-TURN-06, metric: plane_saturation_pct, limit: "<= 20 %", severity: advisory, source: "autopilot margin (design spec 3.3)"}
       - {id: REQ-TURN-02, metric: advance_m, limit: "<= 4.5 L", source: "IMO MSC.137(76) 5.3.1.1"}
       - {id: REQ-TURN-03, metric: max_depth_change_m, limit: "<= 50 m", source: "depth keeping in turns (design spec 3.2)"}
       - {id: REQ-TURN-04, metric: max_heel_deg, limit: "<= 15 deg", severity: advisory, source: "crew comfort (design spec 3.4)"}
   - name: zigzag-10-10
     kind: zigzag
-    with: {plane: horizontal, deflection_deg: 10, switch_deg: 10, executes: 5}
+    with: {plane: horizontal, deflection_deg: 10, switch_deg: 10, executes: 5, control: {depth: hold}}
     sweep: {speed_kn: [4, 8, 12]}
     requirements:
       - {id: REQ-ZZ10-01, metric: first_overshoot_deg, limit: "<= clamp(5 + 0.5*L/V, 10, 20) deg", source: "IMO MSC.137(76) 5.4.1"}
@@ -32,10 +36,25 @@ manoeuvres:
       - {id: REQ-ZZ10-03, metric: time_to_first_execute_s, limit: "<= 60 s", severity: advisory, source: "initial turning ability (design spec 3.1)"}
   - name: zigzag-20-20
     kind: zigzag
-    with: {plane: horizontal, deflection_deg: 20, switch_deg: 20, executes: 5}
+    with: {plane: horizontal, deflection_deg: 20, switch_deg: 20, executes: 5, control: {depth: hold}}
     sweep: {speed_kn: [4, 8, 12]}
     requirements:
       - {id: REQ-ZZ20-01, metric: first_overshoot_deg, limit: "<= 25 deg", source: "IMO MSC.137(76) 5.4.3"}
+  - name: depth-change
+    kind: depth_change
+    with: {duration_s: 400}
+    sweep: {speed_kn: [4, 8, 12], to_depth_m: [100, 200]}
+    requirements:
+      - {id: REQ-DC-01, metric: depth_overshoot_m, limit: "<= 2 m", source: "depth changes (design spec 4.4)"}
+      - {id: REQ-DC-02, metric: settling_time_s, limit: "<= 300 s", source: "depth changes (design spec 4.4)"}
+      - {id: REQ-DC-03, metric: max_abs_theta_deg, limit: "<= 11 deg", source: "pitch limit 10 deg + 1 (design spec 4.4)"}
+  - name: course-change
+    kind: course_change
+    with: {change_deg: 90, duration_s: 400}
+    sweep: {speed_kn: [4, 8, 12]}
+    requirements:
+      - {id: REQ-CC-01, metric: heading_overshoot_deg, limit: "<= 5 deg", source: "course changes (design spec 3.5)"}
+      - {id: REQ-CC-02, metric: max_depth_error_m, limit: "<= 3 m", source: "depth keeping at ordered depth (design spec 3.3)"}
   - name: zigzag-vertical
     kind: zigzag
     with: {plane: vertical, deflection_deg: 5, switch_deg: 5, executes: 5, duration_s: 300}

@@ -11,7 +11,8 @@
 //!   delta_r - datum], input [delta_r_c]: the block v, p, r, phi, psi, the heading-error integral
 //!   and the rudder lag.
 //!
-//! The sail delay is treated quasi-steadily (see [`crate::linear`]).
+//! The sail delay is treated quasi-steadily (see [`crate::linear`]). The stern-plane row keeps only
+//! its pitch terms (w, q, theta, delta_s): the depth terms are the bow planes' (see [`design`]).
 
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -131,10 +132,17 @@ pub fn design(lin: &Linearisation, tr: f64, weights: &Weights) -> Result<Gains, 
     Ok(Gains {
         method: "lqr",
         design_speed_mps: Some(lin.speed_mps),
-        // the stern planes on pitch: their depth terms are left to the bow planes and the
-        // pitch reference (near the stern-plane reversal speed the stern planes' depth effect
-        // is weak and of uncertain sign)
-        stern: std::array::from_fn(|j| if j == 3 || j == 4 { 0.0 } else { k[(0, j)] }),
+        // the stern planes on pitch: their depth terms and their cross term on the bow-plane
+        // state are left out (depth is the bow planes' and the pitch reference's; near the
+        // stern-plane reversal speed the stern planes' depth effect is weak and of uncertain
+        // sign, and the full LQR row lost the nightly 12-16 kn, 20 deg turns to the depth limit)
+        stern: std::array::from_fn(|j| {
+            if j == 3 || j == 4 || j == 6 {
+                0.0
+            } else {
+                k[(0, j)]
+            }
+        }),
         bow: std::array::from_fn(|j| k[(1, j)]),
         rudder: std::array::from_fn(|j| kh[(0, j)]),
         weights: Some(*weights),

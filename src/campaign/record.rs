@@ -49,6 +49,9 @@ pub struct CaseRecord {
     /// Discrepancy localisation, when requested.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub localisation: Option<Value>,
+    /// The autopilot the case steered with (orders and the gains used), when `control` is on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub autopilot: Option<Value>,
 }
 
 /// How a case ended.

@@ -10,19 +10,46 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
 
 use super::atomic::AtomicFile;
+use super::buffers;
 use super::channels::{CHANNELS, CSV_HEADER, Num};
 use super::{OutputError, TraceSink};
-use crate::physics::sample::Sample;
+use crate::physics::sample::{N_EXTRA_CHANNELS, Sample};
 
 /// Streams samples to a trace CSV; the file appears under its name on [`finish`](TraceSink::finish)
 /// (or [`commit`](Self::commit)).
+///
+/// The text is assembled in memory and handed to the file in one write on commit. A column whose
+/// value has the same bits as in the previous row reuses that row's text instead of formatting
+/// the number again (the control surfaces, the propeller speed and other held values change
+/// rarely); the bytes are those of [`Num`] either way.
 pub struct CsvTraceWriter {
     file: AtomicFile,
     rows: u64,
-    /// The row being formatted.
-    line: Vec<u8>,
+    /// The file's text so far.
+    text: Vec<u8>,
     /// ryu's digit buffer, reused for every number.
     digits: ryu::Buffer,
+    /// Per column: the previous row's value (bits) and its text.
+    previous: Vec<Column>,
+    /// Number of extra channels after the 26.
+    n_extra: usize,
+}
+
+/// The last value written in a column and its text (at most 24 bytes: [`Num`]'s longest).
+#[derive(Clone, Copy)]
+struct Column {
+    bits: u64,
+    len: u8,
+    text: [u8; 24],
+}
+
+impl Column {
+    /// A column with no previous row (`len` 0: every number has some text).
+    const EMPTY: Column = Column {
+        bits: 0,
+        len: 0,
+        text: [0; 24],
+    };
 }
 
 impl std::fmt::Debug for CsvTraceWriter {
@@ -35,19 +62,51 @@ impl std::fmt::Debug for CsvTraceWriter {
 }
 
 impl CsvTraceWriter {
-    /// Start writing `path` (no fsync on commit).
+    /// Start writing `path` (no fsync on commit), the 26 channels only.
     pub fn create(path: impl AsRef<Path>) -> Result<Self, OutputError> {
         Self::from_file(AtomicFile::create(path)?)
     }
 
+    /// Start writing `path` for a run with the extra channels `extra` (header names as given,
+    /// [`Sample::extra`] in this order, written as they are), appended after the 26 columns.
+    pub fn create_with_channels(
+        path: impl AsRef<Path>,
+        extra: &[String],
+    ) -> Result<Self, OutputError> {
+        Self::with_channels(AtomicFile::create(path)?, extra)
+    }
+
     /// Write into an already opened atomic file (e.g. one with `sync_on_commit(true)`).
-    pub fn from_file(mut file: AtomicFile) -> Result<Self, OutputError> {
-        writeln!(file, "{CSV_HEADER}").map_err(|e| OutputError::io(file.path(), "write", e))?;
+    pub fn from_file(file: AtomicFile) -> Result<Self, OutputError> {
+        Self::with_channels(file, &[])
+    }
+
+    /// Write into an already opened atomic file, with the extra channels `extra`.
+    pub fn with_channels(file: AtomicFile, extra: &[String]) -> Result<Self, OutputError> {
+        if extra.len() > N_EXTRA_CHANNELS {
+            return Err(OutputError::io(
+                file.path(),
+                "write",
+                std::io::Error::other(format!(
+                    "{} extra channels, at most {N_EXTRA_CHANNELS} are supported",
+                    extra.len()
+                )),
+            ));
+        }
+        let mut text = buffers::take(256 << 10);
+        text.extend_from_slice(CSV_HEADER.as_bytes());
+        for name in extra {
+            text.push(b',');
+            text.extend_from_slice(name.as_bytes());
+        }
+        text.push(b'\n');
         Ok(CsvTraceWriter {
             file,
             rows: 0,
-            line: Vec::with_capacity(512),
+            text,
             digits: ryu::Buffer::new(),
+            previous: vec![Column::EMPTY; CHANNELS.len() + extra.len()],
+            n_extra: extra.len(),
         })
     }
 
@@ -63,29 +122,37 @@ impl CsvTraceWriter {
 
     /// Append one row.
     pub fn write_sample(&mut self, s: &Sample) -> Result<(), OutputError> {
-        self.write_row(s).map_err(|e| {
-            OutputError::io(self.file.path(), format!("write row {}", self.rows + 1), e)
-        })?;
+        let values = CHANNELS
+            .iter()
+            .map(|c| c.value(s))
+            .chain(s.extra[..self.n_extra].iter().copied());
+        for (i, (x, column)) in values.zip(self.previous.iter_mut()).enumerate() {
+            if i > 0 {
+                self.text.push(b',');
+            }
+            if column.len == 0 || x.to_bits() != column.bits {
+                let t = Num(x).text(&mut self.digits).as_bytes();
+                column.bits = x.to_bits();
+                column.len = t.len() as u8;
+                column.text[..t.len()].copy_from_slice(t);
+            }
+            self.text
+                .extend_from_slice(&column.text[..usize::from(column.len)]);
+        }
+        self.text.push(b'\n');
         self.rows += 1;
         Ok(())
     }
 
-    /// The row is formatted into one reused line buffer and handed to the file in one write.
-    fn write_row(&mut self, s: &Sample) -> std::io::Result<()> {
-        self.line.clear();
-        for (i, c) in CHANNELS.iter().enumerate() {
-            if i > 0 {
-                self.line.push(b',');
-            }
-            Num(c.value(s)).push_to(&mut self.digits, &mut self.line);
-        }
-        self.line.push(b'\n');
-        self.file.write_all(&self.line)
-    }
-
-    /// Flush and move the file into place.
+    /// Write the text, flush and move the file into place.
     pub fn commit(self) -> Result<(), OutputError> {
-        self.file.commit()
+        let CsvTraceWriter { mut file, text, .. } = self;
+        let written = file
+            .write_all(&text)
+            .map_err(|e| OutputError::io(file.path(), "write", e));
+        buffers::give(text);
+        written?;
+        file.commit()
     }
 }
 
@@ -115,6 +182,7 @@ pub fn parse_trace_csv<R: BufRead>(
     let mut line = String::new();
     let mut line_no = 0usize;
     let mut header_seen = false;
+    let mut n_extra = 0;
     loop {
         line.clear();
         line_no += 1;
@@ -132,9 +200,9 @@ pub fn parse_trace_csv<R: BufRead>(
             continue;
         }
         if header_seen {
-            samples.push(parse_row(text, origin, line_no)?);
+            samples.push(parse_row(text, origin, line_no, n_extra)?);
         } else {
-            check_header(text, origin, line_no)?;
+            n_extra = check_header(text, origin, line_no)?;
             header_seen = true;
         }
     }
@@ -156,7 +224,9 @@ fn csv_error(origin: &Path, line: usize, column: &str, message: String) -> Outpu
     }
 }
 
-fn check_header(text: &str, origin: &Path, line: usize) -> Result<(), OutputError> {
+/// Checks the 26 columns of the header and returns the number of extra channels after them
+/// (named, at most [`N_EXTRA_CHANNELS`]).
+fn check_header(text: &str, origin: &Path, line: usize) -> Result<usize, OutputError> {
     let mut found = text.split(',').map(str::trim);
     for (i, expected) in CHANNELS.iter().map(|c| c.name).enumerate() {
         match found.next() {
@@ -184,21 +254,30 @@ fn check_header(text: &str, origin: &Path, line: usize) -> Result<(), OutputErro
             }
         }
     }
-    if let Some(extra) = found.next() {
-        return Err(csv_error(
-            origin,
-            line,
-            extra,
-            format!(
-                "unexpected header column {} after `Q_Nm` (the header must be `{CSV_HEADER}`)",
-                CHANNELS.len() + 1
-            ),
-        ));
+    let mut n_extra = 0;
+    for name in found {
+        n_extra += 1;
+        let column = CHANNELS.len() + n_extra;
+        if name.is_empty() || n_extra > N_EXTRA_CHANNELS {
+            return Err(csv_error(
+                origin,
+                line,
+                name,
+                format!(
+                    "unexpected header column {column} after `Q_Nm` (the header must be `{CSV_HEADER}`, then at most {N_EXTRA_CHANNELS} named extra channels)"
+                ),
+            ));
+        }
     }
-    Ok(())
+    Ok(n_extra)
 }
 
-fn parse_row(text: &str, origin: &Path, line: usize) -> Result<Sample, OutputError> {
+fn parse_row(
+    text: &str,
+    origin: &Path,
+    line: usize,
+    n_extra: usize,
+) -> Result<Sample, OutputError> {
     let mut s = Sample::default();
     let mut fields = text.split(',');
     for (i, channel) in CHANNELS.iter().enumerate() {
@@ -232,6 +311,19 @@ fn parse_row(text: &str, origin: &Path, line: usize) -> Result<Sample, OutputErr
         })?;
         channel.set_value(&mut s, v);
     }
+    let expected = CHANNELS.len() + n_extra;
+    for k in 0..n_extra {
+        let field = fields.next().map(str::trim).unwrap_or("");
+        let column = format!("extra channel {}", k + 1);
+        s.extra[k] = field.parse().map_err(|_| {
+            csv_error(
+                origin,
+                line,
+                &column,
+                format!("`{field}` is not a number (the row must have {expected} fields)"),
+            )
+        })?;
+    }
     let extra = fields.count();
     if extra > 0 {
         return Err(csv_error(
@@ -239,9 +331,8 @@ fn parse_row(text: &str, origin: &Path, line: usize) -> Result<Sample, OutputErr
             line,
             "Q_Nm",
             format!(
-                "the row has {} fields, expected {} (extra fields after this last column)",
-                CHANNELS.len() + extra,
-                CHANNELS.len()
+                "the row has {} fields, expected {expected} (extra fields after the last column)",
+                expected + extra,
             ),
         ));
     }
@@ -459,7 +550,7 @@ pub(crate) mod tests {
         assert_eq!(
             message(parse(&text)),
             "ref/case.csv:2: column `Q_Nm`: the row has 28 fields, expected 26 (extra fields \
-             after this last column)"
+             after the last column)"
         );
     }
 
@@ -481,12 +572,33 @@ pub(crate) mod tests {
             "{m}"
         );
 
-        let long = format!("{CSV_HEADER},extra");
+        let long = format!(
+            "{CSV_HEADER},{}",
+            vec!["x_m"; N_EXTRA_CHANNELS + 1].join(",")
+        );
         let m = message(parse(&format!("{long}\n")));
         assert!(
-            m.starts_with("ref/case.csv:1: column `extra`: unexpected header column 27"),
+            m.starts_with("ref/case.csv:1: column `x_m`: unexpected header column 43"),
             "{m}"
         );
+        let unnamed = format!("{CSV_HEADER},");
+        let m = message(parse(&format!("{unnamed}\n")));
+        assert!(m.contains("unexpected header column 27"), "{m}");
+    }
+
+    /// Extra channels after the 26 columns (contributions, autopilot) are read into
+    /// `Sample::extra`, and a row must carry every one of them.
+    #[test]
+    fn extra_channels_are_read_back() {
+        let header = format!("{CSV_HEADER},ap_ds_deg,ap_saturated");
+        let mut row = zeros(26);
+        row.push("1.5");
+        row.push("1");
+        let samples = parse(&format!("{header}\n{}\n", row_of(&row))).unwrap();
+        assert_eq!(samples[0].extra[0], 1.5);
+        assert_eq!(samples[0].extra[1], 1.0);
+        let m = message(parse(&format!("{header}\n{}\n", row_of(&zeros(27)))));
+        assert!(m.contains("extra channel 2"), "{m}");
 
         // The legacy layout is not a trace CSV.
         let m = message(parse("# t[s] x0[m] y0[m]\n"));
