@@ -38,6 +38,27 @@ enum Command {
     Report(ReportArgs),
     /// Print the JSON Schema of the campaign format.
     Schema,
+    /// Linearise the model about neutral level flight: matrices, modes, critical speed.
+    Linearise(LineariseArgs),
+}
+
+#[derive(Args)]
+struct LineariseArgs {
+    /// Vessel data file.
+    #[arg(long)]
+    vessel: PathBuf,
+    /// Speed [kn].
+    #[arg(long, required_unless_present = "speeds")]
+    speed_kn: Option<f64>,
+    /// A table of speeds LO:HI:STEP [kn] (e.g. 2:20:1), with the critical speed.
+    #[arg(long)]
+    speeds: Option<String>,
+    /// Depth of the operating point [m].
+    #[arg(long, default_value_t = 200.0)]
+    depth_m: f64,
+    /// Also write the report as JSON to this file.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -168,6 +189,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(a) => simulate(a),
         Command::Bench(a) => bench(a),
+        Command::Linearise(a) => linearise(a),
         Command::Run(a) => run(a),
         Command::Merge(a) => subsim::commands::run::merge(&a.out, &a.shards),
         Command::Report(a) => report(a),
@@ -239,6 +261,36 @@ fn bench(a: BenchArgs) -> Result<u8, CommandError> {
         "turning_circle_400s median_ms={:.4} rhs_evals={}",
         r.median_ms, r.counters.rhs_evals
     );
+    let h = subsim::commands::bench::bench_turning_circle_depth_hold(&loaded.vessel, a.iterations)
+        .map_err(|e| CommandError::Input(e.to_string()))?;
+    println!(
+        "turning_circle_400s_depth_hold median_ms={:.4} rhs_evals={} ratio_to_open_loop={:.2}",
+        h.median_ms,
+        h.counters.rhs_evals,
+        h.median_ms / r.median_ms
+    );
+    Ok(0)
+}
+
+fn linearise(a: LineariseArgs) -> Result<u8, CommandError> {
+    let loaded =
+        subsim::dataset::load_vessel(&a.vessel).map_err(|e| CommandError::Input(e.to_string()))?;
+    let speeds = match (&a.speeds, a.speed_kn) {
+        (Some(t), _) => {
+            subsim::commands::linearise::parse_speeds(t).map_err(CommandError::Input)?
+        }
+        (None, Some(v)) if v > 0.0 && v.is_finite() => vec![v],
+        (None, v) => {
+            return Err(CommandError::Input(format!(
+                "--speed-kn must be finite and > 0, found {v:?}"
+            )));
+        }
+    };
+    let r = subsim::commands::linearise::linearise_table(&loaded.vessel, &speeds, a.depth_m)?;
+    print!("{}", subsim::commands::linearise::text(&r));
+    if let Some(out) = &a.out {
+        subsim::output::write_json_atomic(out, &r)?;
+    }
     Ok(0)
 }
 

@@ -147,6 +147,8 @@ fn every_kind_runs_end_to_end() {
             &[("speed_kn", "10"), ("rudder_deg", "20"), ("turn_s", "30")],
         ),
         ("neutral_level_flight", &[("speed_kn", "10")]),
+        ("depth_change", &[("speed_kn", "8"), ("to_depth_m", "190")]),
+        ("course_change", &[("speed_kn", "8"), ("change_deg", "30")]),
     ];
     let kinds: Vec<&str> = cases.iter().map(|(k, _)| *k).collect();
     assert_eq!(kinds, Manoeuvre::KINDS, "every kind has a case");

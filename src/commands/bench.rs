@@ -85,3 +85,47 @@ pub fn bench_turning_circle(vessel: &Vessel, iterations: usize) -> BenchResult {
         samples: trajectory.len(),
     }
 }
+
+/// The benchmark turning circle with `control: {depth: hold}` (the autopilot designed and the
+/// case prepared once, outside the timing), timed like [`bench_turning_circle`].
+pub fn bench_turning_circle_depth_hold(
+    vessel: &Vessel,
+    iterations: usize,
+) -> Result<BenchResult, crate::manoeuvre::ManoeuvreError> {
+    use crate::manoeuvre::{Manoeuvre, RunSettings};
+    let spec = serde_json::json!({
+        "speed_kn": 5.0, "rudder_deg": -20.0, "depth_m": 200.0, "control": {"depth": "hold"}
+    });
+    let m = Manoeuvre::from_kind_value("turning_circle", &spec)?;
+    let settings = RunSettings::new(400.0);
+    let mut trajectory = Vec::with_capacity(801);
+    let mut once = || -> Result<(f64, RunSummary), crate::manoeuvre::ManoeuvreError> {
+        let mut p = m.prepare(vessel, &settings)?;
+        trajectory.clear();
+        let t0 = Instant::now();
+        let s = simulate(vessel, &p.setup, p.control.as_mut(), &mut |x| {
+            trajectory.push(*x)
+        });
+        Ok((t0.elapsed().as_secs_f64() * 1e3, s))
+    };
+    let (_, summary) = once()?;
+    let mut times = Vec::with_capacity(iterations.max(1));
+    for _ in 0..iterations.max(1) {
+        times.push(once()?.0);
+    }
+    times.sort_by(f64::total_cmp);
+    let n = times.len();
+    let median = if n % 2 == 1 {
+        times[n / 2]
+    } else {
+        0.5 * (times[n / 2 - 1] + times[n / 2])
+    };
+    Ok(BenchResult {
+        iterations: n,
+        median_ms: median,
+        min_ms: times[0],
+        max_ms: times[n - 1],
+        counters: summary.counters,
+        samples: trajectory.len(),
+    })
+}

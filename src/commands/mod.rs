@@ -6,6 +6,7 @@
 //! usage, 3 a run diverged or failed (including output that could not be written).
 
 pub mod bench;
+pub mod linearise;
 pub mod run;
 pub mod simulate;
 
