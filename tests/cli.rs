@@ -318,7 +318,53 @@ fn bench_prints_its_closing_line() {
     let o = subsim(&["bench", "--iterations", "3"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let stdout = String::from_utf8_lossy(&o.stdout);
-    let last = stdout.lines().last().unwrap();
-    assert!(last.starts_with("turning_circle_400s median_ms="), "{last}");
-    assert!(last.contains(" rhs_evals="), "{last}");
+    let lines: Vec<&str> = stdout.lines().collect();
+    let open = lines[lines.len() - 2];
+    assert!(open.starts_with("turning_circle_400s median_ms="), "{open}");
+    assert!(open.contains(" rhs_evals="), "{open}");
+    let hold = lines[lines.len() - 1];
+    assert!(
+        hold.starts_with("turning_circle_400s_depth_hold median_ms="),
+        "{hold}"
+    );
+    assert!(hold.contains(" ratio_to_open_loop="), "{hold}");
+}
+
+#[test]
+fn linearise_prints_modes_and_writes_json() {
+    let dir = std::env::temp_dir().join(format!("subsim-linearise-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("lin.json");
+    let vessel = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/coefficients/flipper_topolino.yaml"
+    );
+    let o = subsim(&[
+        "linearise",
+        "--vessel",
+        vessel,
+        "--speeds",
+        "4:16:4",
+        "--out",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("quasi-steady"), "{stdout}");
+    assert!(
+        stdout.contains("16 kn") && stdout.contains("omega_n"),
+        "{stdout}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["speeds"].as_array().unwrap().len(), 4);
+    assert_eq!(
+        v["speeds"][0]["linearisation"]["a"]
+            .as_array()
+            .unwrap()
+            .len(),
+        10
+    );
+    let o = subsim(&["linearise", "--vessel", vessel, "--speeds", "4:2:1"]);
+    assert_eq!(o.status.code(), Some(2));
 }

@@ -32,8 +32,24 @@ fn key_schema(key: &str) -> Value {
         }),
         "executes" | "jammed_plane" => json!({"type": "integer", "minimum": 1}),
         "cross_flow" | "vortex" => json!({"type": "boolean"}),
+        "control" => control_schema(),
         _ => json!({"type": "number"}),
     }
+}
+
+/// The `control` key: `off` or the autopilot orders (crate::autopilot::spec).
+fn control_schema() -> Value {
+    let order = json!({"oneOf": [{"const": "hold"}, {"type": "number"}]});
+    let row = |n: usize| json!({"type": "array", "items": {"type": "number"}, "minItems": n, "maxItems": n});
+    json!({"oneOf": [
+        {"const": "off"},
+        {"type": "object", "additionalProperties": false, "properties": {
+            "depth": order, "heading": order,
+            "pitch_max_deg": {"type": "number"}, "rudder_max_deg": {"type": "number"},
+            "gains": {"oneOf": [{"const": "auto"}, {"type": "object", "additionalProperties": false,
+                "properties": {"stern": row(7), "bow": row(7), "rudder": row(7)}}]}
+        }}
+    ]})
 }
 
 fn with_schema(kind: &str) -> Value {
@@ -91,7 +107,8 @@ pub fn campaign_schema() -> Value {
                     "cross_flow": {"type": "boolean"}, "vortex": {"type": "boolean"},
                     "depth_m": number, "heading_deg": number,
                     "start_trim": {"enum": ["zero", "neutral"]},
-                    "surface_limit_m": number, "depth_limit_m": number
+                    "surface_limit_m": number, "depth_limit_m": number,
+                    "control": control_schema()
                 }
             },
             "manoeuvres": {"type": "array", "items": {
