@@ -133,6 +133,13 @@ struct SimulateArgs {
     /// A key of the manoeuvre, e.g. --set rudder_deg=-20 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_pair, allow_hyphen_values = true)]
     set: Vec<(String, String)>,
+    /// The depth autopilot holds the start depth, or goes to M [m] (with --manoeuvre).
+    #[arg(long = "depth-hold", value_name = "M", num_args = 0..=1)]
+    depth_hold: Option<Option<f64>>,
+    /// The heading autopilot holds the start heading, or turns to DEG from the initial course
+    /// (with --manoeuvre).
+    #[arg(long = "heading-hold", value_name = "DEG", num_args = 0..=1, allow_hyphen_values = true)]
+    heading_hold: Option<Option<f64>>,
     /// Rudder command from t = 0 [deg] (negative turns to starboard).
     #[arg(long = "rudder-deg", allow_hyphen_values = true)]
     rudder_deg: Option<f64>,
@@ -215,6 +222,8 @@ fn simulate(a: SimulateArgs) -> Result<u8, CommandError> {
         depth_m: a.depth_m,
         manoeuvre: a.manoeuvre,
         set: a.set,
+        depth_hold: a.depth_hold,
+        heading_hold: a.heading_hold,
         rudder_deg: a.rudder_deg,
         stern_deg: a.stern_deg,
         bow_deg: a.bow_deg,

@@ -368,3 +368,54 @@ fn linearise_prints_modes_and_writes_json() {
     let o = subsim(&["linearise", "--vessel", vessel, "--speeds", "4:2:1"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn simulate_depth_hold_steers_and_traces_the_autopilot() {
+    let dir = std::env::temp_dir().join(format!("subsim-depth-hold-{}", std::process::id()));
+    let vessel = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/coefficients/flipper_topolino.yaml"
+    );
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        vessel,
+        "--duration-s",
+        "120",
+        "--manoeuvre",
+        "turning_circle",
+        "--set",
+        "speed_kn=8",
+        "--set",
+        "rudder_deg=-20",
+        "--set",
+        "start_trim=neutral",
+        "--depth-hold",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.join("trace.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.ends_with(",ap_saturated,ap_depth_ref_m,ap_heading_ref_deg"),
+        "{header}"
+    );
+    let metrics = std::fs::read_to_string(dir.join("metrics.json")).unwrap();
+    assert!(metrics.contains("max_depth_error_m"), "{metrics}");
+    // without a manoeuvre the flag is a usage error
+    let o = subsim(&[
+        "simulate",
+        "--vessel",
+        vessel,
+        "--duration-s",
+        "10",
+        "--speed-kn",
+        "5",
+        "--depth-hold",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--manoeuvre"), "{}", stderr(&o));
+}

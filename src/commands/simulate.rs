@@ -38,6 +38,10 @@ pub struct SimulateOptions {
     pub manoeuvre: Option<String>,
     /// `--set key=value` pairs of the manoeuvre.
     pub set: Vec<(String, String)>,
+    /// `--depth-hold [M]`: the depth autopilot holds the start depth (or goes to M).
+    pub depth_hold: Option<Option<f64>>,
+    /// `--heading-hold [DEG]`: the heading autopilot holds the start heading (or turns to DEG).
+    pub heading_hold: Option<Option<f64>>,
     /// Rudder command from t = 0 [deg].
     pub rudder_deg: Option<f64>,
     /// Stern-plane command from t = 0 [deg].
@@ -277,8 +281,17 @@ fn plan_manoeuvre(
                 .into(),
         ));
     }
-    let m =
+    let mut m =
         Manoeuvre::from_pairs(kind, &manoeuvre_pairs(opts)?).map_err(|e| input(e.to_string()))?;
+    if opts.depth_hold.is_some() || opts.heading_hold.is_some() {
+        use crate::autopilot::{ControlSpec, Order, Orders};
+        let order = |o: Option<f64>| o.map_or(Order::Hold, Order::Value);
+        m.set_control(Some(ControlSpec::On(Box::new(Orders {
+            depth: opts.depth_hold.map(order),
+            heading: opts.heading_hold.map(order),
+            ..Orders::default()
+        }))));
+    }
     let settings = RunSettings {
         duration_s: opts.duration_s,
         sample_s: opts.sample_s,
@@ -329,6 +342,13 @@ fn plan_open_loop(
     }
     if !opts.set.is_empty() {
         return Err(input("--set needs --manoeuvre KIND".into()));
+    }
+    if opts.depth_hold.is_some() || opts.heading_hold.is_some() {
+        return Err(input(
+            "--depth-hold/--heading-hold steer a manoeuvre: give --manoeuvre KIND (e.g. \
+             --manoeuvre turning_circle --set rudder_deg=-20 --depth-hold)"
+                .into(),
+        ));
     }
     for (key, v) in [
         ("--rudder-deg", opts.rudder_deg),
@@ -445,8 +465,9 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
             source: e,
         })
     })?;
-    let mut csv = CsvTraceWriter::create(opts.out.join("trace.csv"))?;
-    let mut mcap = McapTraceWriter::create(opts.out.join("trace.mcap"))?;
+    let channels = crate::physics::simulate::trace_channels(&vessel, control.as_ref());
+    let mut csv = CsvTraceWriter::create_with_channels(opts.out.join("trace.csv"), &channels)?;
+    let mut mcap = McapTraceWriter::create_with_channels(opts.out.join("trace.mcap"), &channels)?;
     let mut write_error: Option<OutputError> = None;
     let mut samples: Vec<Sample> = Vec::new();
     let summary = simulate(&vessel, &setup, control.as_mut(), &mut |s| {

@@ -192,6 +192,11 @@ macro_rules! kinds {
                 match self { $(Manoeuvre::$variant(m) => m.start()),* }
             }
 
+            /// Sets the `control` start key (the autopilots; `None` is `off`).
+            pub fn set_control(&mut self, control: Option<$crate::autopilot::ControlSpec>) {
+                match self { $(Manoeuvre::$variant(m) => m.control = control),* }
+            }
+
             /// This manoeuvre's metric family.
             pub fn metric_family(&self) -> $crate::manoeuvre::registry::MetricFamily {
                 match self {

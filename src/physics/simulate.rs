@@ -201,14 +201,7 @@ pub fn simulate(
     if let Some(q) = setup.q_max {
         model.shaft.q_max = q;
     }
-    let mut channels: Vec<String> = model
-        .extra
-        .iter()
-        .flat_map(|c| c.channels().iter().cloned())
-        .collect();
-    if let Some(law) = control.law() {
-        channels.extend(law.channels().iter().cloned());
-    }
+    let channels = trace_channels(vessel, control);
     let n_channels = channels.len();
     let n_extra = model.layout.total();
     if n_extra > N_EXTRA_MAX || n_channels > N_EXTRA_CHANNELS {
@@ -234,6 +227,21 @@ pub fn simulate(
     };
     summary.channels = channels;
     summary
+}
+
+/// The names of the extra trace channels a run of `vessel` under `control` produces, in the
+/// order of [`Sample::extra`]: the vessel's contributions', then the control law's (what
+/// [`RunSummary::channels`] reports after the run; known before it, for writers that stream).
+pub fn trace_channels(vessel: &Vessel, control: &dyn Control) -> Vec<String> {
+    let mut channels: Vec<String> = vessel
+        .contributions
+        .iter()
+        .flat_map(|c| c.channels().iter().cloned())
+        .collect();
+    if let Some(law) = control.law() {
+        channels.extend(law.channels().iter().cloned());
+    }
+    channels
 }
 
 /// The solver settings and initial vector of a run with extra states: the plant's, then each
