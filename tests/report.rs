@@ -393,7 +393,10 @@ fn chromium_loads_shows_and_prints_the_report() {
     let o = chromium(&page, &[&format!("--print-to-pdf={}", pdf.display())], &out);
     assert!(pdf.exists(), "{}", stderr(&o));
     let sections = html.matches("<section class=\"manoeuvre\"").count();
-    assert_eq!(sections, 9, "one section per manoeuvre of the nightly campaign");
+    assert_eq!(
+        sections, 9,
+        "one section per manoeuvre of the nightly campaign"
+    );
     assert!(tallest_printed_figure(&html) < 0.85 * 273.0 / 25.4 * 96.0);
     let (Some(pdfinfo), Some(pdftotext), Some(pdftoppm)) = (
         find_tool(&["pdfinfo"]),

@@ -101,6 +101,21 @@ pub struct Modes {
     pub bow: bool,
 }
 
+impl Modes {
+    /// All three modes (a kind that drives none itself).
+    pub const ALL: Modes = Modes {
+        rudder: true,
+        stern: true,
+        bow: true,
+    };
+    /// The depth modes delta_s and delta_b (a kind that drives the rudder).
+    pub const DEPTH: Modes = Modes {
+        rudder: false,
+        stern: true,
+        bow: true,
+    };
+}
+
 /// The depth loop's reference and trim.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DepthLoop {

@@ -60,7 +60,7 @@ pub struct BenchResult {
 pub fn bench_turning_circle(vessel: &Vessel, iterations: usize) -> BenchResult {
     let mut trajectory = Vec::with_capacity(801);
     let summary = run_turning_circle(vessel, &mut trajectory);
-    let mut times: Vec<f64> = (0..iterations.max(1))
+    let times: Vec<f64> = (0..iterations.max(1))
         .map(|_| {
             let t0 = Instant::now();
             let s = run_turning_circle(vessel, &mut trajectory);
@@ -69,6 +69,11 @@ pub fn bench_turning_circle(vessel: &Vessel, iterations: usize) -> BenchResult {
             dt
         })
         .collect();
+    result(times, summary.counters, trajectory.len())
+}
+
+/// The median, minimum and maximum of `times` [ms] (at least one) with the run's counters.
+fn result(mut times: Vec<f64>, counters: Counters, samples: usize) -> BenchResult {
     times.sort_by(f64::total_cmp);
     let n = times.len();
     let median = if n % 2 == 1 {
@@ -81,8 +86,8 @@ pub fn bench_turning_circle(vessel: &Vessel, iterations: usize) -> BenchResult {
         median_ms: median,
         min_ms: times[0],
         max_ms: times[n - 1],
-        counters: summary.counters,
-        samples: trajectory.len(),
+        counters,
+        samples,
     }
 }
 
@@ -113,19 +118,5 @@ pub fn bench_turning_circle_depth_hold(
     for _ in 0..iterations.max(1) {
         times.push(once()?.0);
     }
-    times.sort_by(f64::total_cmp);
-    let n = times.len();
-    let median = if n % 2 == 1 {
-        times[n / 2]
-    } else {
-        0.5 * (times[n / 2 - 1] + times[n / 2])
-    };
-    Ok(BenchResult {
-        iterations: n,
-        median_ms: median,
-        min_ms: times[0],
-        max_ms: times[n - 1],
-        counters: summary.counters,
-        samples: trajectory.len(),
-    })
+    Ok(result(times, summary.counters, trajectory.len()))
 }

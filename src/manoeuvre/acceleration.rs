@@ -36,11 +36,7 @@ impl Kind for Acceleration {
 
 impl Plan for Acceleration {
     fn free_modes(&self) -> Modes {
-        Modes {
-            rudder: true,
-            stern: true,
-            bow: true,
-        }
+        Modes::ALL
     }
     fn plan(&self, ctx: &Context, hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
         let rpm = ctx.check.rpm("rpm", self.rpm)?;

@@ -29,11 +29,7 @@ impl Kind for CourseChange {
 
 impl Plan for CourseChange {
     fn free_modes(&self) -> Modes {
-        Modes {
-            rudder: true,
-            stern: true,
-            bow: true,
-        }
+        Modes::ALL
     }
     fn own_orders(&self) -> Option<Orders> {
         Some(Orders {

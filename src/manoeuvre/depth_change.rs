@@ -35,11 +35,7 @@ impl Kind for DepthChange {
 
 impl Plan for DepthChange {
     fn free_modes(&self) -> Modes {
-        Modes {
-            rudder: true,
-            stern: true,
-            bow: true,
-        }
+        Modes::ALL
     }
     fn own_orders(&self) -> Option<Orders> {
         Some(Orders {

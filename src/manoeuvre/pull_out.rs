@@ -29,11 +29,7 @@ impl Kind for PullOut {
 
 impl Plan for PullOut {
     fn free_modes(&self) -> Modes {
-        Modes {
-            rudder: false,
-            stern: true,
-            bow: true,
-        }
+        Modes::DEPTH
     }
     fn plan(&self, ctx: &Context, hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
         let dr = ctx.check.angle("rudder_deg", self.rudder_deg)?;

@@ -25,11 +25,7 @@ impl Kind for StraightLine {
 
 impl Plan for StraightLine {
     fn free_modes(&self) -> Modes {
-        Modes {
-            rudder: true,
-            stern: true,
-            bow: true,
-        }
+        Modes::ALL
     }
     fn plan(&self, ctx: &Context, _hints: &mut MetricHints) -> Result<Planned, ManoeuvreError> {
         Ok(Planned::new(Constant(ctx.start.datum.commands())))
