@@ -193,6 +193,17 @@ fn nightly_report_has_sweep_plots_and_a_requirement_row_per_verdict() {
     let turning = section(&html, "turning-circle");
     assert_eq!(turning.matches("<td>yes</td>").count(), 4);
     assert!(turning.contains("turning-circle: horizontal track"));
+    // The appendix lists the gains of every steered case, as results.json records them.
+    let steered = results["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["autopilot"]["gains"]["method"] == "lqr")
+        .count();
+    assert!(steered > 0);
+    let gains = &html[html.find("<h3>Autopilot gains</h3>").expect("gains table")..];
+    let gains = &gains[..gains.find("</table>").unwrap()];
+    assert_eq!(gains.matches("<td>lqr</td>").count(), steered);
 }
 
 /// The HTML of one manoeuvre section.

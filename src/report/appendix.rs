@@ -24,6 +24,50 @@ pub struct Appendix {
     pub vessel_note: String,
     pub solver: String,
     pub counters: Vec<SolverRow>,
+    /// The autopilot gains of the steered cases (results.json `autopilot`).
+    pub autopilots: Vec<AutopilotRow>,
+}
+
+/// The autopilot of one steered case: orders and the gains used.
+#[derive(Debug, Clone, Serialize)]
+pub struct AutopilotRow {
+    pub case: String,
+    pub orders: String,
+    pub method: String,
+    pub stern: String,
+    pub bow: String,
+    pub rudder: String,
+}
+
+/// One case's autopilot row, from its record (`None` for an open-loop case).
+fn autopilot_row(c: &CaseRecord) -> Option<AutopilotRow> {
+    let a = c.autopilot.as_ref()?;
+    let row = |k: &str| -> String {
+        a["gains"][k].as_array().map_or("-".into(), |v| {
+            v.iter()
+                .map(|x| x.as_f64().map_or("-".into(), num))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+    };
+    let mut orders = Vec::new();
+    if let Some(z) = a["ordered_depth_m"].as_f64() {
+        orders.push(format!("depth {} m", num(z)));
+    }
+    if let Some(h) = a["ordered_heading_deg"].as_f64() {
+        orders.push(format!("heading {} deg", num(h)));
+    }
+    if let Some(p) = a["pitch_max_deg"].as_f64() {
+        orders.push(format!("pitch max {} deg", num(p)));
+    }
+    Some(AutopilotRow {
+        case: c.id.clone(),
+        orders: orders.join(", "),
+        method: a["gains"]["method"].as_str().unwrap_or("-").to_string(),
+        stern: row("stern"),
+        bow: row("bow"),
+        rudder: row("rudder"),
+    })
 }
 
 /// Solver counters and trim of one case.
@@ -124,6 +168,7 @@ pub fn appendix(results: &Results, cases: &[CaseRecord]) -> (Appendix, Hull) {
             vessel_note,
             solver,
             counters,
+            autopilots: cases.iter().filter_map(autopilot_row).collect(),
         },
         hull,
     )
