@@ -234,6 +234,8 @@ impl Autopilot {
 
     fn output(&self, t: f64, s: &State, x: &[f64], c: &Commands) -> Output {
         let (dr_m, ds_m) = mix(self.config, &c.delta);
+        // the planes' present mixed angles, for the actuator terms of the feedback
+        let (dr_now, ds_now) = mix(self.config, &s.delta);
         let mut o = Output {
             dr: dr_m,
             ds: ds_m,
@@ -246,7 +248,6 @@ impl Autopilot {
             let (z_ref, zdot_ref) = d.profile.at(t);
             let u = self.speed.max(0.1);
             let theta_ref = d.theta_trim + (-zdot_ref / u).clamp(-1.0, 1.0).asin();
-            let (_, ds_now) = mix(self.config, &s.delta);
             let e = [
                 s.w - d.w_trim,
                 s.q,
@@ -279,7 +280,6 @@ impl Autopilot {
         }
         if let Some(h) = &self.heading {
             let (psi_ref, r_ref) = h.profile.at(t);
-            let (dr_now, _) = mix(self.config, &s.delta);
             let e = [
                 s.v,
                 s.p,
