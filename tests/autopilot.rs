@@ -44,14 +44,12 @@ fn value(m: &Metrics, name: &str) -> f64 {
 #[test]
 fn turning_circles_at_ordered_depth_hold_it_within_3_m() {
     let v = flipper();
-    // 16 kn port turns (+20, +35 deg rudder) are not met (README, closed loop)
     let mut cases: Vec<(f64, f64)> = Vec::new();
-    for kn in [4.0, 8.0, 12.0] {
+    for kn in [4.0, 8.0, 12.0, 16.0] {
         for dr in [-35.0, -20.0, -10.0, 10.0, 20.0, 35.0] {
             cases.push((kn, dr));
         }
     }
-    cases.extend([(16.0, -35.0), (16.0, -20.0), (16.0, -10.0), (16.0, 10.0)]);
     for (kn, dr) in cases {
         let keys = json!({"speed_kn": kn, "rudder_deg": dr, "depth_m": 150, "start_trim": "neutral",
                           "control": {"depth": "hold"}});
@@ -84,9 +82,9 @@ fn horizontal_zigzags_at_ordered_depth_hold_it_within_3_m() {
 #[test]
 fn fifty_metre_depth_changes_settle_without_overshoot() {
     let v = flipper();
-    // 4 kn down (150 -> 200 m) overshoots 3.8 m: not met (README, closed loop)
     let cases = [
         (4.0, 100.0),
+        (4.0, 200.0),
         (8.0, 100.0),
         (8.0, 200.0),
         (12.0, 100.0),

@@ -6,9 +6,21 @@
 //! from the start depth with the largest rate U sin(pitch_max - |theta_trim| - 2 deg) and a
 //! 30 s ramp to it, so that the reference pitch theta_ref = theta_trim + asin(-z_ref'/U) stays
 //! within the pitch limit. Stern and bow planes follow the state feedback
-//! [delta_s, delta_b] = datum - K [w - w_trim, q, theta - theta_ref, z0 - z_ref, xi_z] with
-//! xi_z' = clamp(z0 - z_ref, +-2 m) (integral action; frozen while a depth mode saturates:
-//! anti-windup by conditional integration).
+//! [delta_s, delta_b] = datum - K [w_e - w_trim cos(phi_trim), theta', theta - theta_ref,
+//! z0 - z_ref, xi_z] with xi_z' = clamp(z0 - z_ref, +-2 m) (integral action; frozen while both
+//! depth modes saturate: anti-windup by conditional integration). The depth error orders pitch
+//! as well: theta_ref gains clamp(PITCH_PER_DEPTH (z0 - z_ref) + PITCH_PER_DEPTH_INTEGRAL xi_z,
+//! +-PITCH_FROM_DEPTH_MAX), bow up when too deep, so that the stern planes (whose row keeps only
+//! its pitch terms, [`super::design`]) take part in the depth keeping when the bow planes run
+//! out of travel (at low speed, in a tight turn).
+//!
+//! The feedback acts on the Euler-angle rates theta' = q cos(phi) - r sin(phi) and
+//! psi' = (q sin(phi) + r cos(phi))/cos(theta) (docs/model.md Sec. 11) and on the velocities in
+//! the body's cross plane, w_e = w cos(phi) + v sin(phi) (vertical) and
+//! v_e = v cos(phi) - w sin(phi) (horizontal), not on q, r, w, v: in a heeled steady turn
+//! q = psi' sin(phi) cos(theta) and w = -v tan(phi) carry the turn itself, which is no pitching
+//! and no sinking (fed back as such, they drove the stern planes to dive a sinking boat). In
+//! level flight, where the gains are designed, both sets are equal.
 //!
 //! # Heading
 //! The ordered heading is approached along psi_ref(t): a trapezoidal yaw-rate profile with the
@@ -21,7 +33,11 @@
 //! the per-plane commands follow from the mixing. The manoeuvre's own modes keep priority: on the
 //! x stern a plane carries delta_r + delta_s or delta_r - delta_s, so an autopilot mode is
 //! clamped to what the manoeuvre's mode leaves of delta_max (|delta_r| + |delta_s| <= delta_max);
-//! between two autopilot modes, depth (delta_s) comes before heading (delta_r). The rudder is
+//! except that the depth mode always keeps [`DEPTH_RESERVE`] (5 deg): when it uses more than
+//! the manoeuvre's rudder leaves, the rudder gives way by as much (at 16 kn and 35 deg rudder
+//! the bow planes alone cannot stop the sinking while the boat loses half its speed, and
+//! depth keeping is the safety function). Between two autopilot modes, depth (delta_s) comes
+//! before heading (delta_r). The rudder is
 //! also clamped at `rudder_max_deg`, every plane at delta_max. On the + stern the modes use
 //! separate planes and are clamped independently.
 //!
@@ -123,6 +139,8 @@ pub struct DepthLoop {
     pub ordered_m: f64,
     pub w_trim: f64,
     pub theta_trim: f64,
+    /// The trim heel [rad] (the propeller torque's), for the vertical velocity at trim.
+    pub phi_trim: f64,
     /// The datum of delta_s and delta_b the feedback adds to [rad].
     pub ds_datum: f64,
     pub db_datum: f64,
@@ -153,6 +171,18 @@ pub struct Autopilot {
     states: Vec<ExtraState>,
     channels: Vec<String>,
 }
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// The pitch the depth error adds to the reference pitch (bow up when too deep): per metre of
+/// depth error [rad/m], per metre-second of its integral [rad/(m s)], and at most [rad].
+pub const PITCH_PER_DEPTH: f64 = 0.5 * DEG;
+pub const PITCH_PER_DEPTH_INTEGRAL: f64 = 0.02 * DEG;
+pub const PITCH_FROM_DEPTH_MAX: f64 = 4.0 * DEG;
+
+/// On the x stern, the share of the plane travel the depth autopilot's delta_s keeps even when
+/// the manoeuvre's rudder asks for all of it [rad] (the rudder then gives way by as much).
+pub const DEPTH_RESERVE: f64 = 5.0 * DEG;
 
 /// The channels the autopilot traces (after the contributions').
 pub const CHANNELS: [&str; 6] = [
@@ -243,14 +273,29 @@ impl Autopilot {
             ..Output::default()
         };
         let cross = self.config == SternConfiguration::Cross;
+        // The feedback acts on the earth-referenced rates: in a heeled turn the body rates q
+        // and w carry the turn itself (q = psi' sin(phi) cos(theta) when theta' = 0), which
+        // is no pitching and no sinking; theta', psi' and the vertical and horizontal
+        // velocities in the body's cross plane equal q, r, w and v in level flight, where the
+        // gains are designed (docs/model.md Sec. 11 for the Euler-angle rates).
+        let (sphi, cphi) = s.phi.sin_cos();
+        let theta_dot = s.q * cphi - s.r * sphi;
+        let psi_dot = (s.q * sphi + s.r * cphi) / s.theta.cos();
+        let w_vertical = s.w * cphi + s.v * sphi;
+        let v_horizontal = s.v * cphi - s.w * sphi;
         let mut k = 0;
         if let Some(d) = &self.depth {
             let (z_ref, zdot_ref) = d.profile.at(t);
             let u = self.speed.max(0.1);
-            let theta_ref = d.theta_trim + (-zdot_ref / u).clamp(-1.0, 1.0).asin();
+            // the depth error orders pitch too (bow up when too deep), so that the stern planes
+            // take part in depth keeping when the bow planes run out of travel
+            let e_z = s.z0 - z_ref;
+            let lift = (PITCH_PER_DEPTH * e_z + PITCH_PER_DEPTH_INTEGRAL * x[k])
+                .clamp(-PITCH_FROM_DEPTH_MAX, PITCH_FROM_DEPTH_MAX);
+            let theta_ref = d.theta_trim + (-zdot_ref / u).clamp(-1.0, 1.0).asin() + lift;
             let e = [
-                s.w - d.w_trim,
-                s.q,
+                w_vertical - d.w_trim * d.phi_trim.cos(),
+                theta_dot,
                 s.theta - theta_ref,
                 s.z0 - z_ref,
                 x[k],
@@ -261,11 +306,14 @@ impl Autopilot {
             let ds_want = d.ds_datum - dot(&self.gains.stern);
             let db_want = d.db_datum - dot(&self.gains.bow);
             let ds_lim = if cross && self.manoeuvre_modes.rudder {
-                (self.delta_max - dr_m.abs()).max(0.0)
+                (self.delta_max - dr_m.abs()).max(DEPTH_RESERVE)
             } else {
                 self.delta_max
             };
             o.ds = ds_want.clamp(-ds_lim, ds_lim);
+            if cross && self.manoeuvre_modes.rudder && o.dr.abs() + o.ds.abs() > self.delta_max {
+                o.dr = o.dr.signum() * (self.delta_max - o.ds.abs());
+            }
             o.db = db_want.clamp(-self.delta_max, self.delta_max);
             // at the plane travel (the share left to the manoeuvre's own mode is not a limit
             // of the autopilot's: see the module docs)
@@ -281,9 +329,9 @@ impl Autopilot {
         if let Some(h) = &self.heading {
             let (psi_ref, r_ref) = h.profile.at(t);
             let e = [
-                s.v,
+                v_horizontal,
                 s.p,
-                s.r - r_ref,
+                psi_dot - r_ref,
                 s.phi - h.phi_trim,
                 s.psi - psi_ref,
                 x[k],
@@ -376,6 +424,125 @@ impl Control for Steered {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A depth autopilot with unit-free test gains on an x stern; the manoeuvre drives the rudder.
+    fn depth_pilot(stern: [f64; 7], bow: [f64; 7]) -> Autopilot {
+        let gains = Gains {
+            method: "explicit",
+            design_speed_mps: None,
+            stern,
+            bow,
+            rudder: [0.0; 7],
+            weights: None,
+        };
+        let depth = DepthLoop {
+            profile: Profile::new(150.0, 150.0, 0.1, 30.0),
+            ordered_m: 150.0,
+            w_trim: 0.0,
+            theta_trim: 0.0,
+            phi_trim: 0.0,
+            ds_datum: 0.0,
+            db_datum: 0.0,
+        };
+        Autopilot::new(
+            SternConfiguration::Cross,
+            35f64.to_radians(),
+            35f64.to_radians(),
+            4.0,
+            gains,
+            Some(depth),
+            None,
+            Modes {
+                rudder: true,
+                stern: false,
+                bow: false,
+            },
+        )
+    }
+
+    fn level(z0: f64) -> State {
+        State {
+            u: 4.0,
+            z0,
+            ..State::default()
+        }
+    }
+
+    /// In a steady heeled turn (theta' = 0, no sinking) the body rates q = psi' sin(phi) and
+    /// w = -v tan(phi) are the turn, not pitching or heave: the feedback sees none of them.
+    #[test]
+    fn a_steady_heeled_turn_is_no_pitch_rate_and_no_heave() {
+        let ap = depth_pilot([1.0, 10.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0; 7]);
+        let phi = -10f64.to_radians();
+        let psi_dot = -3.5f64.to_radians();
+        let v = 0.85;
+        let s = State {
+            phi,
+            q: psi_dot * phi.sin(),
+            r: psi_dot * phi.cos(),
+            v,
+            w: -v * phi.tan(),
+            ..level(150.0)
+        };
+        assert!(s.q.abs() > 0.01 && s.w.abs() > 0.1);
+        let o = ap.output(0.0, &s, &[0.0], &Commands::default());
+        assert!(o.ds.abs() < 1e-15, "stern {}", o.ds);
+        // a real pitch rate is still fed back
+        let pitching = State {
+            q: 0.01,
+            ..level(150.0)
+        };
+        let o = ap.output(0.0, &pitching, &[0.0], &Commands::default());
+        assert!((o.ds + 0.1).abs() < 1e-12, "stern {}", o.ds);
+    }
+
+    /// Too deep, the reference pitch rises by PITCH_PER_DEPTH per metre (and its integral),
+    /// at most PITCH_FROM_DEPTH_MAX: the stern planes' pitch loop joins the depth keeping.
+    #[test]
+    fn the_depth_error_orders_bow_up_pitch_within_its_limit() {
+        // delta_s = -k_theta (theta - theta_ref): with k_theta = 1, delta_s = theta_ref
+        let ap = depth_pilot([0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0], [0.0; 7]);
+        let no_rudder = Commands::default();
+        let o = ap.output(0.0, &level(152.0), &[0.0], &no_rudder);
+        assert!((o.ds - 2.0 * PITCH_PER_DEPTH).abs() < 1e-12, "{}", o.ds);
+        let o = ap.output(0.0, &level(152.0), &[10.0], &no_rudder);
+        let want = 2.0 * PITCH_PER_DEPTH + 10.0 * PITCH_PER_DEPTH_INTEGRAL;
+        assert!((o.ds - want).abs() < 1e-12, "{}", o.ds);
+        let o = ap.output(0.0, &level(100.0), &[0.0], &no_rudder);
+        assert!((o.ds + PITCH_FROM_DEPTH_MAX).abs() < 1e-12, "{}", o.ds);
+    }
+
+    /// On the x stern, full rudder leaves the depth mode its reserve: the rudder gives way so
+    /// that |delta_r| + |delta_s| stays at delta_max; within what the rudder leaves, it keeps
+    /// its order.
+    #[test]
+    fn full_rudder_leaves_the_depth_reserve_on_the_x_stern() {
+        let ap = depth_pilot([0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0], [0.0; 7]);
+        let full = 35f64.to_radians();
+        let rudder = |dr: f64| Commands {
+            delta: unmix(SternConfiguration::Cross, dr, 0.0),
+            ..Commands::default()
+        };
+        // wants delta_s = PITCH_FROM_DEPTH_MAX (4 deg) < reserve (5 deg)
+        let o = ap.output(0.0, &level(100.0), &[0.0], &rudder(full));
+        assert!((o.ds + PITCH_FROM_DEPTH_MAX).abs() < 1e-12);
+        assert!(
+            (o.dr - (full - PITCH_FROM_DEPTH_MAX)).abs() < 1e-12,
+            "{}",
+            o.dr
+        );
+        assert!(!o.depth_saturated);
+        // a large order is clipped at the reserve, the rudder at delta_max - reserve
+        let strong = depth_pilot([0.0, 0.0, 10.0, 0.0, 0.0, 0.0, 0.0], [0.0; 7]);
+        let o = strong.output(0.0, &level(100.0), &[0.0], &rudder(-full));
+        assert!((o.ds + DEPTH_RESERVE).abs() < 1e-12, "{}", o.ds);
+        assert!((o.dr + (full - DEPTH_RESERVE)).abs() < 1e-12, "{}", o.dr);
+        // with 20 deg of rudder, 15 deg are left and the rudder keeps its order
+        let twenty = 20f64.to_radians();
+        let o = strong.output(0.0, &level(100.0), &[0.0], &rudder(twenty));
+        assert!((o.ds + 15f64.to_radians()).abs() < 1e-12, "{}", o.ds);
+        assert!((o.dr - twenty).abs() < 1e-12, "{}", o.dr);
+    }
 
     #[test]
     fn profile_is_continuous_rate_limited_and_reaches_its_target() {

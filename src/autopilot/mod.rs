@@ -146,6 +146,7 @@ pub fn build(
             ordered_m: ordered,
             w_trim: lin.trim.w_mps,
             theta_trim: lin.trim.theta_rad,
+            phi_trim: lin.trim.phi_rad,
             ds_datum: start.datum[1],
             db_datum: start.datum[2],
         }
