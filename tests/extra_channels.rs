@@ -8,6 +8,7 @@ use std::sync::Arc;
 use subsim::commands::bench::turning_circle_400s;
 use subsim::output::{CSV_HEADER, CsvTraceWriter, McapTraceWriter, SAMPLE_TOPIC};
 use subsim::physics::contribution::{Contribution, ExtraState};
+use subsim::physics::dynamics::Commands;
 use subsim::physics::forces::Wrench;
 use subsim::physics::sample::Sample;
 use subsim::physics::simulate::{RunSummary, simulate};
@@ -28,7 +29,15 @@ impl Contribution for Clock {
     fn states(&self) -> &[ExtraState] {
         &self.states
     }
-    fn evaluate(&self, _t: f64, _s: &State, _x: &[f64], _f: &mut Wrench, dx: &mut [f64]) {
+    fn evaluate(
+        &self,
+        _t: f64,
+        _s: &State,
+        _commands: &Commands,
+        _x: &[f64],
+        _f: &mut Wrench,
+        dx: &mut [f64],
+    ) {
         dx[0] = 1.0;
     }
     fn channels(&self) -> &[String] {

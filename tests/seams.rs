@@ -84,7 +84,15 @@ impl Contribution for PointWeight {
     fn states(&self) -> &[ExtraState] {
         &self.states
     }
-    fn evaluate(&self, _t: f64, s: &State, _x: &[f64], f: &mut Wrench, dx: &mut [f64]) {
+    fn evaluate(
+        &self,
+        _t: f64,
+        s: &State,
+        _commands: &Commands,
+        _x: &[f64],
+        f: &mut Wrench,
+        dx: &mut [f64],
+    ) {
         let e = [
             -s.theta.sin(),
             s.theta.cos() * s.phi.sin(),

@@ -371,6 +371,9 @@ impl Control for Steered {
     fn law(&self) -> Option<&dyn ControlLaw> {
         Some(&self.law)
     }
+    fn drives_ballast(&self) -> bool {
+        self.inner.drives_ballast()
+    }
 }
 
 #[cfg(test)]

@@ -100,6 +100,7 @@ impl ScheduleStepSpec {
                 r(self.plane4_deg),
             ],
             rpm: self.rpm,
+            ballast: None,
         }
     }
 
@@ -377,6 +378,7 @@ fn plan_open_loop(
         bow: opts.bow_deg.map(f64::to_radians),
         planes: [None; 4],
         rpm: opts.rpm,
+        ballast: None,
     };
     let mut steps = vec![(0.0, from_start)];
     steps.extend(schedule.iter().map(|s| (s.t_s, s.change())));

@@ -9,6 +9,7 @@
 
 use std::collections::{BTreeMap, HashMap};
 
+use crate::physics::ballast::{AirBank, BallastData, Compartment, TankGroup};
 use crate::physics::coefficients::{COEFFICIENT_KEYS, Coefficients};
 use crate::physics::vessel::{
     ControlSurfaceData, HullSection, PropellerData, SternConfiguration, VesselData, VortexData,
@@ -31,6 +32,7 @@ pub(crate) const SECTIONS: &[&str] = &[
     "vortex",
     "propeller",
     "control_surfaces",
+    "ballast",
     "provenance",
 ];
 
@@ -134,6 +136,7 @@ pub(crate) fn read(root: &SpannedNode, out: &mut Diagnostics) -> Read {
     let vortex = r.vortex(&mut doc);
     let propeller = r.propeller(&mut doc);
     let (control_surfaces, per_plane) = r.control_surfaces(&mut doc);
+    let ballast = r.ballast(&mut doc);
     let provenance = r.provenance(&mut doc);
     doc.finish(r.out);
 
@@ -157,6 +160,7 @@ pub(crate) fn read(root: &SpannedNode, out: &mut Diagnostics) -> Read {
         vortex,
         propeller,
         control_surfaces,
+        ballast,
     };
     Read {
         data,
@@ -470,6 +474,123 @@ impl Reader<'_> {
         self.optional_number(&mut map, "bow_plane_vertical_lever_dbp");
         map.finish(self.out);
         (cs, per_plane)
+    }
+
+    /// The optional `ballast` section (docs/vessel-format.md Sec. 3.12): `None` when absent.
+    fn ballast(&mut self, doc: &mut MapReader) -> Option<BallastData> {
+        let path = doc.key_path("ballast");
+        let (at, node) = doc.entry("ballast")?;
+        let mut map = MapReader::new(node, path.clone(), at, self.out);
+        if map.absent {
+            return None;
+        }
+        self.record(path, map.pos, None);
+        let sea_temperature = self.number_or(
+            &mut map,
+            "sea_temperature_K",
+            BallastData::DEFAULT_SEA_TEMPERATURE,
+        );
+        let tanks = self.ballast_list(&mut map, "main_ballast_tanks", true, |r, m| {
+            let name = r.name(m);
+            let volume = r.number(m, "volume_m3");
+            let at = r.point(m);
+            let air_path = m.key_path("air");
+            let air = match m.require_entry("air", r.out) {
+                Some((at, node)) => {
+                    let mut a = MapReader::new(node, air_path, at, r.out);
+                    let air = AirBank {
+                        bottle_volume: r.number(&mut a, "bottle_volume_m3"),
+                        pressure: r.number(&mut a, "pressure_Pa"),
+                        temperature: r.number(&mut a, "temperature_K"),
+                        valve_area: r.number(&mut a, "valve_area_m2"),
+                        valve_cd: r.number(&mut a, "valve_cd"),
+                    };
+                    a.finish(r.out);
+                    air
+                }
+                None => AirBank {
+                    bottle_volume: 0.0,
+                    pressure: 0.0,
+                    temperature: 0.0,
+                    valve_area: 0.0,
+                    valve_cd: 0.0,
+                },
+            };
+            TankGroup {
+                name,
+                volume,
+                at,
+                air,
+            }
+        });
+        let compartments = self.ballast_list(&mut map, "compartments", false, |r, m| {
+            let name = r.name(m);
+            Compartment {
+                name,
+                volume: r.number(m, "volume_m3"),
+                at: r.point(m),
+                hole_cd: r.number(m, "hole_cd"),
+            }
+        });
+        map.finish(self.out);
+        Some(BallastData {
+            sea_temperature,
+            tanks,
+            compartments,
+        })
+    }
+
+    /// A list of mappings in the `ballast` section, each read by `item` (which must ask for
+    /// every key it knows; the others are reported as unknown).
+    fn ballast_list<T>(
+        &mut self,
+        map: &mut MapReader,
+        key: &'static str,
+        required: bool,
+        mut item: impl FnMut(&mut Self, &mut MapReader) -> T,
+    ) -> Vec<T> {
+        let path = map.key_path(key);
+        let entry = if required {
+            map.require_entry(key, self.out)
+        } else {
+            map.entry(key)
+        };
+        let Some((at, node)) = entry else {
+            return Vec::new();
+        };
+        let Some(items) = list(node, &path, self.out) else {
+            return Vec::new();
+        };
+        self.record(path.clone(), at, None);
+        let mut out = Vec::with_capacity(items.len());
+        for (i, node) in items.iter().enumerate() {
+            let mut m = MapReader::new(node, format!("{path}[{i}]"), pos(node), self.out);
+            out.push(item(self, &mut m));
+            m.finish(self.out);
+        }
+        out
+    }
+
+    /// The required `name` of a tank group or compartment ("" when missing or not a string).
+    fn name(&mut self, map: &mut MapReader) -> String {
+        let path = map.key_path("name");
+        let Some(node) = map.require("name", self.out) else {
+            return String::new();
+        };
+        let Some(name) = string(node, &path, self.out) else {
+            return String::new();
+        };
+        self.record(path, pos(node), None);
+        name
+    }
+
+    /// A body point `x_m`, `y_m` (default 0), `z_m` [m].
+    fn point(&mut self, map: &mut MapReader) -> [f64; 3] {
+        [
+            self.number(map, "x_m"),
+            self.number_or(map, "y_m", 0.0),
+            self.number(map, "z_m"),
+        ]
     }
 
     /// Optional free-form section: label -> non-empty string; labels are not checked against keys.

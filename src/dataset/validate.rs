@@ -6,6 +6,7 @@
 
 use nalgebra::{Matrix3, Matrix6, SymmetricEigen};
 
+use crate::physics::ballast::{MAX_BALLAST_STATES, MAX_COMPARTMENTS, MAX_TANK_GROUPS};
 use crate::physics::coefficients::UNUSED_KEYS;
 use crate::physics::vessel::{
     SternConfiguration, inertia_matrix, polynomial, self_propulsion_constant,
@@ -25,6 +26,7 @@ pub(crate) fn validate(r: &Read, errors: &mut Diagnostics, warnings: &mut Diagno
     c.inertia();
     c.self_propulsion();
     c.copies();
+    c.ballast();
     unused_keys(r, warnings);
     weight(r, warnings);
 }
@@ -361,6 +363,110 @@ impl Checker<'_, '_> {
                 at,
                 "control_surfaces.stern_coefficients_per_plane",
                 "must be `true`: the stern coefficients are per plane (thesis Sec. 5.4), the only supported convention",
+            );
+        }
+    }
+}
+
+impl Checker<'_, '_> {
+    /// The `ballast` section (docs/vessel-format.md Sec. 3.12): volumes, pressures,
+    /// temperatures and areas > 0, discharge coefficients in (0, 1], points inside the hull,
+    /// names of letters, digits and `_`, unique across tanks and compartments, and no more
+    /// groups, compartments and states than a run has room for.
+    fn ballast(&mut self) {
+        let Some(b) = &self.r.data.ballast else {
+            return;
+        };
+        self.check("ballast.sea_temperature_K", |v| v > 0.0, "> 0");
+        // only against a valid hull: a wrong xap is reported once, by rule 4
+        let hull = match (self.r.num("geometry.xap"), self.r.num("geometry.length")) {
+            (Some((xap, _)), Some((l, _))) if -l < xap && xap < 0.0 => Some((xap, xap + l)),
+            _ => None,
+        };
+        let mut names: Vec<(String, String)> = Vec::new();
+        let groups = b.tanks.len();
+        for i in 0..groups {
+            let p = format!("ballast.main_ballast_tanks[{i}]");
+            for key in [
+                "volume_m3",
+                "air.bottle_volume_m3",
+                "air.pressure_Pa",
+                "air.temperature_K",
+                "air.valve_area_m2",
+            ] {
+                self.check(&format!("{p}.{key}"), |v| v > 0.0, "> 0");
+            }
+            self.check(
+                &format!("{p}.air.valve_cd"),
+                |v| v > 0.0 && v <= 1.0,
+                "in (0, 1]",
+            );
+            self.inside(&format!("{p}.x_m"), hull);
+            names.push((format!("{p}.name"), b.tanks[i].name.clone()));
+        }
+        for i in 0..b.compartments.len() {
+            let p = format!("ballast.compartments[{i}]");
+            self.check(&format!("{p}.volume_m3"), |v| v > 0.0, "> 0");
+            self.check(
+                &format!("{p}.hole_cd"),
+                |v| v > 0.0 && v <= 1.0,
+                "in (0, 1]",
+            );
+            self.inside(&format!("{p}.x_m"), hull);
+            names.push((format!("{p}.name"), b.compartments[i].name.clone()));
+        }
+        for (i, (path, name)) in names.iter().enumerate() {
+            let Some(at) = self.r.pos(path) else {
+                continue;
+            };
+            let valid =
+                !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+            if !valid {
+                self.errors.push(
+                    at,
+                    path,
+                    format!(
+                        "must be a name of letters, digits and `_` (it names trace channels), found {name:?}"
+                    ),
+                );
+            } else if let Some((first, _)) = names[..i]
+                .iter()
+                .find(|(p, n)| n == name && self.r.pos(p).is_some())
+            {
+                let line = self.r.pos(first).map_or(0, |p| p.line);
+                self.errors.push(
+                    at,
+                    path,
+                    format!(
+                        "must be unique across tanks and compartments, found `{name}` again (first given at line {line}, {first})"
+                    ),
+                );
+            }
+        }
+        let at = self.r.pos("ballast").unwrap_or_default();
+        let compartments = b.compartments.len();
+        let states = b.n_states();
+        if groups > MAX_TANK_GROUPS
+            || compartments > MAX_COMPARTMENTS
+            || states > MAX_BALLAST_STATES
+        {
+            self.errors.push(
+                at,
+                "ballast",
+                format!(
+                    "at most {MAX_TANK_GROUPS} main_ballast_tanks, {MAX_COMPARTMENTS} compartments and {MAX_BALLAST_STATES} states (2 per tank group, 1 per compartment) are supported, found {groups}, {compartments} and {states}"
+                ),
+            );
+        }
+    }
+
+    /// `path` (a body x [m]) lies on the hull, xap <= x <= xap + length.
+    fn inside(&mut self, path: &str, hull: Option<(f64, f64)>) {
+        if let Some((aft, fwd)) = hull {
+            self.check(
+                path,
+                |x| (aft..=fwd).contains(&x),
+                &format!("inside the hull, xap <= x <= xap + length ({aft} <= x <= {fwd})"),
             );
         }
     }

@@ -127,6 +127,7 @@ impl Point<'_> {
             delta: s.delta,
             delta_b: s.delta_b,
             n: s.n,
+            ..Commands::default()
         };
         // Model::new seeds the sail history with the state's own vFW: quasi-steady delay.
         let model = Model::new(self.vessel, self.options, commands, &y);

@@ -91,6 +91,7 @@ fn small_step_response_agrees_with_the_full_model_and_large_one_parts() {
             delta: s.delta,
             delta_b: s.delta_b,
             n: s.n,
+            ..Commands::default()
         };
         let mut model = Model::new(&v, ModelOptions::default(), cmd, &y0);
         let mut stepper =

@@ -1,6 +1,7 @@
 //! Open-loop command schedules: commanded plane angles and rpm as step functions of time
 //! (the `--schedule` file of `subsim simulate` and the open-loop tests of thesis Ch. 6).
 
+use crate::physics::ballast::BallastAction;
 use crate::physics::dynamics::Commands;
 use crate::physics::forces::planes::{mix, unmix};
 use crate::physics::simulate::Control;
@@ -21,6 +22,9 @@ pub struct CommandChange {
     pub planes: [Option<f64>; 4],
     /// Shaft-speed command [rpm].
     pub rpm: Option<f64>,
+    /// A blow valve or a hole of the ballast opened or closed (docs/model.md Sec. 16); several
+    /// at one time are several changes at that time.
+    pub ballast: Option<BallastAction>,
 }
 
 impl CommandChange {
@@ -40,6 +44,9 @@ impl CommandChange {
         }
         if let Some(n) = self.rpm {
             c.n = n;
+        }
+        if let Some(a) = self.ballast {
+            a.apply(&mut c.ballast);
         }
     }
 }
@@ -96,6 +103,10 @@ impl Control for Schedule {
                 .apply(self.config, &mut self.current);
             self.next += 1;
         }
+    }
+
+    fn drives_ballast(&self) -> bool {
+        !self.current.ballast.is_idle() || self.steps.iter().any(|(_, c)| c.ballast.is_some())
     }
 }
 

@@ -193,6 +193,7 @@ impl Datum {
             delta: unmix(self.config, self.rudder + dr, self.stern + ds),
             delta_b: self.bow + db,
             n: self.rpm,
+            ..Commands::default()
         }
     }
 

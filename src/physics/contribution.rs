@@ -54,8 +54,19 @@ pub trait Contribution: Debug + Send + Sync {
 
     /// Adds its generalised force [X Y Z K M N] (body frame, N and N m) at time `t` to `f`, and
     /// writes the derivatives of its states into `dx` (`x`, `dx` have the length of
-    /// [`Contribution::states`]).
-    fn evaluate(&self, t: f64, s: &State, x: &[f64], f: &mut Wrench, dx: &mut [f64]);
+    /// [`Contribution::states`]). `commands` are the piecewise-constant commands of the
+    /// scheduled and event switches (a contribution driven by commands, such as the ballast's
+    /// valves and holes, reads its part of them; a control law's plane and shaft orders are not
+    /// applied to them).
+    fn evaluate(
+        &self,
+        t: f64,
+        s: &State,
+        commands: &Commands,
+        x: &[f64],
+        f: &mut Wrench,
+        dx: &mut [f64],
+    );
 
     /// Names (with unit suffix) of the trace channels it adds after the 26 of docs/model.md Sec. 12.
     fn channels(&self) -> &[String] {
@@ -64,6 +75,15 @@ pub trait Contribution: Debug + Send + Sync {
 
     /// The values of its trace channels for state `s` and its states `x`, in the units of their names.
     fn channel_values(&self, _s: &State, _x: &[f64], _out: &mut [f64]) {}
+
+    /// Whether the contribution is at rest (its states keep their initial values, it adds no
+    /// force) for as long as the commands leave it alone, as the ballast of docs/model.md Sec. 16
+    /// is with every valve closed and no hole. A run whose control never drives it
+    /// ([`Control::drives_ballast`](super::simulate::Control::drives_ballast) false) leaves such
+    /// a contribution out: no extra states, no channels, the same steps as without it.
+    fn at_rest_unless_commanded(&self) -> bool {
+        false
+    }
 }
 
 /// Commands as a continuous function of time and state, evaluated inside the right-hand side

@@ -4,6 +4,7 @@
 //!
 //! Nothing here allocates: the right-hand side runs millions of times per campaign.
 
+use super::ballast::BallastCommands;
 use super::contribution::{Contribution, ControlLaw, ExtraLayout};
 use super::forces::propulsion::{ShaftLimits, TorqueLimiter, propeller_load, propulsion, rpm_rate};
 use super::forces::vortex::{SailHistory, VortexHeaveSign, vortex};
@@ -49,6 +50,10 @@ pub struct Commands {
     pub delta_b: f64,
     /// Shaft-speed command n_c [rpm].
     pub n: f64,
+    /// Blow valves and holes of the vessel's ballast (docs/model.md Sec. 16.4-16.5); idle (every
+    /// valve closed, no hole) unless a casualty sets them.
+    #[serde(skip_serializing_if = "BallastCommands::is_idle")]
+    pub ballast: BallastCommands,
 }
 
 /// Everything the right-hand side reads besides the state: vessel, switches, commands, shaft
@@ -212,7 +217,7 @@ impl<'v> Model<'v> {
             let dx = &mut dy.as_mut_slice()[N_STATES..];
             for (i, c) in self.extra.iter().enumerate() {
                 let r = self.layout.contribution(i);
-                c.evaluate(t, &s, &x[r.clone()], &mut f, &mut dx[r]);
+                c.evaluate(t, &s, &self.commands, &x[r.clone()], &mut f, &mut dx[r]);
             }
             if let Some(law) = law {
                 let r = self.layout.law();
@@ -309,6 +314,7 @@ mod tests {
             delta: [-0.08, 0.7, 0.1, 0.12],
             delta_b: 0.05,
             n: 80.0,
+            ..Commands::default()
         }
     }
 
@@ -352,6 +358,7 @@ mod tests {
             delta: [d; 4],
             delta_b: 0.0,
             n: 49.8755731,
+            ..Commands::default()
         };
         let m = Model::new(&v, ModelOptions::default(), cmd, &y0);
         let f = m.forces(0.0, &State::from_vector(&y0)).total();

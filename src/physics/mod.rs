@@ -5,10 +5,12 @@
 //! - [`state`]: the 18 states and their flat-vector mapping;
 //! - [`coefficients`]: the prime coefficients, one field per data-set key;
 //! - [`roots`]: Brent's method;
+//! - [`ballast`]: emergency main-ballast blow and flooding (docs/model.md Sec. 16), a contribution;
 //! - [`sample`]: the 26 output channels;
 //! - [`channels`]: their table (names in file order, file units, the one SI <-> file conversion),
 //!   which the trace files, the metrics and the comparison all look channels up in.
 
+pub mod ballast;
 pub mod channels;
 pub mod coefficients;
 pub mod contribution;

@@ -8,7 +8,9 @@
 
 use nalgebra::SVector;
 
-use super::contribution::ControlLaw;
+use std::sync::Arc;
+
+use super::contribution::{Contribution, ControlLaw};
 use super::dynamics::{Commands, Model, ModelOptions};
 use super::integrator::{Counters, IntegrationError, Method, OdeSystem, SolverOptions, Stepper};
 use super::sample::{N_EXTRA_CHANNELS, Sample};
@@ -56,6 +58,13 @@ pub trait Control {
     fn law(&self) -> Option<&dyn ControlLaw> {
         None
     }
+    /// Whether the control may set [`Commands::ballast`] during the run (open a blow valve or a
+    /// hole: a casualty). When it does not, the vessel's contributions that are at rest unless
+    /// commanded (the ballast, docs/model.md Sec. 16) are left out of the run, which is then the
+    /// run of the vessel without them, bit for bit.
+    fn drives_ballast(&self) -> bool {
+        false
+    }
 }
 
 /// Commands that never change.
@@ -70,6 +79,9 @@ impl Control for Constant {
         None
     }
     fn on_switch(&mut self, _t: f64, _state: &State) {}
+    fn drives_ballast(&self) -> bool {
+        !self.0.ballast.is_idle()
+    }
 }
 
 /// Depth limits beyond which the model is not valid or the run is of no further interest.
@@ -194,7 +206,7 @@ pub fn simulate(
 ) -> RunSummary {
     let law_states = control.law().map_or(0, |l| l.states().len());
     let mut model = Model::new(vessel, setup.options, control.commands(), &setup.initial)
-        .with_extra(vessel.contributions.clone(), law_states);
+        .with_extra(active_contributions(vessel, control), law_states);
     if let Some(n) = setup.ndot_max {
         model.shaft.ndot_max = n;
     }
@@ -233,8 +245,7 @@ pub fn simulate(
 /// order of [`Sample::extra`]: the vessel's contributions', then the control law's (what
 /// [`RunSummary::channels`] reports after the run; known before it, for writers that stream).
 pub fn trace_channels(vessel: &Vessel, control: &dyn Control) -> Vec<String> {
-    let mut channels: Vec<String> = vessel
-        .contributions
+    let mut channels: Vec<String> = active_contributions(vessel, control)
         .iter()
         .flat_map(|c| c.channels().iter().cloned())
         .collect();
@@ -242,6 +253,19 @@ pub fn trace_channels(vessel: &Vessel, control: &dyn Control) -> Vec<String> {
         channels.extend(law.channels().iter().cloned());
     }
     channels
+}
+
+/// The vessel's contributions that take part in a run under `control`: all of them, except those
+/// at rest unless commanded when the control never drives the ballast
+/// ([`Contribution::at_rest_unless_commanded`], [`Control::drives_ballast`]).
+pub fn active_contributions(vessel: &Vessel, control: &dyn Control) -> Vec<Arc<dyn Contribution>> {
+    let driven = control.drives_ballast();
+    vessel
+        .contributions
+        .iter()
+        .filter(|c| driven || !c.at_rest_unless_commanded())
+        .cloned()
+        .collect()
 }
 
 /// The solver settings and initial vector of a run with extra states: the plant's, then each

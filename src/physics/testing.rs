@@ -1,6 +1,7 @@
 //! Test fixtures: the Flipper Topolino vessel and variants of it.
 #![cfg(test)]
 
+use super::ballast::{AirBank, BallastData, Compartment, TankGroup};
 use super::vessel::{
     ControlSurfaceData, HullSection, PropellerData, SternConfiguration, Vessel, VesselData,
     VortexData,
@@ -82,7 +83,47 @@ pub fn flipper_data() -> VesselData {
             delta_max: f("control_surfaces", "delta_max_deg") * deg,
             delta_rate_max: f("control_surfaces", "delta_rate_max_deg_s") * deg,
         },
+        ballast: ballast(&doc["ballast"]),
     }
+}
+
+/// The `ballast` section, if there is one.
+fn ballast(b: &Value) -> Option<BallastData> {
+    let point = |v: &Value| {
+        [
+            v["x_m"].as_f64().unwrap(),
+            v["y_m"].as_f64().unwrap_or(0.0),
+            v["z_m"].as_f64().unwrap(),
+        ]
+    };
+    let items = |key: &str| b[key].as_array().cloned().unwrap_or_default();
+    Some(BallastData {
+        sea_temperature: b.get("sea_temperature_K")?.as_f64().unwrap(),
+        tanks: items("main_ballast_tanks")
+            .iter()
+            .map(|t| TankGroup {
+                name: t["name"].as_str().unwrap().to_string(),
+                volume: t["volume_m3"].as_f64().unwrap(),
+                at: point(t),
+                air: AirBank {
+                    bottle_volume: t["air"]["bottle_volume_m3"].as_f64().unwrap(),
+                    pressure: t["air"]["pressure_Pa"].as_f64().unwrap(),
+                    temperature: t["air"]["temperature_K"].as_f64().unwrap(),
+                    valve_area: t["air"]["valve_area_m2"].as_f64().unwrap(),
+                    valve_cd: t["air"]["valve_cd"].as_f64().unwrap(),
+                },
+            })
+            .collect(),
+        compartments: items("compartments")
+            .iter()
+            .map(|c| Compartment {
+                name: c["name"].as_str().unwrap().to_string(),
+                volume: c["volume_m3"].as_f64().unwrap(),
+                at: point(c),
+                hole_cd: c["hole_cd"].as_f64().unwrap(),
+            })
+            .collect(),
+    })
 }
 
 /// Flipper Topolino, derived.

@@ -216,6 +216,7 @@ impl Equations<'_> {
             delta: s.delta,
             delta_b: s.delta_b,
             n: s.n,
+            ..Commands::default()
         };
         let model = Model::new(self.vessel, self.options, commands, &y);
         let f = model.forces(0.0, &s).total();

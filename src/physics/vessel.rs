@@ -8,6 +8,7 @@
 
 use nalgebra::{Matrix6, Vector6};
 
+use super::ballast::{Ballast, BallastData};
 use super::coefficients::Coefficients;
 
 /// Stern-plane arrangement (`control_surfaces.stern_configuration`, docs/model.md Sec. 9).
@@ -142,6 +143,9 @@ pub struct VesselData {
     pub propeller: PropellerData,
     /// Hydroplanes.
     pub control_surfaces: ControlSurfaceData,
+    /// Main-ballast tanks and floodable compartments (`ballast`, docs/model.md Sec. 16), if the
+    /// file has the section.
+    pub ballast: Option<BallastData>,
 }
 
 /// The stern-plane coefficients already multiplied by sigma (docs/model.md Sec. 9.2), so the
@@ -245,7 +249,8 @@ pub struct Vessel {
     pub a_inv: Matrix6<f64>,
     /// Force contributions beyond the Thune model that the data set carries (e.g. from an
     /// optional data-file section), with their extra states; every run of this vessel adds them
-    /// to the right-hand side ([`crate::physics::contribution`]). Empty for a Thune-only data set.
+    /// to the right-hand side ([`crate::physics::contribution`]). Empty for a Thune-only data set;
+    /// [`Vessel::new`] puts the [`Ballast`] of a `ballast` section here.
     pub contributions: Vec<std::sync::Arc<dyn crate::physics::contribution::Contribution>>,
 }
 
@@ -276,6 +281,15 @@ impl Vessel {
         let a = inertia_matrix(&data, m, i_diag, i_prod, p3, p4, p5);
         let a_inv = a.try_inverse().ok_or(DeriveError::SingularInertia)?;
         let j_ss = self_propulsion_j(&data, p2).ok_or(DeriveError::NoSelfPropulsion)?;
+        let mut contributions: Vec<std::sync::Arc<dyn crate::physics::contribution::Contribution>> =
+            Vec::new();
+        if let Some(b) = &data.ballast {
+            contributions.push(std::sync::Arc::new(Ballast::new(
+                b.clone(),
+                data.rho,
+                data.g,
+            )));
+        }
         Ok(Vessel {
             data,
             p2,
@@ -292,7 +306,7 @@ impl Vessel {
             j_ss,
             a,
             a_inv,
-            contributions: Vec::new(),
+            contributions,
         })
     }
 
