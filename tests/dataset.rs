@@ -862,3 +862,248 @@ fn load_vessel_names_the_path_and_rejects_non_utf8() {
     assert!(diagnostics[0].message.contains("not UTF-8"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+// ---------------------------------------------------------------------------------------------
+// The `ballast` section (docs/vessel-format.md Sec. 3.12)
+
+/// The block of the shipped file that describes tank group `name`.
+fn tank_block(name: &str) -> String {
+    let text = shipped_text();
+    let start = text
+        .find(&format!("  - name: {name}\n"))
+        .expect("the tank group");
+    let len = text[start..].find("}\n").unwrap() + 2;
+    text[start..start + len].to_string()
+}
+
+#[test]
+fn shipped_ballast_section_is_read_with_its_provenance() {
+    let loaded = shipped();
+    let b = loaded.vessel.data.ballast.as_ref().expect("ballast");
+    assert_eq!(b.sea_temperature, 288.15);
+    let tanks: Vec<(&str, f64, [f64; 3])> = b
+        .tanks
+        .iter()
+        .map(|t| (t.name.as_str(), t.volume, t.at))
+        .collect();
+    assert_eq!(
+        tanks,
+        [
+            ("fwd", 110.0, [24.0, 0.0, 0.5]),
+            ("aft", 110.0, [-25.0, 0.0, 0.5])
+        ]
+    );
+    let air = &b.tanks[1].air;
+    assert_eq!(
+        (
+            air.bottle_volume,
+            air.pressure,
+            air.temperature,
+            air.valve_area,
+            air.valve_cd
+        ),
+        (2.0, 25e6, 288.15, 0.0008, 0.8)
+    );
+    let rooms: Vec<(&str, f64, [f64; 3], f64)> = b
+        .compartments
+        .iter()
+        .map(|c| (c.name.as_str(), c.volume, c.at, c.hole_cd))
+        .collect();
+    assert_eq!(
+        rooms,
+        [
+            ("engine_room", 250.0, [-18.0, 0.0, 1.5], 0.6),
+            ("torpedo_room", 150.0, [20.0, 0.0, 1.5], 0.6)
+        ]
+    );
+    assert!(loaded.provenance["ballast"].starts_with("design assumption"));
+    assert_eq!(loaded.vessel.contributions.len(), 1);
+    assert_eq!(loaded.vessel.contributions[0].states().len(), 6);
+}
+
+#[test]
+fn ballast_defaults_sea_temperature_and_the_lateral_position() {
+    let text = edited_all(&[
+        ("  sea_temperature_K: 288.15\n", ""),
+        ("    x_m: 24.0\n    y_m: 0.0\n", "    x_m: 24.0\n"),
+    ]);
+    let b = parse_vessel(&text, FILE)
+        .unwrap()
+        .vessel
+        .data
+        .ballast
+        .unwrap();
+    assert_eq!(b.sea_temperature, 288.15);
+    assert_eq!(b.tanks[0].at, [24.0, 0.0, 0.5]);
+}
+
+#[test]
+fn ballast_unknown_and_missing_keys_are_located() {
+    let text = edited(
+        "    volume_m3: 110.0\n    x_m: 24.0",
+        "    volum_m3: 110.0\n    x_m: 24.0",
+    );
+    let list = errors(&text);
+    assert_eq!(list.len(), 2, "{list:#?}");
+    let line = line_of(&text, "    volum_m3: 110.0");
+    assert_diag(
+        find(&list, "ballast.main_ballast_tanks[0].volum_m3"),
+        line,
+        "ballast.main_ballast_tanks[0].volum_m3",
+        "unknown key, did you mean `volume_m3`?",
+    );
+    assert_diag(
+        find(&list, "ballast.main_ballast_tanks[0].volume_m3"),
+        line_of(&text, "  - name: fwd"),
+        "ballast.main_ballast_tanks[0].volume_m3",
+        "required key is missing",
+    );
+    let block = tank_block("aft");
+    let text = edited(
+        &block,
+        &block.replace("valve_cd: 0.8", "valve_cd: 0.8, valve_diameter_m: 0.03"),
+    );
+    assert_diag(
+        &only_error(&text),
+        line_of(&text, "valve_diameter_m"),
+        "ballast.main_ballast_tanks[1].air.valve_diameter_m",
+        "unknown key",
+    );
+    let text = edited("  main_ballast_tanks:\n", "  main_ballast_tank:\n");
+    let list = errors(&text);
+    assert_diag(
+        find(&list, "ballast.main_ballast_tank"),
+        line_of(&text, "  main_ballast_tank:"),
+        "ballast.main_ballast_tank",
+        "did you mean `main_ballast_tanks`?",
+    );
+    assert_diag(
+        find(&list, "ballast.main_ballast_tanks"),
+        line_of(&text, "ballast:"),
+        "ballast.main_ballast_tanks",
+        "required key is missing",
+    );
+}
+
+#[test]
+fn ballast_values_out_of_range_are_located() {
+    let text = edited(
+        "name: engine_room, volume_m3: 250.0",
+        "name: engine_room, volume_m3: -250.0",
+    );
+    assert_diag(
+        &only_error(&text),
+        line_of(&text, "engine_room"),
+        "ballast.compartments[0].volume_m3",
+        "must be > 0, found -250",
+    );
+    let block = tank_block("fwd");
+    let text = edited(
+        &block,
+        &block
+            .replace("valve_cd: 0.8", "valve_cd: 1.2")
+            .replace("pressure_Pa: 25000000.0", "pressure_Pa: 0"),
+    );
+    let list = errors(&text);
+    assert_eq!(list.len(), 2, "{list:#?}");
+    let line = line_of(&text, "valve_cd: 1.2");
+    assert_diag(
+        find(&list, "ballast.main_ballast_tanks[0].air.valve_cd"),
+        line,
+        "ballast.main_ballast_tanks[0].air.valve_cd",
+        "must be in (0, 1], found 1.2",
+    );
+    assert_diag(
+        find(&list, "ballast.main_ballast_tanks[0].air.pressure_Pa"),
+        line,
+        "ballast.main_ballast_tanks[0].air.pressure_Pa",
+        "must be > 0, found 0",
+    );
+    let text = edited(
+        "hole_cd: 0.6}\n  - {name: torpedo_room",
+        "hole_cd: 0}\n  - {name: torpedo_room",
+    );
+    assert_diag(
+        &only_error(&text),
+        line_of(&text, "engine_room"),
+        "ballast.compartments[0].hole_cd",
+        "must be in (0, 1], found 0",
+    );
+    let text = edited("  sea_temperature_K: 288.15", "  sea_temperature_K: -1");
+    assert_diag(
+        &only_error(&text),
+        line_of(&text, "sea_temperature_K"),
+        "ballast.sea_temperature_K",
+        "must be > 0",
+    );
+}
+
+#[test]
+fn ballast_points_must_lie_inside_the_hull() {
+    let text = edited(
+        "torpedo_room, volume_m3: 150.0, x_m: 20.0",
+        "torpedo_room, volume_m3: 150.0, x_m: 40.0",
+    );
+    assert_diag(
+        &only_error(&text),
+        line_of(&text, "torpedo_room"),
+        "ballast.compartments[1].x_m",
+        "inside the hull, xap <= x <= xap + length (-33.978 <= x <= 28.022), found 40",
+    );
+    let text = edited("    x_m: -25.0", "    x_m: -34.0");
+    assert_diag(
+        &only_error(&text),
+        line_of(&text, "x_m: -34.0"),
+        "ballast.main_ballast_tanks[1].x_m",
+        "inside the hull",
+    );
+}
+
+#[test]
+fn ballast_names_are_unique_across_tanks_and_compartments() {
+    let text = edited("{name: torpedo_room,", "{name: fwd,");
+    let d = only_error(&text);
+    assert_diag(
+        &d,
+        line_of(&text, "{name: fwd,"),
+        "ballast.compartments[1].name",
+        "must be unique across tanks and compartments, found `fwd` again",
+    );
+    assert!(
+        d.message
+            .contains(&format!("line {}", line_of(&text, "  - name: fwd"))),
+        "{d}"
+    );
+    let text = edited("{name: engine_room,", "{name: engine room,");
+    assert_diag(
+        &only_error(&text),
+        line_of(&text, "{name: engine room,"),
+        "ballast.compartments[0].name",
+        "letters, digits and `_`",
+    );
+}
+
+#[test]
+fn ballast_types_are_checked() {
+    let text = edited(
+        "pressure_Pa: 25000000.0, temperature_K: 288.15, valve_area_m2: 0.0008, valve_cd: 0.8}\n  - name: aft",
+        "pressure_Pa: '250 bar', temperature_K: 288.15, valve_area_m2: 0.0008, valve_cd: 0.8}\n  - name: aft",
+    );
+    assert_diag(
+        &only_error(&text),
+        line_of(&text, "pressure_Pa: '250 bar'"),
+        "ballast.main_ballast_tanks[0].air.pressure_Pa",
+        "expected a number",
+    );
+    let shipped = shipped_text();
+    let start = shipped.find("  compartments:\n").unwrap();
+    let end = shipped.find("\nprovenance:\n").unwrap() + 1;
+    let text = edited(&shipped[start..end], "  compartments: engine_room\n");
+    let list = errors(&text);
+    assert_diag(
+        find(&list, "ballast.compartments"),
+        line_of(&text, "compartments: engine_room"),
+        "ballast.compartments",
+        "expected a list",
+    );
+}
