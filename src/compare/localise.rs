@@ -109,13 +109,15 @@ pub fn apply(
     Ok(data)
 }
 
-/// [`apply`] followed by [`Vessel::new`].
+/// [`apply`] followed by [`Vessel::new`]; the variant keeps the vessel's contributions.
 pub fn apply_to_vessel(
     variant: &Variant,
     vessel: &Vessel,
     options: &mut ModelOptions,
 ) -> Result<Vessel, VariantError> {
-    Ok(Vessel::new(apply(variant, &vessel.data, options)?)?)
+    let mut v = Vessel::new(apply(variant, &vessel.data, options)?)?;
+    v.contributions = vessel.contributions.clone();
+    Ok(v)
 }
 
 /// Every coefficient of one equation (`'X'`, `'Y'`, `'Z'`, `'K'`, `'M'`, `'N'`): the data-set

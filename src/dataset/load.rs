@@ -154,7 +154,7 @@ fn load_text(text: &str, file: &str, sha256: String) -> Result<LoadedVessel, Dat
         ..
     } = read;
     // Rules 5 and 6 have been checked, so this cannot fail; report it properly if it does.
-    let vessel = Vessel::new(data).map_err(|e| {
+    let mut vessel = Vessel::new(data).map_err(|e| {
         let path = match e {
             DeriveError::SingularInertia => "hydrodynamics",
             DeriveError::NoSelfPropulsion => "propeller.kt",
@@ -162,6 +162,7 @@ fn load_text(text: &str, file: &str, sha256: String) -> Result<LoadedVessel, Dat
         errors.push(tree::Pos { line: 1, column: 1 }, path, e.to_string());
         invalid(std::mem::replace(&mut errors, Diagnostics::new(file)))
     })?;
+    crate::physics::ballast::attach(&mut vessel);
     Ok(LoadedVessel {
         vessel,
         warnings: warnings.into_sorted(),

@@ -8,7 +8,7 @@
 
 use nalgebra::{Matrix6, Vector6};
 
-use super::ballast::{Ballast, BallastData};
+use super::ballast::data::BallastData;
 use super::coefficients::Coefficients;
 
 /// Stern-plane arrangement (`control_surfaces.stern_configuration`, docs/model.md Sec. 9).
@@ -250,7 +250,8 @@ pub struct Vessel {
     /// Force contributions beyond the Thune model that the data set carries (e.g. from an
     /// optional data-file section), with their extra states; every run of this vessel adds them
     /// to the right-hand side ([`crate::physics::contribution`]). Empty for a Thune-only data set;
-    /// [`Vessel::new`] puts the [`Ballast`] of a `ballast` section here.
+    /// the loader puts the ballast of a `ballast` section here
+    /// ([`crate::physics::ballast::attach`]).
     pub contributions: Vec<std::sync::Arc<dyn crate::physics::contribution::Contribution>>,
 }
 
@@ -281,15 +282,6 @@ impl Vessel {
         let a = inertia_matrix(&data, m, i_diag, i_prod, p3, p4, p5);
         let a_inv = a.try_inverse().ok_or(DeriveError::SingularInertia)?;
         let j_ss = self_propulsion_j(&data, p2).ok_or(DeriveError::NoSelfPropulsion)?;
-        let mut contributions: Vec<std::sync::Arc<dyn crate::physics::contribution::Contribution>> =
-            Vec::new();
-        if let Some(b) = &data.ballast {
-            contributions.push(std::sync::Arc::new(Ballast::new(
-                b.clone(),
-                data.rho,
-                data.g,
-            )));
-        }
         Ok(Vessel {
             data,
             p2,
@@ -306,7 +298,7 @@ impl Vessel {
             j_ss,
             a,
             a_inv,
-            contributions,
+            contributions: Vec::new(),
         })
     }
 

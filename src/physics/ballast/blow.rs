@@ -18,6 +18,11 @@ pub const C_CHOKED: f64 = 0.578_703_703_703_703_7;
 /// (docs/model.md Sec. 16.4: keeps the right-hand side Lipschitz near exhaustion).
 pub const PI_LINEAR: f64 = 0.99;
 
+/// The air of the full bank, m_b0 = p_b0 V_b/(R_g T_b0) [kg] (docs/model.md Sec. 16.3).
+pub fn full_mass(air: &AirBank) -> f64 {
+    air.pressure * air.bottle_volume / (R_AIR * air.temperature)
+}
+
 /// Sea pressure p_s and its rate at a body point at depth `z` [m] moving down at `z_dot` [m/s]:
 /// p_s = p_atm + rho g max(z, 0), p_s_dot = rho g z_dot when z > 0, else 0 (docs/model.md
 /// Sec. 16.4). `rho_g` is rho g [N/m^3]. Returns (p_s [Pa], p_s_dot [Pa/s]).

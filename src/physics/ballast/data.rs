@@ -1,7 +1,6 @@
 //! The `ballast` section of a vessel file in SI units (docs/vessel-format.md Sec. 3.12): the
 //! main-ballast-tank groups with their air banks and blow valves, and the floodable compartments.
-
-use super::blow::R_AIR;
+//! Plain data: the vessel holds it (`VesselData::ballast`) without depending on the model.
 
 /// Most main-ballast-tank groups a vessel may have (the size of
 /// [`BallastCommands::blow`](super::BallastCommands::blow)).
@@ -29,13 +28,6 @@ pub struct AirBank {
     pub valve_area: f64,
     /// Valve discharge coefficient Cv [-] (`valve_cd`), in (0, 1].
     pub valve_cd: f64,
-}
-
-impl AirBank {
-    /// The air of the full bank, m_b0 = p_b0 V_b/(R_g T_b0) [kg] (docs/model.md Sec. 16.3).
-    pub fn full_mass(&self) -> f64 {
-        self.pressure * self.bottle_volume / (R_AIR * self.temperature)
-    }
 }
 
 /// One main-ballast-tank group with its own air bank and blow valve.

@@ -30,7 +30,18 @@ use super::contribution::{Contribution, ExtraState};
 use super::dynamics::Commands;
 use super::forces::Wrench;
 use super::state::State;
+use super::vessel::Vessel;
 use blow::{bank_state, sea_pressure, tank_air_mass, tank_air_rate, valve_flow};
+
+/// Adds the [`Ballast`] of the vessel's `ballast` section, if it has one, to
+/// [`Vessel::contributions`] (the loader does, after [`Vessel::new`]; so does anything that
+/// derives a variant of a loaded vessel and wants to keep its ballast).
+pub fn attach(vessel: &mut Vessel) {
+    if let Some(b) = &vessel.data.ballast {
+        let ballast = Ballast::new(b.clone(), vessel.data.rho, vessel.data.g);
+        vessel.contributions.push(std::sync::Arc::new(ballast));
+    }
+}
 
 /// Absolute tolerance of the bank air m_b [kg] (docs/model.md Sec. 16.3): the check values of
 /// Sec. 16.8 and the mass bookkeeping (bank + tank + spilled = m_b0, with m_b and V_a integrated
@@ -154,7 +165,7 @@ impl Ballast {
         }
         channels.push("weight_change_kN".to_string());
         Ballast {
-            full: data.tanks.iter().map(|t| t.air.full_mass()).collect(),
+            full: data.tanks.iter().map(|t| blow::full_mass(&t.air)).collect(),
             data,
             rho_g: rho * g,
             g,
