@@ -8,6 +8,7 @@
 
 use nalgebra::{Matrix6, Vector6};
 
+use super::ballast::data::BallastData;
 use super::coefficients::Coefficients;
 
 /// Stern-plane arrangement (`control_surfaces.stern_configuration`, docs/model.md Sec. 9).
@@ -142,6 +143,9 @@ pub struct VesselData {
     pub propeller: PropellerData,
     /// Hydroplanes.
     pub control_surfaces: ControlSurfaceData,
+    /// Main-ballast tanks and floodable compartments (`ballast`, docs/model.md Sec. 16), if the
+    /// file has the section.
+    pub ballast: Option<BallastData>,
 }
 
 /// The stern-plane coefficients already multiplied by sigma (docs/model.md Sec. 9.2), so the
@@ -245,7 +249,9 @@ pub struct Vessel {
     pub a_inv: Matrix6<f64>,
     /// Force contributions beyond the Thune model that the data set carries (e.g. from an
     /// optional data-file section), with their extra states; every run of this vessel adds them
-    /// to the right-hand side ([`crate::physics::contribution`]). Empty for a Thune-only data set.
+    /// to the right-hand side ([`crate::physics::contribution`]). Empty for a Thune-only data set;
+    /// the loader puts the ballast of a `ballast` section here
+    /// ([`crate::physics::ballast::attach`]).
     pub contributions: Vec<std::sync::Arc<dyn crate::physics::contribution::Contribution>>,
 }
 
