@@ -5,6 +5,7 @@
 use std::collections::BTreeSet;
 use std::fmt;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -15,7 +16,7 @@ use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
 use super::spec::{CampaignSpec, DefaultsSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode};
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
-use crate::manoeuvre::{Manoeuvre, ManoeuvreError, RunSettings};
+use crate::manoeuvre::{Manoeuvre, ManoeuvreError, PreparedRun, RunSettings};
 use crate::physics::dynamics::ModelOptions;
 use crate::physics::integrator::{Method, SolverOptions};
 use crate::physics::solver;
@@ -140,6 +141,24 @@ pub struct Campaign {
     pub cases: Vec<Case>,
     /// Which cases write their traces (`traces:`, default all).
     pub traces: TraceMode,
+    /// The run of each case (by index) as validation prepared it, until the case takes it.
+    prepared: Vec<Mutex<Option<PreparedRun>>>,
+}
+
+impl Campaign {
+    /// The prepared run of `case`: the one validation made (each case is prepared once, when
+    /// the campaign is checked), handed over on the case's first run; a case run again (a
+    /// test, the thesis table after a run) is prepared anew.
+    pub fn prepared(&self, case: &Case) -> Result<PreparedRun, ManoeuvreError> {
+        let validated = self
+            .prepared
+            .get(case.index)
+            .and_then(|slot| slot.lock().ok()?.take());
+        match validated {
+            Some(p) => Ok(p),
+            None => case.spec.prepare(&self.vessel.vessel, &case.run_settings()),
+        }
+    }
 }
 
 /// Default duration when neither the campaign nor the manoeuvre gives one [s].
@@ -253,6 +272,8 @@ fn plan(
 
     let mut manoeuvres = Vec::new();
     let mut cases: Vec<Case> = Vec::new();
+    // The run of each case, prepared once here; the runner takes it (`Campaign::prepared`).
+    let mut prepared = Vec::new();
     let mut names = BTreeSet::new();
     let mut requirement_ids = BTreeSet::new();
     let mut case_ids = BTreeSet::new();
@@ -326,14 +347,18 @@ fn plan(
             ) else {
                 continue;
             };
-            if let Some(v) = &vessel
-                && let Err(err) = case.spec.prepare(&v.vessel, &case.run_settings())
-            {
-                p.at(
-                    &entry.referenced,
-                    format!("{at} case `{}`", case.id),
-                    err.to_string(),
-                );
+            if let Some(v) = &vessel {
+                match case.spec.prepare(&v.vessel, &case.run_settings()) {
+                    Ok(run) => prepared.push(Mutex::new(Some(run))),
+                    Err(err) => {
+                        prepared.push(Mutex::new(None));
+                        p.at(
+                            &entry.referenced,
+                            format!("{at} case `{}`", case.id),
+                            err.to_string(),
+                        );
+                    }
+                }
             }
             if !case_ids.insert(case.id.clone()) {
                 p.at(
@@ -374,6 +399,7 @@ fn plan(
             manoeuvres,
             cases,
             traces: spec.traces.unwrap_or_default(),
+            prepared,
         }),
         _ => Err(CampaignError::Invalid(list)),
     }
@@ -666,5 +692,32 @@ fn fmt_num(x: f64) -> String {
         format!("{}", x as i64)
     } else {
         format!("{x}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn taken(c: &Campaign) -> Vec<bool> {
+        c.prepared
+            .iter()
+            .map(|slot| slot.lock().expect("slot").is_none())
+            .collect()
+    }
+
+    #[test]
+    fn validation_prepares_each_case_once_and_its_run_takes_that_preparation() {
+        let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/thesis.yaml");
+        let campaign = load_campaign(&file).expect("the thesis campaign");
+        assert_eq!(campaign.prepared.len(), campaign.cases.len());
+        assert!(taken(&campaign).iter().all(|t| !t), "every case prepared");
+        let case = &campaign.cases[1];
+        super::super::runner::run_in_memory(&campaign, case).expect("runs");
+        let after = taken(&campaign);
+        assert!(after[1], "the run took the validation's preparation");
+        assert_eq!(after.iter().filter(|t| **t).count(), 1, "{after:?}");
+        // A second run of the same case prepares anew.
+        super::super::runner::run_in_memory(&campaign, case).expect("runs again");
     }
 }

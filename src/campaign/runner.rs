@@ -1,19 +1,26 @@
-//! Runs the planned cases in parallel (rayon) and returns their results in case order, whatever
-//! the number of threads: every case is computed by one thread from its own inputs only, so the
-//! results are bit-identical for any `--jobs`.
+//! Runs the planned cases on `jobs` threads and hands their results over in case order,
+//! whatever the number of threads: every case is computed by one thread from its own inputs
+//! only, so the results are bit-identical for any `--jobs`.
 //!
-//! Each case keeps its samples in memory while it runs (the metrics need them), is judged, and
+//! The threads take the cases in order from one counter, so the cases in flight are neighbours
+//! and a finished case waits only for the few before it: [`run_cases_in_order`] holds at most a
+//! handful of finished cases, not the whole campaign, which lets the caller stream results.json
+//! and junit.xml while the cases run (memory flat in the number of cases).
+//!
+//! Each case takes the run its validation prepared ([`Campaign::prepared`]: a case is prepared
+//! once), keeps its samples in memory while it runs (the metrics need them), is judged, and
 //! then writes `cases/<id>/trace.csv` and `trace.mcap` (atomic files) if the campaign's
 //! [`TraceMode`] keeps its trace: deciding after the verdicts costs nothing for `--traces failed`
 //! (no temporary trace files to delete), and the write time is measured apart from the physics.
 //! What outlives the case is its [`CaseResult`]: the [`CaseRecord`], the wall time and the
 //! stage times.
 
+use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use rayon::prelude::*;
 use serde_json::{Map, Value};
 
 pub use super::case_result::{CaseResult, StageTimes};
@@ -30,10 +37,11 @@ use crate::metrics::Metrics;
 use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError};
 use crate::physics::integrator::Counters;
 use crate::physics::sample::Sample;
-use crate::physics::simulate::{Outcome, simulate};
+use crate::physics::simulate::Outcome;
 
 /// Runs `cases` (a subset of `campaign.cases`, e.g. one shard) on `jobs` threads, writing case
-/// folders under `out/cases/`; `progress` is called once per finished case (any order).
+/// folders under `out/cases/`, and returns their results in the order of `cases`; `progress` is
+/// called once per finished case (any order).
 pub fn run_cases(
     campaign: &Campaign,
     cases: &[&Case],
@@ -41,25 +49,68 @@ pub fn run_cases(
     jobs: usize,
     progress: &(dyn Fn(usize, usize, &CaseResult) + Sync),
 ) -> Vec<CaseResult> {
-    let done = AtomicUsize::new(0);
+    let mut results = Vec::with_capacity(cases.len());
+    run_cases_in_order(campaign, cases, out, jobs, progress, &|r| r, &mut |r| {
+        results.push(r)
+    });
+    results
+}
+
+/// Runs `cases` like [`run_cases`], but hands each result on instead of collecting them: `map`
+/// runs on the case's thread as soon as the case is done (e.g. to serialize its record), and
+/// `each` receives what `map` made, once per case, in the order of `cases` (on whichever thread
+/// completes the sequence, one call at a time).
+pub fn run_cases_in_order<T: Send>(
+    campaign: &Campaign,
+    cases: &[&Case],
+    out: &Path,
+    jobs: usize,
+    progress: &(dyn Fn(usize, usize, &CaseResult) + Sync),
+    map: &(dyn Fn(CaseResult) -> T + Sync),
+    each: &mut (dyn FnMut(T) + Send),
+) {
+    struct InOrder<'e, T> {
+        next: usize,
+        waiting: BTreeMap<usize, T>,
+        each: &'e mut (dyn FnMut(T) + Send),
+    }
     let total = cases.len();
+    let taken = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let order = Mutex::new(InOrder {
+        next: 0,
+        waiting: BTreeMap::new(),
+        each,
+    });
     let work = || {
-        cases
-            .par_iter()
-            .map(|case| {
-                let r = run_case(campaign, case, out);
-                let k = done.fetch_add(1, Ordering::SeqCst) + 1;
-                progress(k, total, &r);
-                r
-            })
-            .collect::<Vec<_>>()
+        loop {
+            let i = taken.fetch_add(1, Ordering::SeqCst);
+            let Some(case) = cases.get(i) else { break };
+            let r = run_case(campaign, case, out);
+            let k = done.fetch_add(1, Ordering::SeqCst) + 1;
+            progress(k, total, &r);
+            let item = map(r);
+            let mut o = order.lock().unwrap_or_else(|e| e.into_inner());
+            o.waiting.insert(i, item);
+            loop {
+                let next = o.next;
+                let Some(item) = o.waiting.remove(&next) else {
+                    break;
+                };
+                (o.each)(item);
+                o.next += 1;
+            }
+        }
     };
-    match rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-    {
-        Ok(pool) => pool.install(work),
-        Err(_) => work(),
+    let threads = jobs.clamp(1, total.max(1));
+    if threads == 1 {
+        work();
+    } else {
+        std::thread::scope(|s| {
+            for _ in 0..threads {
+                s.spawn(work);
+            }
+        });
     }
 }
 
@@ -92,7 +143,7 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
         wall_s: t0.elapsed().as_secs_f64(),
         stages,
     };
-    let prepared = match case.spec.prepare(vessel, &case.run_settings()) {
+    let prepared = match campaign.prepared(case) {
         Ok(p) => p,
         Err(e) => {
             result.outcome = CaseOutcome::Error {
@@ -102,36 +153,34 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
             return done(result, stages);
         }
     };
-    result.trim = prepared
+    let dir = out.join("cases").join(&case.id);
+    let mut samples: Vec<Sample> =
+        Vec::with_capacity(((case.duration_s / case.sample_s) as usize).min(1 << 16) + 2);
+    let t_simulate = Instant::now();
+    let ran = prepared.run(vessel, &mut |s| samples.push(*s));
+    stages.simulate_s = t_simulate.elapsed().as_secs_f64();
+    let summary = ran.summary;
+    result.trim = ran
         .trim
         .as_ref()
         .and_then(|t| match serde_json::to_value(t) {
             Ok(Value::Object(m)) => Some(m),
             _ => None,
         });
-    result.autopilot = prepared
+    result.autopilot = ran
         .autopilot
         .as_ref()
         .and_then(|a| serde_json::to_value(a).ok());
-    let dir = out.join("cases").join(&case.id);
-    let mut samples: Vec<Sample> =
-        Vec::with_capacity(((case.duration_s / case.sample_s) as usize).min(1 << 16) + 2);
-    let t_simulate = Instant::now();
-    let mut control = prepared.control;
-    let summary = simulate(vessel, &prepared.setup, control.as_mut(), &mut |s| {
-        samples.push(*s)
-    });
-    stages.simulate_s = t_simulate.elapsed().as_secs_f64();
     let t_metrics = Instant::now();
     result.counters = summary.counters;
-    result.metrics = case_metrics(vessel.length(), &prepared.metric_hints, &samples, &summary);
+    result.metrics = case_metrics(vessel.length(), &ran.metric_hints, &samples, &summary);
     let errored = matches!(summary.outcome, Outcome::Diverged { .. });
     if let Some(r) = &plan.reference {
         let (comparison, localisation) = verify(
             campaign,
             case,
             r,
-            &prepared.metric_hints,
+            &ran.metric_hints,
             &samples,
             &summary,
             &result.metrics,
@@ -263,14 +312,12 @@ fn verify(
             let mut settings = case.run_settings();
             let v = apply_to_vessel(variant, vessel, &mut settings.options)
                 .map_err(|e| e.to_string())?;
-            let prepared = case
-                .spec
-                .prepare(&v, &settings)
-                .map_err(|e| e.to_string())?;
             let mut out = Vec::new();
-            let mut control = prepared.control;
-            let s = simulate(&v, &prepared.setup, control.as_mut(), &mut |x| out.push(*x));
-            match s.outcome {
+            let ran = case
+                .spec
+                .prepare_and_run(&v, &settings, &mut |x| out.push(*x))
+                .map_err(|e| e.to_string())?;
+            match ran.summary.outcome {
                 Outcome::Diverged { t, reason } => Err(format!("diverged at t = {t} s: {reason}")),
                 _ => Ok(out),
             }
@@ -301,17 +348,12 @@ pub struct InMemoryRun {
 /// Runs one case without writing anything (for comparisons, the thesis table and tests).
 pub fn run_in_memory(campaign: &Campaign, case: &Case) -> Result<InMemoryRun, String> {
     let vessel = &campaign.vessel.vessel;
-    let prepared = case
-        .spec
-        .prepare(vessel, &case.run_settings())
-        .map_err(|e| e.to_string())?;
+    let prepared = campaign.prepared(case).map_err(|e| e.to_string())?;
     let mut samples =
         Vec::with_capacity(((case.duration_s / case.sample_s) as usize).min(1 << 16) + 2);
-    let mut control = prepared.control;
-    let summary = simulate(vessel, &prepared.setup, control.as_mut(), &mut |s| {
-        samples.push(*s)
-    });
-    let metrics = case_metrics(vessel.length(), &prepared.metric_hints, &samples, &summary);
+    let ran = prepared.run(vessel, &mut |s| samples.push(*s));
+    let summary = ran.summary;
+    let metrics = case_metrics(vessel.length(), &ran.metric_hints, &samples, &summary);
     Ok(InMemoryRun {
         samples,
         summary,

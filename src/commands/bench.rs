@@ -105,12 +105,10 @@ pub fn bench_turning_circle_depth_hold(
     let settings = RunSettings::new(400.0);
     let mut trajectory = Vec::with_capacity(801);
     let mut once = || -> Result<(f64, RunSummary), crate::manoeuvre::ManoeuvreError> {
-        let mut p = m.prepare(vessel, &settings)?;
+        let p = m.prepare(vessel, &settings)?;
         trajectory.clear();
         let t0 = Instant::now();
-        let s = simulate(vessel, &p.setup, p.control.as_mut(), &mut |x| {
-            trajectory.push(*x)
-        });
+        let s = p.run(vessel, &mut |x| trajectory.push(*x)).summary;
         Ok((t0.elapsed().as_secs_f64() * 1e3, s))
     };
     let (_, summary) = once()?;

@@ -10,15 +10,15 @@ use crate::campaign::evaluate::case_metrics;
 use crate::dataset::{LoadedVessel, load_vessel};
 use crate::manoeuvre::schedule::{CommandChange, Schedule};
 use crate::manoeuvre::start::{KNOT, straight_and_level};
-use crate::manoeuvre::{Kind, Manoeuvre, MetricHints, RunSettings, StepResponse};
+use crate::manoeuvre::{
+    FinishedRun, Kind, Manoeuvre, MetricHints, PreparedRun, RunSettings, StepResponse,
+};
 use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError, write_json_atomic};
 use crate::physics::dynamics::{Commands, ModelOptions};
 use crate::physics::integrator::Counters;
 use crate::physics::integrator::{Method, SolverOptions};
 use crate::physics::sample::Sample;
-use crate::physics::simulate::{
-    Control, Outcome, RunSetup, SwitchRecord, ValidityLimits, simulate,
-};
+use crate::physics::simulate::{Outcome, RunSetup, SwitchRecord, ValidityLimits};
 use crate::physics::solver;
 use crate::physics::state::N_STATES;
 use crate::physics::vessel::Vessel;
@@ -230,9 +230,9 @@ fn manoeuvre_pairs(opts: &SimulateOptions) -> Result<Vec<(String, String)>, Comm
 
 /// The setup, control and metric hints of the run the options describe.
 struct Planned {
-    setup: RunSetup,
-    control: Box<dyn Control + Send>,
-    hints: MetricHints,
+    /// Setup, control and metric hints (a manoeuvre's as it prepared them, or the open-loop
+    /// run's), run through [`PreparedRun::run`] like every case.
+    run: PreparedRun,
     trim: Option<serde_json::Value>,
     manoeuvre: Option<serde_json::Value>,
 }
@@ -302,10 +302,8 @@ fn plan_manoeuvre(
         .prepare(vessel, &settings)
         .map_err(|e| input(e.to_string()))?;
     Ok(Planned {
-        setup: p.setup,
-        control: p.control,
-        hints: p.metric_hints,
         trim: p.trim.as_ref().and_then(|t| serde_json::to_value(t).ok()),
+        run: p,
         manoeuvre: serde_json::to_value(&m).ok(),
     })
 }
@@ -407,18 +405,22 @@ fn plan_open_loop(
         ..MetricHints::new(StepResponse::KIND, StepResponse::METRIC_FAMILY)
     };
     Ok(Planned {
-        setup: RunSetup {
-            initial,
-            duration: opts.duration_s,
-            sample_interval: opts.sample_s,
-            options: model_options(opts),
-            solver: solver_options(opts)?,
-            ndot_max: opts.max_rpm_rate,
-            q_max,
-            limits: ValidityLimits::default(),
+        run: PreparedRun {
+            setup: RunSetup {
+                initial,
+                duration: opts.duration_s,
+                sample_interval: opts.sample_s,
+                options: model_options(opts),
+                solver: solver_options(opts)?,
+                ndot_max: opts.max_rpm_rate,
+                q_max,
+                limits: ValidityLimits::default(),
+            },
+            control: Box::new(control),
+            trim: None,
+            metric_hints: hints,
+            autopilot: None,
         },
-        control: Box::new(control),
-        hints,
         trim: None,
         manoeuvre: None,
     })
@@ -447,16 +449,14 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
         None => Vec::new(),
     };
     let Planned {
-        setup,
-        mut control,
-        hints,
+        run,
         trim,
         manoeuvre,
     } = match &opts.manoeuvre {
         Some(kind) => plan_manoeuvre(opts, kind, &vessel)?,
         None => plan_open_loop(opts, &vessel, &schedule)?,
     };
-    let n0 = setup.initial[17];
+    let n0 = run.setup.initial[17];
 
     std::fs::create_dir_all(&opts.out).map_err(|e| {
         CommandError::Output(OutputError::Io {
@@ -465,12 +465,12 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
             source: e,
         })
     })?;
-    let channels = crate::physics::simulate::trace_channels(&vessel, control.as_ref());
+    let channels = run.channels(&vessel);
     let mut csv = CsvTraceWriter::create_with_channels(opts.out.join("trace.csv"), &channels)?;
     let mut mcap = McapTraceWriter::create_with_channels(opts.out.join("trace.mcap"), &channels)?;
     let mut write_error: Option<OutputError> = None;
     let mut samples: Vec<Sample> = Vec::new();
-    let summary = simulate(&vessel, &setup, control.as_mut(), &mut |s| {
+    let ran = run.run(&vessel, &mut |s| {
         samples.push(*s);
         if write_error.is_none() {
             let r = csv.write_sample(s).and_then(|_| mcap.write_sample(s));
@@ -484,6 +484,12 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
     }
     csv.commit()?;
     mcap.commit()?;
+    let FinishedRun {
+        summary,
+        setup,
+        metric_hints: hints,
+        ..
+    } = ran;
 
     let solver_record = match setup.solver.method {
         crate::physics::integrator::Method::Adaptive {

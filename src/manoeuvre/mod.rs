@@ -83,7 +83,9 @@ pub use error::{ManoeuvreError, TrimFailure};
 pub use hydroplane_failure::HydroplaneFailure;
 pub use meander::Meander;
 pub use neutral_level_flight::NeutralLevelFlight;
-pub use prepare::{KindSeed, MAX_SAMPLES, MetricHints, Plane, PreparedRun, RunSettings};
+pub use prepare::{
+    FinishedRun, KindSeed, MAX_SAMPLES, MetricHints, Plane, PreparedRun, RunSettings,
+};
 pub use pull_out::PullOut;
 pub use registry::{FigureFamily, Key, KeyDefault, Kind, KindInfo, MetricFamily};
 pub use start::{StartConditions, StartTrim};

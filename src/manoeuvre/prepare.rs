@@ -14,7 +14,8 @@ use super::trim::NeutralTrim;
 use crate::autopilot::{AutopilotRecord, ControlSpec, Modes, Order, Orders, StartPoint, Steered};
 use crate::physics::dynamics::ModelOptions;
 use crate::physics::integrator::SolverOptions;
-use crate::physics::simulate::{Control, RunSetup};
+use crate::physics::sample::Sample;
+use crate::physics::simulate::{Control, RunSetup, RunSummary, simulate, trace_channels};
 use crate::physics::solver::default_solver;
 use crate::physics::state::N_STATES;
 use crate::physics::vessel::Vessel;
@@ -323,6 +324,63 @@ pub struct PreparedRun {
     pub metric_hints: MetricHints,
     /// The autopilot the run steers with (its orders and gains), when `control` is on.
     pub autopilot: Option<AutopilotRecord>,
+}
+
+/// What a prepared run leaves once it has run: the run's summary and what the metrics and the
+/// records need of its preparation.
+#[derive(Debug)]
+pub struct FinishedRun {
+    /// Outcome, counters, switches and the extra channels' names.
+    pub summary: RunSummary,
+    /// The setup the run integrated.
+    pub setup: RunSetup,
+    /// The neutral level flight the run started from, when it did.
+    pub trim: Option<NeutralTrim>,
+    /// What the metrics need to know about the manoeuvre.
+    pub metric_hints: MetricHints,
+    /// The autopilot the run steered with, when `control` is on.
+    pub autopilot: Option<AutopilotRecord>,
+}
+
+impl PreparedRun {
+    /// The names of the extra trace channels the run will write (contributions and control law).
+    pub fn channels(&self, vessel: &Vessel) -> Vec<String> {
+        trace_channels(vessel, self.control.as_ref())
+    }
+
+    /// Runs the prepared case on `vessel` (the one it was prepared for), handing every sample to
+    /// `sink` in time order: the one run path of `subsim run`, `subsim simulate`, localisation
+    /// (its baseline and variant runs) and the benchmarks.
+    pub fn run(self, vessel: &Vessel, sink: &mut dyn FnMut(&Sample)) -> FinishedRun {
+        let PreparedRun {
+            setup,
+            mut control,
+            trim,
+            metric_hints,
+            autopilot,
+        } = self;
+        let summary = simulate(vessel, &setup, control.as_mut(), sink);
+        FinishedRun {
+            summary,
+            setup,
+            trim,
+            metric_hints,
+            autopilot,
+        }
+    }
+}
+
+impl Manoeuvre {
+    /// Prepares the manoeuvre on `vessel` and runs it ([`Manoeuvre::prepare`], then
+    /// [`PreparedRun::run`]), for a caller that has not prepared it already.
+    pub fn prepare_and_run(
+        &self,
+        vessel: &Vessel,
+        run: &RunSettings,
+        sink: &mut dyn FnMut(&Sample),
+    ) -> Result<FinishedRun, ManoeuvreError> {
+        Ok(self.prepare(vessel, run)?.run(vessel, sink))
+    }
 }
 
 impl std::fmt::Debug for PreparedRun {

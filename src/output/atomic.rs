@@ -1,9 +1,9 @@
 //! Atomic file replacement: write to a temporary file in the target directory, rename on commit.
 //!
 //! The temporary name is `<file name>.tmp-<pid>-<seq>`: the pid keeps concurrent processes apart,
-//! the per-process sequence number keeps two writers of one process apart (e.g. two rayon tasks
-//! mis-configured to the same output path each produce a complete file; the last rename wins
-//! instead of both interleaving into one temporary file). Being in the same directory makes the
+//! the per-process sequence number keeps two writers of one process apart (e.g. two worker
+//! threads mis-configured to the same output path each produce a complete file; the last rename
+//! wins instead of both interleaving into one temporary file). Being in the same directory makes the
 //! rename atomic on POSIX file systems.
 
 use std::fs::File;
