@@ -24,7 +24,7 @@ use std::fmt::Write as _;
 use serde_json::Value;
 
 use super::limit::{Unit, format_number};
-use super::record::CaseStatus;
+use super::record::{CaseRecord, CaseStatus};
 use super::requirement::{Severity, Status, Verdict};
 use super::results::Results;
 use crate::output::junit::{JunitCase, JunitOutcome, JunitReport, JunitSuite};
@@ -41,65 +41,68 @@ pub fn junit_report(results: &Results) -> JunitReport {
         });
     }
     for c in &results.cases {
-        let (id, m) = (c.id.as_str(), c.manoeuvre.as_str());
-        let errored = c.status() == CaseStatus::Error;
-        let outcome_text = c.outcome.describe();
-        if c.verdicts.is_empty() {
-            let outcome = if errored {
-                JunitOutcome::Error {
-                    message: outcome_text.clone(),
-                }
-            } else {
-                JunitOutcome::Passed
-            };
-            report.push(
-                m,
-                JunitCase {
-                    name: format!("{id}: run"),
-                    classname: m.to_string(),
-                    time_s: 0.0,
-                    outcome,
-                    system_out: Some(outcome_text.clone()),
-                },
-            );
-        }
-        if let Some(cmp) = &c.comparison {
-            let file = cmp["reference_file"].as_str().unwrap_or("");
-            let name = format!("{id}: reference {file}");
-            let text = comparison_text(cmp);
-            let outcome = if errored {
-                JunitOutcome::Error {
-                    message: outcome_text.clone(),
-                }
-            } else if cmp["pass"] == true {
-                JunitOutcome::Passed
-            } else {
-                JunitOutcome::Failed {
-                    message: format!("does not match {file}"),
-                    text: text.clone(),
-                }
-            };
-            report.push(
-                m,
-                JunitCase {
-                    name,
-                    classname: m.to_string(),
-                    time_s: 0.0,
-                    outcome,
-                    system_out: Some(text),
-                },
-            );
-        }
-        for v in &c.verdicts {
-            let case = if errored {
-                JunitCase::errored(id, m, &v.id, &outcome_text, 0.0)
-            } else {
-                verdict_case(id, m, v, 0.0)
-            };
-            report.push(m, case);
+        for case in case_tests(c) {
+            report.push(&c.manoeuvre, case);
         }
     }
     report
+}
+
+/// The test cases of one case record, in the order junit.xml lists them (all in the suite of
+/// its manoeuvre): `run` (no requirement), the reference comparison, then one per verdict.
+pub fn case_tests(c: &CaseRecord) -> Vec<JunitCase> {
+    let mut tests = Vec::new();
+    let (id, m) = (c.id.as_str(), c.manoeuvre.as_str());
+    let errored = c.status() == CaseStatus::Error;
+    let outcome_text = c.outcome.describe();
+    if c.verdicts.is_empty() {
+        let outcome = if errored {
+            JunitOutcome::Error {
+                message: outcome_text.clone(),
+            }
+        } else {
+            JunitOutcome::Passed
+        };
+        tests.push(JunitCase {
+            name: format!("{id}: run"),
+            classname: m.to_string(),
+            time_s: 0.0,
+            outcome,
+            system_out: Some(outcome_text.clone()),
+        });
+    }
+    if let Some(cmp) = &c.comparison {
+        let file = cmp["reference_file"].as_str().unwrap_or("");
+        let name = format!("{id}: reference {file}");
+        let text = comparison_text(cmp);
+        let outcome = if errored {
+            JunitOutcome::Error {
+                message: outcome_text.clone(),
+            }
+        } else if cmp["pass"] == true {
+            JunitOutcome::Passed
+        } else {
+            JunitOutcome::Failed {
+                message: format!("does not match {file}"),
+                text: text.clone(),
+            }
+        };
+        tests.push(JunitCase {
+            name,
+            classname: m.to_string(),
+            time_s: 0.0,
+            outcome,
+            system_out: Some(text),
+        });
+    }
+    for v in &c.verdicts {
+        tests.push(if errored {
+            JunitCase::errored(id, m, &v.id, &outcome_text, 0.0)
+        } else {
+            verdict_case(id, m, v, 0.0)
+        });
+    }
+    tests
 }
 
 /// One line per compared channel and metric.

@@ -204,21 +204,28 @@ impl Totals {
 pub fn totals<'a>(cases: impl IntoIterator<Item = &'a CaseRecord>) -> Totals {
     let mut t = Totals::default();
     for c in cases {
-        t.cases += 1;
+        t.add(c);
+    }
+    t
+}
+
+impl Totals {
+    /// Counts one more case.
+    pub fn add(&mut self, c: &CaseRecord) {
+        self.cases += 1;
         match c.status() {
-            CaseStatus::Error => t.errors += 1,
-            CaseStatus::Fail => t.fail += 1,
-            CaseStatus::Pass => t.pass += 1,
+            CaseStatus::Error => self.errors += 1,
+            CaseStatus::Fail => self.fail += 1,
+            CaseStatus::Pass => self.pass += 1,
         }
         for v in &c.verdicts {
             match v.status {
-                Status::Fail => t.verdicts_failed += 1,
-                Status::NotReached => t.verdicts_not_reached += 1,
+                Status::Fail => self.verdicts_failed += 1,
+                Status::NotReached => self.verdicts_not_reached += 1,
                 Status::Pass | Status::InvalidLimit => {}
             }
         }
     }
-    t
 }
 
 /// A number for people: 4 significant digits, trailing zeros dropped, exponent form outside

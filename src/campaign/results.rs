@@ -191,6 +191,17 @@ impl Results {
     pub fn new(campaign: &Campaign, results: &[CaseResult], shard: Option<String>) -> Results {
         let cases: Vec<CaseRecord> = results.iter().map(|r| r.record.clone()).collect();
         Results {
+            totals: totals(&cases),
+            cases,
+            ..Results::head(campaign, shard, Totals::default())
+        }
+    }
+
+    /// Everything of the record of a run of `campaign` but its cases (`cases` empty), with the
+    /// totals `totals` of those cases: what [`super::files::RunFiles`] writes around the case
+    /// records it streamed.
+    pub fn head(campaign: &Campaign, shard: Option<String>, totals: Totals) -> Results {
+        Results {
             subsim_version: env!("CARGO_PKG_VERSION").to_string(),
             campaign: campaign.name.clone(),
             campaign_file: campaign.file.display().to_string(),
@@ -201,11 +212,31 @@ impl Results {
             vessel_summary: Some(VesselSummary::of(&campaign.vessel.vessel)),
             total_cases: campaign.cases.len(),
             shard,
-            totals: totals(&cases),
+            totals,
             analytic: serde_json::to_value(crate::metrics::analytic(&campaign.vessel.vessel))
                 .unwrap_or_default(),
             manoeuvres: campaign.manoeuvres.iter().map(|m| m.name.clone()).collect(),
-            cases,
+            cases: Vec::new(),
+        }
+    }
+
+    /// A copy of everything but the cases (`cases` empty).
+    pub fn clone_head(&self) -> Results {
+        Results {
+            subsim_version: self.subsim_version.clone(),
+            campaign: self.campaign.clone(),
+            campaign_file: self.campaign_file.clone(),
+            campaign_sha256: self.campaign_sha256.clone(),
+            vessel: self.vessel.clone(),
+            vessel_file: self.vessel_file.clone(),
+            vessel_sha256: self.vessel_sha256.clone(),
+            vessel_summary: self.vessel_summary.clone(),
+            total_cases: self.total_cases,
+            shard: self.shard.clone(),
+            totals: self.totals,
+            analytic: self.analytic.clone(),
+            manoeuvres: self.manoeuvres.clone(),
+            cases: Vec::new(),
         }
     }
 
@@ -221,21 +252,28 @@ impl Results {
 
     /// Reads a `results.json`.
     pub fn read(path: &Path) -> Result<Results, ResultsError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ResultsError::Io {
+        let file = std::fs::File::open(path).map_err(|source| ResultsError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        Results::parse(path, &text)
+        // Read through a buffer rather than into one string: the text of a large sweep would
+        // sit in memory beside its records.
+        let de = &mut serde_json::Deserializer::from_reader(std::io::BufReader::new(file));
+        serde_path_to_error::deserialize(de).map_err(|e| shape(path, &e))
     }
 
     /// Parses the text of a `results.json`; `path` names it in errors.
     pub fn parse(path: &Path, text: &str) -> Result<Results, ResultsError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(de).map_err(|e| ResultsError::Shape {
-            path: path.to_path_buf(),
-            at: e.path().to_string(),
-            message: e.inner().to_string(),
-        })
+        serde_path_to_error::deserialize(de).map_err(|e| shape(path, &e))
+    }
+}
+
+fn shape(path: &Path, e: &serde_path_to_error::Error<serde_json::Error>) -> ResultsError {
+    ResultsError::Shape {
+        path: path.to_path_buf(),
+        at: e.path().to_string(),
+        message: e.inner().to_string(),
     }
 }
 

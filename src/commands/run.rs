@@ -7,11 +7,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::CommandError;
-use crate::campaign::files::write_all;
+use crate::campaign::files::{CaseFiles, RunFiles, write_all};
 use crate::campaign::plan::{Campaign, Case, load_campaign};
-use crate::campaign::record::{CaseRecord, CaseStatus};
-use crate::campaign::results::{CaseTiming, Results, Timings};
-use crate::campaign::runner::{CaseResult, run_cases};
+use crate::campaign::record::{CaseRecord, Totals};
+use crate::campaign::results::{Results, Timings};
+use crate::campaign::runner::{CaseResult, run_cases_in_order};
 use crate::campaign::spec::TraceMode;
 use crate::output::OutputError;
 
@@ -162,26 +162,42 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
             );
         }
     };
-    let results = run_cases(&campaign, &cases, &out, jobs, &progress);
+    // The cases' records, test cases and timings stream to spill files in the output folder
+    // as the cases finish (in case order); only the totals stay in memory.
+    let mut files = RunFiles::new(&out, &campaign.name, &manoeuvre_names(&campaign))?;
+    let mut failed: Option<OutputError> = None;
+    run_cases_in_order(
+        &campaign,
+        &cases,
+        &out,
+        jobs,
+        &progress,
+        &|r| CaseFiles::of(&r),
+        &mut |c| {
+            if failed.is_none()
+                && let Err(e) = c.and_then(|c| files.push(&c))
+            {
+                failed = Some(e);
+            }
+        },
+    );
+    if let Some(e) = failed {
+        return Err(e.into());
+    }
     let shard_text = shard.map(|(k, n)| format!("{k}/{n}"));
-    let record = Results::new(&campaign, &results, shard_text);
+    let totals = files.totals();
+    files.write_results(&Results::head(&campaign, shard_text, totals))?;
     let mut timings = Timings {
         wall_s: t0.elapsed().as_secs_f64(),
         jobs,
         report_s: 0.0,
-        cases: results
-            .iter()
-            .map(|r| CaseTiming {
-                id: r.record.id.clone(),
-                wall_s: r.wall_s,
-                simulate_s: r.stages.simulate_s,
-                metrics_s: r.stages.metrics_s,
-                write_s: r.stages.write_s,
-            })
-            .collect(),
+        cases: Vec::new(),
     };
-    write_all(&out, &record, &timings)?;
-    print_summary(&record, timings.wall_s, &out);
+    files.write_timings(&timings)?;
+    print_summary(&mut files, &totals, timings.wall_s, &out)?;
+    // The report needs the output folder only: the plan is not kept beside it.
+    drop(cases);
+    drop(campaign);
     // Report (src/report): rendered from the files just written, not from `results`.
     let report_opts = crate::report::ReportOptions {
         baseline: opts.baseline.clone(),
@@ -192,13 +208,13 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     // timings.json again, now with the report's time and the whole run's.
     timings.report_s = t_report.elapsed().as_secs_f64();
     timings.wall_s = t0.elapsed().as_secs_f64();
-    crate::output::write_json_atomic(out.join("timings.json"), &timings)?;
+    files.write_timings(&timings)?;
     for n in &rendered.notes {
         eprintln!("note: {n}");
     }
     eprintln!("report: {}", report.display());
     Ok(RunReport {
-        exit_code: record.totals.exit_code(),
+        exit_code: totals.exit_code(),
         out,
     })
 }
@@ -236,17 +252,21 @@ fn print_list(campaign: &Campaign, cases: &[&Case]) {
     }
 }
 
-fn print_summary(record: &Results, wall_s: f64, out: &Path) {
-    let t = &record.totals;
-    for r in record
-        .cases
-        .iter()
-        .filter(|r| r.status() != CaseStatus::Pass)
+/// The manoeuvre names in campaign order (the suites of junit.xml).
+fn manoeuvre_names(campaign: &Campaign) -> Vec<String> {
+    campaign.manoeuvres.iter().map(|m| m.name.clone()).collect()
+}
+
+/// Prints the cases that did not pass (with their failed criteria), then the totals table.
+fn print_summary(
+    files: &mut RunFiles,
+    t: &Totals,
+    wall_s: f64,
+    out: &Path,
+) -> Result<(), OutputError> {
     {
-        eprintln!("{:<6} {}: {}", r.status(), r.id, r.outcome.describe());
-        for v in r.verdicts.iter().filter(|v| v.fails_campaign()) {
-            eprintln!("         {}", v.summary());
-        }
+        let mut e = std::io::stderr().lock();
+        files.copy_summary(&mut e)?;
     }
     eprintln!("+-------+------+------+--------+-----------+");
     eprintln!("| cases | pass | fail | errors | wall time |");
@@ -257,6 +277,7 @@ fn print_summary(record: &Results, wall_s: f64, out: &Path) {
     );
     eprintln!("+-------+------+------+--------+-----------+");
     eprintln!("results: {}", out.join("results.json").display());
+    Ok(())
 }
 
 /// Runs `subsim merge --out DIR SHARD_DIR...`.

@@ -10,9 +10,10 @@
 //! characters that XML 1.0 cannot carry (control characters, U+FFFE, U+FFFF) become U+FFFD.
 
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::Path;
 
-use super::{OutputError, write_atomic};
+use super::{AtomicFile, OutputError, Spill, write_atomic};
 
 /// A whole `junit.xml`: the `<testsuites>` element.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -168,6 +169,108 @@ impl JunitReport {
         }
         x.push_str("</testsuites>\n");
         x
+    }
+}
+
+/// A `junit.xml` written case by case: each test case's XML goes to a spill file as it comes
+/// (only the counts stay in memory), and [`JunitStream::commit`] assembles the document, byte
+/// for byte what [`JunitReport::to_xml`] gives for the same cases, and writes it atomically.
+#[derive(Debug)]
+pub struct JunitStream {
+    name: String,
+    /// Name, the counts of each of its cases in order, and its parts of the spill.
+    suites: Vec<StreamSuite>,
+    spill: Spill,
+    xml: String,
+}
+
+#[derive(Debug)]
+struct StreamSuite {
+    name: String,
+    counts: Vec<JunitCounts>,
+    parts: Vec<(u64, u64)>,
+}
+
+impl JunitStream {
+    /// A document named `name` with the (possibly empty) suites `suites` in this order, its
+    /// spill file in `dir`.
+    pub fn new(name: &str, suites: &[String], dir: &Path) -> Result<JunitStream, OutputError> {
+        Ok(JunitStream {
+            name: name.to_string(),
+            suites: suites
+                .iter()
+                .map(|s| StreamSuite {
+                    name: s.clone(),
+                    counts: Vec::new(),
+                    parts: Vec::new(),
+                })
+                .collect(),
+            spill: Spill::create(dir, "junit.xml")?,
+            xml: String::new(),
+        })
+    }
+
+    /// Adds `case` to the suite named `suite`, which is created (after the existing ones) on
+    /// first use, as [`JunitReport::push`] does.
+    pub fn push(&mut self, suite: &str, case: &JunitCase) -> Result<(), OutputError> {
+        let at = match self.suites.iter().position(|s| s.name == suite) {
+            Some(i) => i,
+            None => {
+                self.suites.push(StreamSuite {
+                    name: suite.to_string(),
+                    counts: Vec::new(),
+                    parts: Vec::new(),
+                });
+                self.suites.len() - 1
+            }
+        };
+        self.xml.clear();
+        write_case(&mut self.xml, case);
+        let start = self.spill.len();
+        self.spill.append(self.xml.as_bytes())?;
+        let end = self.spill.len();
+        let s = &mut self.suites[at];
+        s.counts.push(case.counts());
+        match s.parts.last_mut() {
+            Some(last) if last.1 == start => last.1 = end,
+            _ => s.parts.push((start, end)),
+        }
+        Ok(())
+    }
+
+    /// Writes the document to `path` atomically.
+    pub fn commit(mut self, path: impl AsRef<Path>) -> Result<(), OutputError> {
+        let path = path.as_ref();
+        let suite_counts: Vec<JunitCounts> = self
+            .suites
+            .iter()
+            .map(|s| {
+                s.counts
+                    .iter()
+                    .copied()
+                    .fold(JunitCounts::default(), JunitCounts::add)
+            })
+            .collect();
+        let total = suite_counts
+            .iter()
+            .copied()
+            .fold(JunitCounts::default(), JunitCounts::add);
+        let mut file = AtomicFile::create(path)?;
+        let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        open(&mut x, 0, "testsuites", &self.name, total);
+        let io = |e: std::io::Error| OutputError::io(path, "write", e);
+        for (suite, counts) in self.suites.iter().zip(suite_counts) {
+            open(&mut x, 1, "testsuite", &suite.name, counts);
+            file.write_all(x.as_bytes()).map_err(io)?;
+            x.clear();
+            for &(start, end) in &suite.parts {
+                self.spill.copy_range(start, end, &mut file)?;
+            }
+            x.push_str("  </testsuite>\n");
+        }
+        x.push_str("</testsuites>\n");
+        file.write_all(x.as_bytes()).map_err(io)?;
+        file.commit()
     }
 }
 
@@ -539,5 +642,49 @@ pub(crate) mod tests {
             .map(|e| e.expect("entry").file_name())
             .collect();
         assert_eq!(names, ["junit.xml"]);
+    }
+
+    #[test]
+    fn the_stream_writes_what_the_report_writes() {
+        let dir = scratch_dir("junit_stream");
+        let path = dir.join("junit.xml");
+        // Suites declared up front (one stays empty), cases of two suites interleaved.
+        let declared = ["empty".to_string(), "zigzag_10_10".to_string()];
+        let mut report = JunitReport::new("turn & zigzag");
+        for name in &declared {
+            report.suites.push(JunitSuite {
+                name: name.clone(),
+                cases: Vec::new(),
+            });
+        }
+        let mut stream = JunitStream::new("turn & zigzag", &declared, &dir).expect("stream");
+        let sample = sample_report();
+        let order = ["C1", "C2", "C3", "C4", "C5"];
+        for id in order {
+            let (suite, case) = sample
+                .suites
+                .iter()
+                .find_map(|s| {
+                    s.cases
+                        .iter()
+                        .find(|c| c.name.starts_with(id))
+                        .map(|c| (s.name.clone(), c.clone()))
+                })
+                .expect("a sample case");
+            stream.push(&suite, &case).expect("push");
+            report.push(&suite, case);
+        }
+        stream.commit(&path).expect("commit");
+        let back = std::fs::read_to_string(&path).expect("read");
+        assert_eq!(back, report.to_xml());
+        assert!(
+            back.contains("<testsuite name=\"empty\" tests=\"0\""),
+            "{back}"
+        );
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name())
+            .collect();
+        assert_eq!(names, ["junit.xml"], "the spill file is gone");
     }
 }

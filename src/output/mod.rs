@@ -26,6 +26,7 @@ pub mod junit;
 mod mcap_file;
 mod mcap_trace;
 mod protobuf;
+mod spill;
 mod world_pose;
 
 use std::path::{Path, PathBuf};
@@ -36,6 +37,7 @@ pub use csv_trace::{CsvTraceWriter, parse_trace_csv, read_trace_csv};
 pub use mcap_trace::{
     FRAME_TRANSFORM, McapTraceWriter, SAMPLE_SCHEMA, SAMPLE_TOPIC, TF_TOPIC, sample_type,
 };
+pub use spill::Spill;
 pub use world_pose::{BOAT_FRAME, WORLD_FRAME, WorldPose, world_pose};
 
 use crate::physics::sample::Sample;
