@@ -130,12 +130,24 @@ pub fn render_report(dir: &Path, opts: &ReportOptions) -> Result<Rendered, Repor
         &date,
         opts.max_traces,
     );
+    // Each stage's input is dropped once the next is built (records, then the model, then
+    // the template context), so that a large sweep holds at most two of them at a time.
+    let exit_code = results.exit_code();
+    drop(results);
+    drop(baseline);
+    let (sections, figures, notes) = (
+        report.sections.len(),
+        report.figure_count(),
+        report.all_notes(),
+    );
+    let ctx = template::context(&report)?;
+    drop(report);
     Ok(Rendered {
-        html: template::render(&report)?,
-        exit_code: results.exit_code(),
-        sections: report.sections.len(),
-        figures: report.figure_count(),
-        notes: report.all_notes(),
+        html: template::render_context(&ctx)?,
+        exit_code,
+        sections,
+        figures,
+        notes,
     })
 }
 

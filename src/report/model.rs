@@ -186,16 +186,25 @@ pub fn build(
     max_traces: usize,
 ) -> Report {
     let notes = Vec::new();
-    let mut cases: Vec<CaseRecord> = results.cases.clone();
-    cases.sort_by_key(|c| c.index);
+    // By case index; results.json is written in that order, so the records are used as read
+    // (a copy of every record would double the report's memory for a large sweep).
+    let sorted_copy;
+    let cases: &[CaseRecord] = if results.cases.is_sorted_by_key(|c| c.index) {
+        &results.cases
+    } else {
+        let mut copy = results.cases.clone();
+        copy.sort_by_key(|c| c.index);
+        sorted_copy = copy;
+        &sorted_copy
+    };
     let comparisons = cases
         .iter()
         .filter_map(|c| comparison::view(dir, c))
         .collect();
-    let (appendix, hull) = appendix(results, &cases);
+    let (appendix, hull) = appendix(results, cases);
     // Sections in campaign order; manoeuvres only the cases name come last.
     let mut names: Vec<String> = results.manoeuvres.clone();
-    for c in &cases {
+    for c in cases {
         if !names.contains(&c.manoeuvre) {
             names.push(c.manoeuvre.clone());
         }
@@ -208,9 +217,9 @@ pub fn build(
         })
         .collect();
     Report {
-        cover: cover(results, &cases, &sections, date),
+        cover: cover(results, cases, &sections, date),
         baseline: baseline.map(|(d, old)| compare(&d.display().to_string(), old, results)),
-        requirements: requirement_rows(&cases),
+        requirements: requirement_rows(cases),
         sections,
         comparisons,
         appendix,

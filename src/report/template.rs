@@ -50,9 +50,19 @@ pub fn engine() -> Result<Tera, ReportError> {
 
 /// Renders the page of `report`.
 pub fn render(report: &Report) -> Result<String, ReportError> {
-    let ctx = Context::from_serialize(report).map_err(|e| ReportError::Template(e.to_string()))?;
+    render_context(&context(report)?)
+}
+
+/// The template context of `report` (a copy of the whole model as template values: a caller
+/// that renders a large report drops the model before rendering, see [`super::render_report`]).
+pub fn context(report: &Report) -> Result<Context, ReportError> {
+    Context::from_serialize(report).map_err(|e| ReportError::Template(e.to_string()))
+}
+
+/// Renders the page from its template context.
+pub fn render_context(ctx: &Context) -> Result<String, ReportError> {
     engine()?
-        .render("report.html", &ctx)
+        .render("report.html", ctx)
         .map_err(|e| ReportError::Template(format!("{e:?}")))
 }
 
