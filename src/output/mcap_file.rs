@@ -36,8 +36,11 @@ mod op {
 /// Uncompressed chunk size [bytes] after which a chunk is closed.
 const CHUNK_SIZE: usize = 4 << 20;
 
-/// zstd level of the chunks (1: the fastest of the standard levels).
-const ZSTD_LEVEL: i32 = 1;
+/// zstd level of the chunks: -3, one of zstd's fast levels. The doubles of a trace compress
+/// poorly at any level (about 1.7:1 at level 1, 1.5:1 at -3), and -3 compresses about twice as
+/// fast as level 1 for a chunk about 11% larger; lz4 (which Foxglove also reads) was measured
+/// at 1.4:1 and no faster than -3 for these chunks.
+const ZSTD_LEVEL: i32 = -3;
 
 /// A zstd context and its output buffer.
 struct Zstd {
