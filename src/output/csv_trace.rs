@@ -136,8 +136,11 @@ impl CsvTraceWriter {
                 column.len = t.len() as u8;
                 column.text[..t.len()].copy_from_slice(t);
             }
-            self.text
-                .extend_from_slice(&column.text[..usize::from(column.len)]);
+            // The whole fixed-size buffer, then cut to the text: an inline copy of 24 bytes
+            // instead of a call to memmove for a few bytes (same bytes written).
+            let at = self.text.len();
+            self.text.extend_from_slice(&column.text);
+            self.text.truncate(at + usize::from(column.len));
         }
         self.text.push(b'\n');
         self.rows += 1;
