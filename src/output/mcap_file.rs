@@ -36,11 +36,11 @@ mod op {
 /// Uncompressed chunk size [bytes] after which a chunk is closed.
 const CHUNK_SIZE: usize = 4 << 20;
 
-/// zstd level of the chunks: -3, one of zstd's fast levels. The doubles of a trace compress
-/// poorly at any level (about 1.7:1 at level 1, 1.5:1 at -3), and -3 compresses about twice as
-/// fast as level 1 for a chunk about 11% larger; lz4 (which Foxglove also reads) was measured
-/// at 1.4:1 and no faster than -3 for these chunks.
-const ZSTD_LEVEL: i32 = -3;
+/// zstd level of the chunks: -7, one of zstd's fast levels. The doubles of a trace compress
+/// poorly at any level: on the chunks of a campaign, level 1 gave 1.70:1, -3 1.53:1 at about
+/// twice the speed of level 1, -7 1.36:1 at about twice the speed of -3; lz4 (which Foxglove
+/// also reads) gave 1.42:1, no faster than -3.
+const ZSTD_LEVEL: i32 = -7;
 
 /// A zstd context and its output buffer.
 struct Zstd {
