@@ -37,7 +37,7 @@ pub const WEIGHTS: Weights = Weights {
     depth: [
         0.5,
         0.5 * DEG,
-        0.4 * DEG,
+        0.7 * DEG,
         0.2,
         10.0,
         20.0 * DEG,

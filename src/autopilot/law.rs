@@ -33,7 +33,7 @@
 //! the per-plane commands follow from the mixing. The manoeuvre's own modes keep priority: on the
 //! x stern a plane carries delta_r + delta_s or delta_r - delta_s, so an autopilot mode is
 //! clamped to what the manoeuvre's mode leaves of delta_max (|delta_r| + |delta_s| <= delta_max);
-//! except that the depth mode always keeps [`DEPTH_RESERVE`] (5 deg): when it uses more than
+//! except that the depth mode always keeps [`DEPTH_RESERVE`] (7 deg): when it uses more than
 //! the manoeuvre's rudder leaves, the rudder gives way by as much (at 16 kn and 35 deg rudder
 //! the bow planes alone cannot stop the sinking while the boat loses half its speed, and
 //! depth keeping is the safety function). Between two autopilot modes, depth (delta_s) comes
@@ -176,13 +176,13 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The pitch the depth error adds to the reference pitch (bow up when too deep): per metre of
 /// depth error [rad/m], per metre-second of its integral [rad/(m s)], and at most [rad].
-pub const PITCH_PER_DEPTH: f64 = 0.5 * DEG;
-pub const PITCH_PER_DEPTH_INTEGRAL: f64 = 0.02 * DEG;
+pub const PITCH_PER_DEPTH: f64 = 0.8 * DEG;
+pub const PITCH_PER_DEPTH_INTEGRAL: f64 = 0.03 * DEG;
 pub const PITCH_FROM_DEPTH_MAX: f64 = 4.0 * DEG;
 
 /// On the x stern, the share of the plane travel the depth autopilot's delta_s keeps even when
 /// the manoeuvre's rudder asks for all of it [rad] (the rudder then gives way by as much).
-pub const DEPTH_RESERVE: f64 = 5.0 * DEG;
+pub const DEPTH_RESERVE: f64 = 7.0 * DEG;
 
 /// The channels the autopilot traces (after the contributions').
 pub const CHANNELS: [&str; 6] = [

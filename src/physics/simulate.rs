@@ -15,6 +15,11 @@ use super::dynamics::{Commands, Model, ModelOptions};
 use super::integrator::{Counters, IntegrationError, Method, OdeSystem, SolverOptions, Stepper};
 use super::sample::{N_EXTRA_CHANNELS, Sample};
 use super::state::{N_EXTENDED, N_EXTRA_MAX, N_STATES, State, StateVector, idx};
+
+/// The integrated length of a run with at most two extra states (an autopilot's integrators):
+/// the shorter vector costs less per step than [`N_EXTENDED`]; the padding is not
+/// error-controlled either way, so the two give the same trajectory.
+const N_SMALL: usize = N_STATES + 2;
 use super::vessel::Vessel;
 
 impl OdeSystem<N_STATES> for Model<'_> {
@@ -233,8 +238,11 @@ pub fn simulate(
     }
     let mut summary = if n_extra == 0 && n_channels == 0 {
         run::<N_STATES>(model, setup, setup.solver, setup.initial, control, sink)
+    } else if n_extra <= N_SMALL - N_STATES {
+        let (solver, initial) = extend::<N_SMALL>(&model, setup, control);
+        run::<N_SMALL>(model, setup, solver, initial, control, sink)
     } else {
-        let (solver, initial) = extend(&model, setup, control);
+        let (solver, initial) = extend::<N_EXTENDED>(&model, setup, control);
         run::<N_EXTENDED>(model, setup, solver, initial, control, sink)
     };
     summary.channels = channels;
@@ -271,13 +279,13 @@ pub fn active_contributions(vessel: &Vessel, control: &dyn Control) -> Vec<Arc<d
 /// The solver settings and initial vector of a run with extra states: the plant's, then each
 /// extra state's tolerance and initial value; the unused tail starts at 0 with infinite
 /// tolerance (not error-controlled).
-fn extend(
+fn extend<const N: usize>(
     model: &Model<'_>,
     setup: &RunSetup,
     control: &dyn Control,
-) -> (SolverOptions<N_EXTENDED>, SVector<f64, N_EXTENDED>) {
+) -> (SolverOptions<N>, SVector<f64, N>) {
     let s0 = State::from_vector(&setup.initial);
-    let mut y = SVector::<f64, N_EXTENDED>::zeros();
+    let mut y = SVector::<f64, N>::zeros();
     y.fixed_rows_mut::<N_STATES>(0).copy_from(&setup.initial);
     let mut atol = [f64::INFINITY; N_EXTRA_MAX];
     {
@@ -304,9 +312,9 @@ fn extend(
             h_max,
             h_init,
         } => {
-            let mut full = SVector::<f64, N_EXTENDED>::zeros();
+            let mut full = SVector::<f64, N>::zeros();
             full.fixed_rows_mut::<N_STATES>(0).copy_from(&plant);
-            full.as_mut_slice()[N_STATES..].copy_from_slice(&atol);
+            full.as_mut_slice()[N_STATES..].copy_from_slice(&atol[..N - N_STATES]);
             Method::Adaptive {
                 rtol,
                 atol: full,
