@@ -4,7 +4,9 @@
 # are run), depth changes and course changes with the autopilots, open-loop vertical zig-zags and
 # meanders at increasing speed, and stern-plane jam recovery at several speeds and depths, all
 # from the neutral-trim start. Cases that surface or reach the depth limit fail the requirements
-# whose metric they could not reach, as in a real review.
+# whose metric they could not reach, as in a real review. The depth autopilot keeps 7 deg of the
+# x-stern travel for depth against the rudder order (depth_reserve_deg): with the rudder at full
+# priority the bow planes alone lose about 7 m in the 16 kn, 35 deg turn.
 name: nightly
 description: Requirement review of Flipper Topolino (IMO MSC.137(76)-style limits, depth safety)
 vessel: ../coefficients/flipper_topolino.yaml
@@ -17,7 +19,7 @@ defaults:
 manoeuvres:
   - name: turning-circle
     kind: turning_circle
-    with: {control: {depth: hold}}
+    with: {control: {depth: hold, depth_reserve_deg: 7}}
     sweep: {speed_kn: [4, 8, 12, 16], rudder_deg: [-35, -20, -10, 10, 20, 35]}
     requirements:
       - {id: REQ-TURN-01, metric: tactical_diameter_m, limit: "<= 5 L", source: "IMO MSC.137(76) 5.3.1.2"}
@@ -28,7 +30,7 @@ manoeuvres:
       - {id: REQ-TURN-04, metric: max_heel_deg, limit: "<= 15 deg", severity: advisory, source: "crew comfort (design spec 3.4)"}
   - name: zigzag-10-10
     kind: zigzag
-    with: {plane: horizontal, deflection_deg: 10, switch_deg: 10, executes: 5, control: {depth: hold}}
+    with: {plane: horizontal, deflection_deg: 10, switch_deg: 10, executes: 5, control: {depth: hold, depth_reserve_deg: 7}}
     sweep: {speed_kn: [4, 8, 12]}
     requirements:
       - {id: REQ-ZZ10-01, metric: first_overshoot_deg, limit: "<= clamp(5 + 0.5*L/V, 10, 20) deg", source: "IMO MSC.137(76) 5.4.1"}
@@ -36,7 +38,7 @@ manoeuvres:
       - {id: REQ-ZZ10-03, metric: time_to_first_execute_s, limit: "<= 60 s", severity: advisory, source: "initial turning ability (design spec 3.1)"}
   - name: zigzag-20-20
     kind: zigzag
-    with: {plane: horizontal, deflection_deg: 20, switch_deg: 20, executes: 5, control: {depth: hold}}
+    with: {plane: horizontal, deflection_deg: 20, switch_deg: 20, executes: 5, control: {depth: hold, depth_reserve_deg: 7}}
     sweep: {speed_kn: [4, 8, 12]}
     requirements:
       - {id: REQ-ZZ20-01, metric: first_overshoot_deg, limit: "<= 25 deg", source: "IMO MSC.137(76) 5.4.3"}

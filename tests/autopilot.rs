@@ -52,13 +52,38 @@ fn turning_circles_at_ordered_depth_hold_it_within_3_m() {
     }
     for (kn, dr) in cases {
         let keys = json!({"speed_kn": kn, "rudder_deg": dr, "depth_m": 150, "start_trim": "neutral",
-                          "control": {"depth": "hold"}});
+                          "control": {"depth": "hold", "depth_reserve_deg": 7}});
         let m = run(&v, "turning_circle", keys, 600.0);
         let err = value(&m, "max_depth_error_m");
         let sat = value(&m, "plane_saturation_pct");
         assert!(err <= 3.0, "{kn} kn {dr} deg: depth error {err} m");
         assert!(sat <= 20.0, "{kn} kn {dr} deg: saturation {sat} %");
     }
+}
+
+/// With the default reserve of 0 the manoeuvre's rudder keeps priority in full: the 16 kn,
+/// 35 deg turn then runs with the whole x-stern travel on the rudder and the bow planes alone
+/// lose more than 3 m (the reason campaigns/nightly.yaml sets `depth_reserve_deg: 7`).
+#[test]
+fn without_a_depth_reserve_full_rudder_leaves_the_depth_to_the_bow_planes() {
+    let v = flipper();
+    let strict = json!({"speed_kn": 16, "rudder_deg": 35, "depth_m": 150, "start_trim": "neutral",
+                        "control": {"depth": "hold"}});
+    let reserved = json!({"speed_kn": 16, "rudder_deg": 35, "depth_m": 150,
+                          "start_trim": "neutral",
+                          "control": {"depth": "hold", "depth_reserve_deg": 7}});
+    let e_strict = value(
+        &run(&v, "turning_circle", strict, 600.0),
+        "max_depth_error_m",
+    );
+    let e_reserved = value(
+        &run(&v, "turning_circle", reserved, 600.0),
+        "max_depth_error_m",
+    );
+    assert!(
+        e_strict > 3.0 && e_reserved < 3.0,
+        "{e_strict} m, {e_reserved} m"
+    );
 }
 
 #[test]
@@ -68,7 +93,8 @@ fn horizontal_zigzags_at_ordered_depth_hold_it_within_3_m() {
         for kn in [4.0, 8.0, 12.0] {
             let keys = json!({"speed_kn": kn, "plane": "horizontal", "deflection_deg": d,
                               "switch_deg": d, "executes": 5, "depth_m": 150,
-                              "start_trim": "neutral", "control": {"depth": "hold"}});
+                              "start_trim": "neutral",
+                              "control": {"depth": "hold", "depth_reserve_deg": 7}});
             let m = run(&v, "zigzag", keys, 600.0);
             assert!(value(&m, "max_depth_error_m") <= 3.0, "{d}/{d} at {kn} kn");
             assert!(

@@ -33,10 +33,11 @@
 //! the per-plane commands follow from the mixing. The manoeuvre's own modes keep priority: on the
 //! x stern a plane carries delta_r + delta_s or delta_r - delta_s, so an autopilot mode is
 //! clamped to what the manoeuvre's mode leaves of delta_max (|delta_r| + |delta_s| <= delta_max);
-//! except that the depth mode always keeps [`DEPTH_RESERVE`] (7 deg): when it uses more than
-//! the manoeuvre's rudder leaves, the rudder gives way by as much (at 16 kn and 35 deg rudder
-//! the bow planes alone cannot stop the sinking while the boat loses half its speed, and
-//! depth keeping is the safety function). Between two autopilot modes, depth (delta_s) comes
+//! unless `depth_reserve_deg` (default 0) is set: the depth mode then always keeps that much,
+//! and when it uses more than the manoeuvre's rudder leaves, the rudder gives way by as much.
+//! (At 16 kn and 35 deg rudder the bow planes alone cannot stop the sinking while the boat
+//! loses half its speed: with the strict rule the depth error reaches about 7 m, with a 7 deg
+//! reserve 2.6 m; campaigns/nightly.yaml sets 7 deg.) Between two autopilot modes, depth (delta_s) comes
 //! before heading (delta_r). The rudder is
 //! also clamped at `rudder_max_deg`, every plane at delta_max. On the + stern the modes use
 //! separate planes and are clamped independently.
@@ -162,6 +163,8 @@ pub struct Autopilot {
     pub config: SternConfiguration,
     pub delta_max: f64,
     pub rudder_max: f64,
+    /// On the x stern, the travel delta_s keeps against the manoeuvre's rudder [rad].
+    pub depth_reserve: f64,
     pub speed: f64,
     pub gains: Gains,
     pub depth: Option<DepthLoop>,
@@ -179,10 +182,6 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 pub const PITCH_PER_DEPTH: f64 = 0.8 * DEG;
 pub const PITCH_PER_DEPTH_INTEGRAL: f64 = 0.03 * DEG;
 pub const PITCH_FROM_DEPTH_MAX: f64 = 4.0 * DEG;
-
-/// On the x stern, the share of the plane travel the depth autopilot's delta_s keeps even when
-/// the manoeuvre's rudder asks for all of it [rad] (the rudder then gives way by as much).
-pub const DEPTH_RESERVE: f64 = 7.0 * DEG;
 
 /// The channels the autopilot traces (after the contributions').
 pub const CHANNELS: [&str; 6] = [
@@ -220,6 +219,7 @@ impl Autopilot {
         config: SternConfiguration,
         delta_max: f64,
         rudder_max: f64,
+        depth_reserve: f64,
         speed: f64,
         gains: Gains,
         depth: Option<DepthLoop>,
@@ -243,6 +243,7 @@ impl Autopilot {
             config,
             delta_max,
             rudder_max,
+            depth_reserve,
             speed,
             gains,
             depth,
@@ -306,7 +307,7 @@ impl Autopilot {
             let ds_want = d.ds_datum - dot(&self.gains.stern);
             let db_want = d.db_datum - dot(&self.gains.bow);
             let ds_lim = if cross && self.manoeuvre_modes.rudder {
-                (self.delta_max - dr_m.abs()).max(DEPTH_RESERVE)
+                (self.delta_max - dr_m.abs()).max(self.depth_reserve)
             } else {
                 self.delta_max
             };
@@ -428,6 +429,9 @@ impl Control for Steered {
 mod tests {
     use super::*;
 
+    /// The x-stern depth reserve of the tests [rad].
+    const RESERVE: f64 = 7.0 * DEG;
+
     /// A depth autopilot with unit-free test gains on an x stern; the manoeuvre drives the rudder.
     fn depth_pilot(stern: [f64; 7], bow: [f64; 7]) -> Autopilot {
         let gains = Gains {
@@ -451,6 +455,7 @@ mod tests {
             SternConfiguration::Cross,
             35f64.to_radians(),
             35f64.to_radians(),
+            RESERVE,
             4.0,
             gains,
             Some(depth),
@@ -515,7 +520,7 @@ mod tests {
         assert!((o.ds + PITCH_FROM_DEPTH_MAX).abs() < 1e-12, "{}", o.ds);
     }
 
-    /// On the x stern, full rudder leaves the depth mode its reserve: the rudder gives way so
+    /// On the x stern, full rudder leaves the depth mode its reserve (when one is set): the rudder gives way so
     /// that |delta_r| + |delta_s| stays at delta_max; within what the rudder leaves, it keeps
     /// its order.
     #[test]
@@ -538,8 +543,15 @@ mod tests {
         // a large order is clipped at the reserve, the rudder at delta_max - reserve
         let strong = depth_pilot([0.0, 0.0, 10.0, 0.0, 0.0, 0.0, 0.0], [0.0; 7]);
         let o = strong.output(0.0, &level(100.0), &[0.0], &rudder(-full));
-        assert!((o.ds + DEPTH_RESERVE).abs() < 1e-12, "{}", o.ds);
-        assert!((o.dr + (full - DEPTH_RESERVE)).abs() < 1e-12, "{}", o.dr);
+        assert!((o.ds + RESERVE).abs() < 1e-12, "{}", o.ds);
+        assert!((o.dr + (full - RESERVE)).abs() < 1e-12, "{}", o.dr);
+        // without a reserve the rudder keeps priority in full
+        let strict = Autopilot {
+            depth_reserve: 0.0,
+            ..strong.clone()
+        };
+        let o = strict.output(0.0, &level(100.0), &[0.0], &rudder(-full));
+        assert_eq!((o.ds, o.dr), (0.0, -full));
         // with 20 deg of rudder, 15 deg are left and the rudder keeps its order
         let twenty = 20f64.to_radians();
         let o = strong.output(0.0, &level(100.0), &[0.0], &rudder(twenty));

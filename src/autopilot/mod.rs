@@ -33,6 +33,8 @@ pub enum AutopilotError {
     Limit { key: &'static str, value: f64 },
     #[error("cannot design the `auto` gains: {0}")]
     Design(String),
+    #[error("depth_reserve_deg must be between 0 and the plane travel {max} deg, found {value}")]
+    Reserve { value: f64, max: f64 },
     #[error("explicit gains need the `{0}` row for the autopilot ordered")]
     MissingRow(&'static str),
 }
@@ -61,6 +63,8 @@ pub struct AutopilotRecord {
     pub ordered_heading_deg: Option<f64>,
     pub pitch_max_deg: f64,
     pub rudder_max_deg: f64,
+    /// x-stern travel the depth autopilot keeps against the manoeuvre's rudder [deg].
+    pub depth_reserve_deg: f64,
     pub gains: Gains,
 }
 
@@ -103,6 +107,14 @@ pub fn build(
         }
     }
     let cs = &vessel.data.control_surfaces;
+    let reserve = orders.depth_reserve_deg;
+    let travel = cs.delta_max.to_degrees();
+    if !(0.0..=travel).contains(&reserve) {
+        return Err(AutopilotError::Reserve {
+            value: reserve,
+            max: travel,
+        });
+    }
     let lin = linearise(vessel, start.speed_mps, start.depth_m, options, 1e-6)
         .map_err(|e| AutopilotError::Design(e.to_string()))?;
     let gains = match &orders.gains {
@@ -173,6 +185,7 @@ pub fn build(
         ordered_heading_deg: heading.as_ref().map(|h| h.ordered_rad.to_degrees()),
         pitch_max_deg: orders.pitch_max_deg,
         rudder_max_deg: orders.rudder_max_deg,
+        depth_reserve_deg: reserve,
         gains: gains.clone(),
     };
     let driven = Modes {
@@ -184,6 +197,7 @@ pub fn build(
         cs.stern_configuration,
         cs.delta_max,
         orders.rudder_max_deg.to_radians(),
+        reserve.to_radians(),
         u,
         gains,
         depth,

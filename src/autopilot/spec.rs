@@ -1,5 +1,6 @@
 //! The `control` key as a campaign or `--set` writes it: `off`, or
-//! `{depth: hold | M, heading: hold | DEG, pitch_max_deg, rudder_max_deg, gains: auto | {...}}`.
+//! `{depth: hold | M, heading: hold | DEG, pitch_max_deg, rudder_max_deg, gains: auto | {...},
+//! depth_reserve_deg}`.
 //!
 //! Read with hand-written visitors (no `untagged` enum), so an error points at the bad value.
 
@@ -32,6 +33,9 @@ pub struct Orders {
     pub rudder_max_deg: f64,
     /// `auto` (designed on the linearised model) or explicit gains.
     pub gains: GainsSpec,
+    /// On the x stern, the travel the depth autopilot's delta_s keeps against the manoeuvre's
+    /// rudder [deg] (default 0: the manoeuvre's rudder keeps priority in full).
+    pub depth_reserve_deg: f64,
 }
 
 impl Default for Orders {
@@ -42,6 +46,7 @@ impl Default for Orders {
             pitch_max_deg: 10.0,
             rudder_max_deg: 20.0,
             gains: GainsSpec::Auto,
+            depth_reserve_deg: 0.0,
         }
     }
 }
@@ -155,6 +160,7 @@ const ORDER_KEYS: &[&str] = &[
     "pitch_max_deg",
     "rudder_max_deg",
     "gains",
+    "depth_reserve_deg",
 ];
 
 impl Serialize for ControlSpec {
@@ -172,6 +178,9 @@ impl Serialize for ControlSpec {
                 m.serialize_entry("pitch_max_deg", &o.pitch_max_deg)?;
                 m.serialize_entry("rudder_max_deg", &o.rudder_max_deg)?;
                 m.serialize_entry("gains", &o.gains)?;
+                if o.depth_reserve_deg != 0.0 {
+                    m.serialize_entry("depth_reserve_deg", &o.depth_reserve_deg)?;
+                }
                 m.end()
             }
         }
@@ -184,7 +193,7 @@ impl<'de> Deserialize<'de> for ControlSpec {
         impl<'de> Visitor<'de> for V {
             type Value = ControlSpec;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("`off` or a map with `depth`, `heading`, `pitch_max_deg`, `rudder_max_deg`, `gains`")
+                f.write_str("`off` or a map with `depth`, `heading`, `pitch_max_deg`, `rudder_max_deg`, `gains`, `depth_reserve_deg`")
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<ControlSpec, E> {
                 match v {
@@ -205,6 +214,7 @@ impl<'de> Deserialize<'de> for ControlSpec {
                         "pitch_max_deg" => o.pitch_max_deg = m.next_value()?,
                         "rudder_max_deg" => o.rudder_max_deg = m.next_value()?,
                         "gains" => o.gains = m.next_value()?,
+                        "depth_reserve_deg" => o.depth_reserve_deg = m.next_value()?,
                         other => return Err(de::Error::unknown_field(other, ORDER_KEYS)),
                     }
                     seen.push(key);

@@ -46,6 +46,7 @@ fn control_schema() -> Value {
         {"type": "object", "additionalProperties": false, "properties": {
             "depth": order, "heading": order,
             "pitch_max_deg": {"type": "number"}, "rudder_max_deg": {"type": "number"},
+            "depth_reserve_deg": {"type": "number"},
             "gains": {"oneOf": [{"const": "auto"}, {"type": "object", "additionalProperties": false,
                 "properties": {"stern": row(7), "bow": row(7), "rudder": row(7)}}]}
         }}

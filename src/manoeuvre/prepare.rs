@@ -221,11 +221,12 @@ fn steer(
                 "this kind is closed loop by definition: `control: off` is not allowed".into(),
             ));
         }
-        // a closed-loop kind's own orders and pitch limit; `control` may set the gains and
-        // the rudder limit
+        // a closed-loop kind's own orders and pitch limit; `control` may set the gains, the
+        // rudder limit and the depth reserve
         (Some(own), Some(ControlSpec::On(o))) => Orders {
             rudder_max_deg: o.rudder_max_deg,
             gains: o.gains,
+            depth_reserve_deg: o.depth_reserve_deg,
             ..own
         },
         (Some(own), None) => own,
