@@ -302,10 +302,12 @@ pub(super) struct Parser {
     depth: usize,
 }
 
-const UNIT_WORDS: [&str; 7] = ["m", "deg", "s", "kn", "rpm", "kNm", "kN"];
+const UNIT_WORDS: [&str; 9] = ["m", "deg", "s", "kn", "rpm", "kNm", "kN", "kg", "m3"];
 
 /// Spellings people write for units, and the unit meant: for "did you mean" hints only.
-const UNIT_ALIASES: [(&str, &str); 12] = [
+const UNIT_ALIASES: [(&str, &str); 14] = [
+    ("m^3", "m3"),
+    ("kilogram", "kg"),
     ("kN", "kNm"),
     ("Nm", "kNm"),
     ("knot", "kn"),
@@ -462,7 +464,7 @@ impl Parser {
                     t.column,
                     format_args!("unknown unit `{word}`"),
                     format_args!(
-                        "{hint} (units: m, deg, s, kn, m/s, rpm, kNm, % and - for dimensionless)"
+                        "{hint} (units: m, deg, s, kn, m/s, rpm, kNm, kg, m3, % and - for dimensionless)"
                     ),
                 ))
             }

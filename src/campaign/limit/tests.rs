@@ -62,6 +62,21 @@ fn five_ship_lengths() {
     assert_eq!(l.unit(), Unit::Metre);
 }
 
+/// The ballast metrics' units: kg and m3, which convert only into themselves.
+#[test]
+fn mass_and_volume_limits() {
+    let c = ctx(62.0, 5.0);
+    assert_abs_diff_eq!(at_most("<= 500 kg", "air_used_kg", c), 500.0, epsilon = TOL);
+    assert_abs_diff_eq!(at_most("<= 40 m3", "max_blown_m3", c), 40.0, epsilon = TOL);
+    assert!(Limit::parse("<= 40", "final_flooded_m3").is_err());
+    assert!(Limit::parse("<= 40 m", "final_flooded_m3").is_err());
+    assert!(Limit::parse("<= 40 m3", "air_used_kg").is_err());
+    let e = Limit::parse("<= 40 kilogram", "air_used_kg")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("did you mean `kg`?"), "{e}");
+}
+
 #[test]
 fn plain_limits_with_units() {
     let c = ctx(62.0, 5.0);
@@ -183,6 +198,9 @@ fn the_metric_unit_comes_from_the_name_suffix() {
         ("max_rpm", Unit::Rpm),
         ("peak_torque_knm", Unit::KiloNewtonMetre),
         ("speed_loss_pct", Unit::Percent),
+        ("air_used_kg", Unit::Kilogram),
+        ("max_blown_m3", Unit::CubicMetre),
+        ("final_flooded_m3", Unit::CubicMetre),
         ("overshoot_ratio", Unit::Dimensionless),
         ("m", Unit::Dimensionless),
     ] {
@@ -286,14 +304,14 @@ fn error_messages_name_the_column() {
             "x_kn",
             7,
             "unknown unit `knots` at column 7; did you mean `kn`? (units: m, deg, s, kn, m/s, \
-             rpm, kNm, % and - for dimensionless)",
+             rpm, kNm, kg, m3, % and - for dimensionless)",
         ),
         (
             "<= 10 kN",
             "x_knm",
             7,
             "unknown unit `kN` at column 7; did you mean `kNm`? (units: m, deg, s, kn, m/s, \
-             rpm, kNm, % and - for dimensionless)",
+             rpm, kNm, kg, m3, % and - for dimensionless)",
         ),
         (
             "<= 10 m m",

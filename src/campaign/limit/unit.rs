@@ -23,6 +23,10 @@ pub enum Unit {
     Rpm,
     #[serde(rename = "kN m")]
     KiloNewtonMetre,
+    #[serde(rename = "kg")]
+    Kilogram,
+    #[serde(rename = "m3")]
+    CubicMetre,
     #[serde(rename = "%")]
     Percent,
     #[serde(rename = "-")]
@@ -38,14 +42,19 @@ enum Quantity {
     Speed,
     ShaftSpeed,
     Torque,
+    Mass,
+    Volume,
     Ratio,
 }
 
 impl Unit {
     /// The unit of a metric, from its name's suffix: `_m` m, `_deg` deg, `_s` s, `_kn` kn,
-    /// `_mps` m/s, `_rpm` rpm, `_knm` kN m, `_pct` %, anything else dimensionless.
+    /// `_mps` m/s, `_rpm` rpm, `_knm` kN m, `_kg` kg, `_m3` m3 (ballast: air used, volumes
+    /// blown and flooded), `_pct` %, anything else dimensionless.
     pub fn of_metric(metric: &str) -> Unit {
-        const SUFFIXES: [(&str, Unit); 8] = [
+        const SUFFIXES: [(&str, Unit); 10] = [
+            ("_kg", Unit::Kilogram),
+            ("_m3", Unit::CubicMetre),
             ("_mps", Unit::MetrePerSecond),
             ("_knm", Unit::KiloNewtonMetre),
             ("_deg", Unit::Degree),
@@ -71,6 +80,8 @@ impl Unit {
             Unit::MetrePerSecond => "m/s",
             Unit::Rpm => "rpm",
             Unit::KiloNewtonMetre => "kN m",
+            Unit::Kilogram => "kg",
+            Unit::CubicMetre => "m3",
             Unit::Percent => "%",
             Unit::Dimensionless => "-",
         }
@@ -90,6 +101,8 @@ impl Unit {
             Unit::Knot | Unit::MetrePerSecond => Quantity::Speed,
             Unit::Rpm => Quantity::ShaftSpeed,
             Unit::KiloNewtonMetre => Quantity::Torque,
+            Unit::Kilogram => Quantity::Mass,
+            Unit::CubicMetre => Quantity::Volume,
             Unit::Percent | Unit::Dimensionless => Quantity::Ratio,
         }
     }
@@ -120,6 +133,8 @@ impl Unit {
             "m/s" => Unit::MetrePerSecond,
             "rpm" => Unit::Rpm,
             "kNm" | "kN m" => Unit::KiloNewtonMetre,
+            "kg" => Unit::Kilogram,
+            "m3" => Unit::CubicMetre,
             "%" => Unit::Percent,
             "-" => Unit::Dimensionless,
             _ => return None,
