@@ -150,10 +150,32 @@ fn every_kind_runs_end_to_end() {
         ("depth_change", &[("speed_kn", "8"), ("to_depth_m", "190")]),
         ("course_change", &[("speed_kn", "8"), ("change_deg", "30")]),
     ];
-    let kinds: Vec<&str> = cases.iter().map(|(k, _)| *k).collect();
+    // `casualty` takes a list of events, which `--set` pairs cannot write: it is read from JSON
+    let casualty = Manoeuvre::from_kind_value(
+        "casualty",
+        &serde_json::json!({"speed_kn": 5, "depth_m": 100, "events": [
+            {"name": "jam", "at_s": 0, "jam": {"plane": 3, "deg": 35}},
+            {"after": "jam", "delay_s": 11, "stern_deg": -35},
+            {"when": "depth_change_m > 5", "blow": ["fwd"]}
+        ]}),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let mut kinds: Vec<&str> = cases.iter().map(|(k, _)| *k).collect();
+    kinds.push("casualty");
     assert_eq!(kinds, Manoeuvre::KINDS, "every kind has a case");
-    for (kind, p) in cases {
-        let (summary, samples) = run(&v, kind, p, 60.0);
+    let runs = cases
+        .iter()
+        .map(|(kind, p)| (*kind, run(&v, kind, p, 60.0)))
+        .chain(std::iter::once((
+            "casualty",
+            run_prepared(
+                &v,
+                casualty
+                    .prepare(&v, &RunSettings::new(60.0))
+                    .unwrap_or_else(|e| panic!("{e}")),
+            ),
+        )));
+    for (kind, (summary, samples)) in runs {
         assert_eq!(summary.outcome, Outcome::Completed, "{kind}");
         assert_eq!(samples.len(), 121, "{kind}");
         assert!(

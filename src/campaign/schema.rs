@@ -30,6 +30,11 @@ fn key_schema(key: &str) -> Value {
             "type": "array", "description": "[t_s, deg] pairs",
             "items": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}
         }),
+        "events" => json!({
+            "type": "array", "minItems": 1,
+            "description": "casualty events: a trigger (at_s, when, after + delay_s) and actions",
+            "items": {"type": "object"}
+        }),
         "executes" | "jammed_plane" => json!({"type": "integer", "minimum": 1}),
         "cross_flow" | "vortex" => json!({"type": "boolean"}),
         "control" => control_schema(),

@@ -22,6 +22,7 @@
 //! | `neutral_level_flight` | [`neutral_level_flight`](mod@neutral_level_flight) | ISO 13643-5 3.3 |
 //! | `depth_change` | [`depth_change`] | - (closed loop) |
 //! | `course_change` | [`course_change`] | - (closed loop) |
+//! | `casualty` | [`casualty`] | - (issue 10) |
 //!
 //! Each kind declares in its own file, beside its command logic, everything the rest of subsim
 //! needs to know about it ([`registry`]): its name and keys with their units and defaults (the
@@ -51,6 +52,7 @@
 //! Sec. 1.3: negative rudder turns to starboard, positive stern planes dive.
 
 pub mod acceleration;
+pub mod casualty;
 mod check;
 pub mod control_system_failure;
 pub mod course_change;
@@ -76,6 +78,7 @@ pub mod turning_circle;
 pub mod zigzag;
 
 pub use acceleration::Acceleration;
+pub use casualty::Casualty;
 pub use control_system_failure::ControlSystemFailure;
 pub use course_change::CourseChange;
 pub use depth_change::DepthChange;
@@ -110,4 +113,5 @@ registry::kinds!(
     NeutralLevelFlight,
     DepthChange,
     CourseChange,
+    Casualty,
 );
