@@ -25,7 +25,38 @@ pub fn case_metrics(
         .channels
         .iter()
         .position(|c| c == crate::autopilot::CHANNELS[crate::autopilot::SATURATED]);
-    family_metrics(length_m, hints, samples, &summary.switches, saturated)
+    let mut m = family_metrics(length_m, hints, samples, &summary.switches, saturated);
+    if hints.kind == crate::manoeuvre::Casualty::KIND {
+        m.extend(ballast_metrics(samples, &summary.channels));
+    }
+    m
+}
+
+/// The ballast metrics of a casualty: the largest total blown volume and the total flooded
+/// volume at the end [m^3], from the ballast's trace channels ("not reached" without them).
+pub fn ballast_metrics(samples: &[Sample], channels: &[String]) -> Metrics {
+    let total = |prefix: &str, s: &Sample| -> Option<f64> {
+        let cols: Vec<usize> = channels
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.starts_with(prefix) && c.ends_with("_m3"))
+            .map(|(i, _)| i)
+            .collect();
+        (!cols.is_empty()).then(|| cols.iter().map(|&i| s.extra[i]).sum())
+    };
+    let mut m = Metrics::new();
+    m.insert(
+        "max_blown_m3",
+        samples
+            .iter()
+            .filter_map(|s| total("blown_", s))
+            .reduce(f64::max),
+    );
+    m.insert(
+        "final_flooded_m3",
+        samples.last().and_then(|s| total("flooded_", s)),
+    );
+    m
 }
 
 /// The closed-loop metrics' parameters of a case steered by the autopilot, if it is.
@@ -143,7 +174,11 @@ pub fn metric_names(kind: &str) -> Vec<String> {
             heading_target_rad: (change && info.kind == "course_change").then_some(0.0),
             ..MetricHints::new(info.kind, info.metric_family)
         };
-        for n in family_metrics(1.0, &hints, &[], &[], Some(0)).names() {
+        let mut offered = family_metrics(1.0, &hints, &[], &[], Some(0));
+        if info.kind == crate::manoeuvre::Casualty::KIND {
+            offered.extend(ballast_metrics(&[], &[]));
+        }
+        for n in offered.names() {
             if !names.iter().any(|x| x == n) {
                 names.push(n.to_string());
             }
@@ -179,5 +214,40 @@ mod tests {
     fn a_name_that_is_not_a_kind_has_no_metrics_instead_of_another_kinds() {
         assert!(metric_names("depth_chnage").is_empty());
         assert!(!metric_names("straight_line").is_empty());
+    }
+}
+
+#[cfg(test)]
+mod ballast_tests {
+    use super::*;
+    use crate::manoeuvre::RunSettings;
+
+    #[test]
+    fn a_casualty_reports_the_blown_and_flooded_volumes_of_its_channels() {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("coefficients/flipper_topolino.yaml");
+        let v = crate::dataset::load_vessel(&path).unwrap().vessel;
+        let m = Manoeuvre::from_kind_value(
+            "casualty",
+            &serde_json::json!({"speed_kn": 5, "depth_m": 100, "events": [
+                {"at_s": 5, "flood": {"compartment": "engine_room", "hole_area_m2": 0.05}},
+                {"at_s": 30, "blow": ["fwd", "aft"]}
+            ]}),
+        )
+        .unwrap();
+        let mut s = Vec::new();
+        let run = m
+            .prepare_and_run(&v, &RunSettings::new(120.0), &mut |x| s.push(*x))
+            .unwrap();
+        let c = &run.summary.channels;
+        let m = case_metrics(v.data.length, &run.metric_hints, &s, &run.summary);
+        let at = |name: &str| c.iter().position(|x| x == name).unwrap();
+        let last = s.last().unwrap();
+        let blown_end = last.extra[at("blown_fwd_m3")] + last.extra[at("blown_aft_m3")];
+        let blown = m.number("max_blown_m3").unwrap();
+        assert!(blown >= blown_end && blown_end > 0.0, "{blown} {blown_end}");
+        let flooded = m.number("final_flooded_m3").unwrap();
+        assert_eq!(flooded, last.extra[at("flooded_engine_room_m3")]);
+        assert!(flooded > 0.0);
     }
 }
