@@ -12,7 +12,7 @@ use std::path::Path;
 use super::atomic::AtomicFile;
 use super::buffers;
 use super::channels::{CHANNELS, CSV_HEADER, Num};
-use super::{OutputError, TraceSink};
+use super::{OutputError, TraceSink, check_extra_channels};
 use crate::physics::sample::{N_EXTRA_CHANNELS, Sample};
 
 /// Streams samples to a trace CSV; the file appears under its name on [`finish`](TraceSink::finish)
@@ -83,16 +83,7 @@ impl CsvTraceWriter {
 
     /// Write into an already opened atomic file, with the extra channels `extra`.
     pub fn with_channels(file: AtomicFile, extra: &[String]) -> Result<Self, OutputError> {
-        if extra.len() > N_EXTRA_CHANNELS {
-            return Err(OutputError::io(
-                file.path(),
-                "write",
-                std::io::Error::other(format!(
-                    "{} extra channels, at most {N_EXTRA_CHANNELS} are supported",
-                    extra.len()
-                )),
-            ));
-        }
+        check_extra_channels(file.path(), extra)?;
         let mut text = buffers::take(256 << 10);
         text.extend_from_slice(CSV_HEADER.as_bytes());
         for name in extra {

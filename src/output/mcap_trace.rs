@@ -29,8 +29,8 @@ use super::protobuf::{
     put_timestamp, timestamp_type,
 };
 use super::world_pose::{BOAT_FRAME, WORLD_FRAME, world_pose};
-use super::{OutputError, TraceSink};
-use crate::physics::sample::{N_EXTRA_CHANNELS, Sample};
+use super::{OutputError, TraceSink, check_extra_channels};
+use crate::physics::sample::Sample;
 
 /// The topic of the boat's pose as a `foxglove.FrameTransform`.
 pub const TF_TOPIC: &str = "/tf";
@@ -179,7 +179,7 @@ impl McapTraceWriter {
     }
 
     /// Start writing `path` for a run with the extra channels `extra` (at most
-    /// [`N_EXTRA_CHANNELS`], [`Sample::extra`] in this order).
+    /// [`N_EXTRA_CHANNELS`](crate::physics::sample::N_EXTRA_CHANNELS), [`Sample::extra`] in this order).
     pub fn create_with_channels(
         path: impl AsRef<Path>,
         extra: &[String],
@@ -194,16 +194,7 @@ impl McapTraceWriter {
 
     /// Write into an already opened atomic file, with the extra channels `extra`.
     pub fn with_channels(file: AtomicFile, extra: &[String]) -> Result<Self, OutputError> {
-        if extra.len() > N_EXTRA_CHANNELS {
-            return Err(OutputError::io(
-                file.path(),
-                "write",
-                std::io::Error::other(format!(
-                    "{} extra channels, at most {N_EXTRA_CHANNELS} are supported",
-                    extra.len()
-                )),
-            ));
-        }
+        check_extra_channels(file.path(), extra)?;
         let mut mcap = McapFile::new(concat!("subsim ", env!("CARGO_PKG_VERSION")), 64 << 10);
         let tf_schema = mcap.add_schema(
             FRAME_TRANSFORM,
@@ -494,7 +485,9 @@ mod tests {
     #[test]
     fn too_many_extra_channels_are_an_error() {
         let dir = scratch_dir("mcap_too_many");
-        let names: Vec<String> = (0..=N_EXTRA_CHANNELS).map(|k| format!("c{k}")).collect();
+        let names: Vec<String> = (0..=crate::physics::sample::N_EXTRA_CHANNELS)
+            .map(|k| format!("c{k}"))
+            .collect();
         let err = McapTraceWriter::create_with_channels(dir.join("trace.mcap"), &names)
             .expect_err("17 channels");
         assert!(err.to_string().contains("at most 16"), "{err}");

@@ -40,7 +40,7 @@ pub use mcap_trace::{
 pub use spill::Spill;
 pub use world_pose::{BOAT_FRAME, WORLD_FRAME, WorldPose, world_pose};
 
-use crate::physics::sample::Sample;
+use crate::physics::sample::{N_EXTRA_CHANNELS, Sample};
 
 /// A failure to write or read an output file. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
@@ -169,6 +169,22 @@ impl TraceSink for FanOut {
         }
         first_error.map_or(Ok(()), Err)
     }
+}
+
+/// A trace writer for `path` accepts at most [`N_EXTRA_CHANNELS`] extra channels (the size of
+/// [`Sample::extra`]).
+fn check_extra_channels(path: &Path, extra: &[String]) -> Result<(), OutputError> {
+    if extra.len() > N_EXTRA_CHANNELS {
+        return Err(OutputError::io(
+            path,
+            "write",
+            std::io::Error::other(format!(
+                "{} extra channels, at most {N_EXTRA_CHANNELS} are supported",
+                extra.len()
+            )),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
