@@ -171,6 +171,9 @@ pub struct Autopilot {
     pub heading: Option<HeadingLoop>,
     /// The modes the manoeuvre drives itself (they keep priority).
     pub manoeuvre_modes: Modes,
+    /// When the references start [s]: 0, or the time an event switched the autopilot on
+    /// ([`Autopilot::arm`]).
+    pub armed_at: f64,
     states: Vec<ExtraState>,
     channels: Vec<String>,
 }
@@ -249,6 +252,7 @@ impl Autopilot {
             depth,
             heading,
             manoeuvre_modes,
+            armed_at: 0.0,
             states,
             channels: CHANNELS.iter().map(|c| c.to_string()).collect(),
         }
@@ -260,6 +264,31 @@ impl Autopilot {
             rudder: self.heading.is_some(),
             stern: self.depth.is_some(),
             bow: self.depth.is_some(),
+        }
+    }
+
+    /// Switches the autopilot on at `t` in state `s` (a casualty event's `control`): the
+    /// references start there, from the present depth and heading; a `hold` order holds the
+    /// depth or heading of that moment (`hold_depth`, `hold_heading`), an ordered value is
+    /// approached from it (a heading the shorter way). Its integrators are its own states,
+    /// which stay at 0 until it is on.
+    pub fn arm(&mut self, t: f64, s: &State, hold_depth: bool, hold_heading: bool) {
+        self.armed_at = t;
+        if let Some(d) = &mut self.depth {
+            if hold_depth {
+                d.ordered_m = s.z0;
+            }
+            d.profile.from = s.z0;
+            d.profile.to = d.ordered_m;
+        }
+        if let Some(h) = &mut self.heading {
+            if hold_heading {
+                h.ordered_rad = s.psi;
+            } else {
+                h.ordered_rad = s.psi + super::wrap_pi(h.ordered_rad - s.psi);
+            }
+            h.profile.from = s.psi;
+            h.profile.to = h.ordered_rad;
         }
     }
 
@@ -286,7 +315,7 @@ impl Autopilot {
         let v_horizontal = s.v * cphi - s.w * sphi;
         let mut k = 0;
         if let Some(d) = &self.depth {
-            let (z_ref, zdot_ref) = d.profile.at(t);
+            let (z_ref, zdot_ref) = d.profile.at(t - self.armed_at);
             let u = self.speed.max(0.1);
             // the depth error orders pitch too (bow up when too deep), so that the stern planes
             // take part in depth keeping when the bow planes run out of travel
@@ -328,7 +357,7 @@ impl Autopilot {
             k += 1;
         }
         if let Some(h) = &self.heading {
-            let (psi_ref, r_ref) = h.profile.at(t);
+            let (psi_ref, r_ref) = h.profile.at(t - self.armed_at);
             let e = [
                 v_horizontal,
                 s.p,
@@ -422,6 +451,9 @@ impl Control for Steered {
     }
     fn drives_ballast(&self) -> bool {
         self.inner.drives_ballast()
+    }
+    fn fired_events(&self) -> Vec<crate::physics::simulate::FiredEvent> {
+        self.inner.fired_events()
     }
 }
 

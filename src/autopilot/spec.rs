@@ -201,6 +201,14 @@ impl<'de> Deserialize<'de> for ControlSpec {
                     _ => Err(E::invalid_value(de::Unexpected::Str(v), &self)),
                 }
             }
+            /// `off` unquoted is a YAML 1.1 boolean: `false` reads as `off`.
+            fn visit_bool<E: de::Error>(self, v: bool) -> Result<ControlSpec, E> {
+                if v {
+                    Err(E::invalid_value(de::Unexpected::Bool(v), &self))
+                } else {
+                    Ok(ControlSpec::Off)
+                }
+            }
             fn visit_map<M: MapAccess<'de>>(self, mut m: M) -> Result<ControlSpec, M::Error> {
                 let mut o = Orders::default();
                 let mut seen: Vec<String> = Vec::new();

@@ -25,36 +25,90 @@ pub fn case_metrics(
         .channels
         .iter()
         .position(|c| c == crate::autopilot::CHANNELS[crate::autopilot::SATURATED]);
-    let mut m = family_metrics(length_m, hints, samples, &summary.switches, saturated);
     if hints.kind == crate::manoeuvre::Casualty::KIND {
-        m.extend(ballast_metrics(samples, &summary.channels));
+        return casualty_metrics(length_m, hints, samples, summary, saturated);
     }
+    family_metrics(length_m, hints, samples, &summary.switches, saturated, None)
+}
+
+/// The depth rate at which a boat at rest in depth has started to move off it after a failure
+/// [m/s] (the arrest of a casualty is the first sign change of dz0/dt after it): above the
+/// small opposite motion a stern-plane jam starts with (the planes' lift before the pitch
+/// builds up: about 0.1 m/s at 6-16 kn for Flipper Topolino), below the sinking it causes.
+pub const CASUALTY_DEPARTURE_MPS: f64 = 0.3;
+
+/// The metrics of a casualty script: the failure family's, with the arrest of the depth rate
+/// counted from the first failure event (the first that fired with a `jam` or `flood` action;
+/// `failure_at_s`, "not reached" when none fired) and `counter_manoeuvre_at_s` the first event
+/// that fired after it (the crew's or the automation's first reaction), plus the ballast's.
+fn casualty_metrics(
+    length_m: f64,
+    hints: &MetricHints,
+    samples: &[Sample],
+    summary: &RunSummary,
+    saturated: Option<usize>,
+) -> Metrics {
+    let failure = summary.events.iter().find(|e| e.failure).map(|e| e.t);
+    let mut m = family_metrics(
+        length_m,
+        hints,
+        samples,
+        &summary.switches,
+        saturated,
+        Some(failure),
+    );
+    let reaction = failure.and_then(|tf| summary.events.iter().find(|e| e.t > tf).map(|e| e.t));
+    m.insert("failure_at_s", failure);
+    m.insert("counter_manoeuvre_at_s", reaction);
+    m.extend(ballast_metrics(
+        samples,
+        &summary.channels,
+        hints.has_ballast,
+    ));
     m
 }
 
-/// The ballast metrics of a casualty: the largest total blown volume and the total flooded
-/// volume at the end [m^3], from the ballast's trace channels ("not reached" without them).
-pub fn ballast_metrics(samples: &[Sample], channels: &[String]) -> Metrics {
-    let total = |prefix: &str, s: &Sample| -> Option<f64> {
-        let cols: Vec<usize> = channels
+/// The ballast metrics of a casualty, from the ballast's trace channels: the largest total
+/// blown volume and the total flooded volume at the end [m^3], and the air the banks gave
+/// (first less last sample) [kg]. A run that left the ballast out (no valve opened, no hole)
+/// of a vessel that has one (`has_ballast`) blew, flooded and used nothing: 0; without a
+/// ballast section they are "not reached".
+pub fn ballast_metrics(samples: &[Sample], channels: &[String], has_ballast: bool) -> Metrics {
+    let cols = |prefix: &str, suffix: &str| -> Vec<usize> {
+        channels
             .iter()
             .enumerate()
-            .filter(|(_, c)| c.starts_with(prefix) && c.ends_with("_m3"))
+            .filter(|(_, c)| c.starts_with(prefix) && c.ends_with(suffix))
             .map(|(i, _)| i)
-            .collect();
-        (!cols.is_empty()).then(|| cols.iter().map(|&i| s.extra[i]).sum())
+            .collect()
     };
+    let (blown, flooded, air) = (
+        cols("blown_", "_m3"),
+        cols("flooded_", "_m3"),
+        cols("air_", "_kg"),
+    );
+    let sum = |cols: &[usize], s: &Sample| -> f64 { cols.iter().map(|&i| s.extra[i]).sum() };
+    let idle = (channels.iter().all(|c| !c.starts_with("blown_")) && has_ballast)
+        .then_some(0.0)
+        .filter(|_| !samples.is_empty());
     let mut m = Metrics::new();
+    if blown.is_empty() {
+        m.insert("max_blown_m3", idle);
+        m.insert("final_flooded_m3", idle);
+        m.insert("air_used_kg", idle);
+        return m;
+    }
     m.insert(
         "max_blown_m3",
-        samples
-            .iter()
-            .filter_map(|s| total("blown_", s))
-            .reduce(f64::max),
+        samples.iter().map(|s| sum(&blown, s)).reduce(f64::max),
     );
+    m.insert("final_flooded_m3", samples.last().map(|s| sum(&flooded, s)));
     m.insert(
-        "final_flooded_m3",
-        samples.last().and_then(|s| total("flooded_", s)),
+        "air_used_kg",
+        samples
+            .first()
+            .zip(samples.last())
+            .map(|(a, b)| sum(&air, a) - sum(&air, b)),
     );
     m
 }
@@ -80,6 +134,7 @@ fn family_metrics(
     samples: &[Sample],
     switches: &[SwitchRecord],
     saturated: Option<usize>,
+    failure_at_s: Option<Option<f64>>,
 ) -> Metrics {
     let mut m = match hints.family {
         MetricFamily::ClosedLoop => Metrics::new(),
@@ -103,7 +158,13 @@ fn family_metrics(
             samples,
             switches,
             &FailureParams {
-                t_counter: hints.scheduled_times_s.first().copied(),
+                t_counter: failure_at_s.unwrap_or(hints.scheduled_times_s.first().copied()),
+                counter_given: failure_at_s.is_some(),
+                departure_mps: if failure_at_s.is_some() {
+                    CASUALTY_DEPARTURE_MPS
+                } else {
+                    0.0
+                },
             },
         ),
         MetricFamily::Acceleration => {
@@ -174,9 +235,10 @@ pub fn metric_names(kind: &str) -> Vec<String> {
             heading_target_rad: (change && info.kind == "course_change").then_some(0.0),
             ..MetricHints::new(info.kind, info.metric_family)
         };
-        let mut offered = family_metrics(1.0, &hints, &[], &[], Some(0));
+        let mut offered = family_metrics(1.0, &hints, &[], &[], Some(0), None);
         if info.kind == crate::manoeuvre::Casualty::KIND {
-            offered.extend(ballast_metrics(&[], &[]));
+            offered.insert("failure_at_s", None);
+            offered.extend(ballast_metrics(&[], &[], false));
         }
         for n in offered.names() {
             if !names.iter().any(|x| x == n) {
@@ -249,5 +311,92 @@ mod ballast_tests {
         let flooded = m.number("final_flooded_m3").unwrap();
         assert_eq!(flooded, last.extra[at("flooded_engine_room_m3")]);
         assert!(flooded > 0.0);
+    }
+}
+
+#[cfg(test)]
+mod casualty_tests {
+    use super::*;
+    use crate::manoeuvre::RunSettings;
+
+    fn casualty_metrics_of(keys: serde_json::Value, duration_s: f64) -> Metrics {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("coefficients/flipper_topolino.yaml");
+        let v = crate::dataset::load_vessel(&path).unwrap().vessel;
+        let m = Manoeuvre::from_kind_value("casualty", &keys).unwrap();
+        let mut s = Vec::new();
+        let run = m
+            .prepare_and_run(&v, &RunSettings::new(duration_s), &mut |x| s.push(*x))
+            .unwrap();
+        case_metrics(v.data.length, &run.metric_hints, &s, &run.summary)
+    }
+
+    #[test]
+    fn the_arrest_is_counted_from_the_first_failure_event() {
+        let m = casualty_metrics_of(
+            serde_json::json!({"speed_kn": 12, "depth_m": 150, "start_trim": "neutral",
+                "surface_limit_m": 2, "events": [
+                {"name": "order", "at_s": 3, "rpm": 110},
+                {"name": "jam", "at_s": 10, "jam": {"mode": "stern", "deg": 35}},
+                {"name": "react", "after": "jam", "delay_s": 5, "bow_deg": -20, "rpm": 60},
+                {"name": "blow", "when": "depth_change_m > 40", "blow": ["fwd", "aft"]}
+            ]}),
+            300.0,
+        );
+        let n = |k: &str| m.number(k).unwrap_or_else(|| panic!("{k}: {m:?}"));
+        assert_eq!(n("failure_at_s"), 10.0);
+        assert_eq!(n("counter_manoeuvre_at_s"), 15.0);
+        let arrested = n("depth_rate_arrested_at_s");
+        assert_eq!(n("time_to_arrest_depth_rate_s"), arrested - 10.0);
+        // the dive the jam started is arrested at its deepest point (the blow brings the boat
+        // up from there)
+        let deepest = n("max_depth_m");
+        assert!(deepest > 190.0, "{deepest}");
+        assert!(n("max_depth_excursion_m") < 0.0, "it ends on the surface");
+        assert!(arrested > 40.0 && arrested < 120.0, "{arrested}");
+        assert!(n("air_used_kg") > 0.0);
+    }
+
+    #[test]
+    fn a_script_that_blows_and_floods_nothing_used_nothing() {
+        let m = casualty_metrics_of(
+            serde_json::json!({"speed_kn": 8, "depth_m": 150, "events": [
+                {"at_s": 10, "jam": {"mode": "stern", "deg": 5}}
+            ]}),
+            60.0,
+        );
+        let n = |k: &str| m.number(k).unwrap_or_else(|| panic!("{k}: {m:?}"));
+        // 0, not "not reached", on a vessel with a ballast section
+        assert_eq!(n("air_used_kg"), 0.0);
+        assert_eq!(n("max_blown_m3"), 0.0);
+        assert_eq!(n("final_flooded_m3"), 0.0);
+    }
+
+    #[test]
+    fn a_script_without_a_failure_has_no_arrest() {
+        let m = casualty_metrics_of(
+            serde_json::json!({"speed_kn": 8, "depth_m": 150, "events": [
+                {"at_s": 3, "stern_deg": 10}
+            ]}),
+            100.0,
+        );
+        assert!(m.get("failure_at_s").is_some() && m.number("failure_at_s").is_none());
+        assert!(m.number("depth_rate_arrested_at_s").is_none());
+        assert!(m.number("max_depth_change_m").unwrap() > 1.0);
+    }
+
+    #[test]
+    fn the_air_used_is_what_the_banks_gave() {
+        let m = casualty_metrics_of(
+            serde_json::json!({"speed_kn": 5, "depth_m": 100, "events": [
+                {"name": "blow", "at_s": 5, "blow": ["fwd"]},
+                {"after": "blow", "delay_s": 4, "stop_blow": ["fwd"]}
+            ]}),
+            40.0,
+        );
+        let air = m.number("air_used_kg").unwrap();
+        // 4 s of choked flow at about 100 m: of the order of 4 x 20 kg/s, much less than a bank
+        assert!(air > 40.0 && air < 200.0, "{air}");
+        assert!(m.number("max_blown_m3").unwrap() > 1.0);
     }
 }

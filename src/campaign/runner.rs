@@ -30,7 +30,7 @@ use super::plan::{Campaign, Case};
 pub use super::record::CaseOutcome;
 use super::record::CaseRecord;
 use super::reference::{LocalisationReport, ReferencePlan, reference_samples};
-use super::requirement::{Verdict, evaluate};
+use super::requirement::{Severity, Status, Verdict, evaluate};
 use super::spec::TraceMode;
 use crate::compare::{Variant, apply_to_vessel, compare, localise, metric_check};
 use crate::metrics::Metrics;
@@ -188,8 +188,11 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
         result.comparison = Some(comparison);
         result.localisation = localisation;
     }
-    result.outcome = summary.outcome.into();
+    result.outcome = summary.outcome.clone().into();
     result.verdicts = judge(campaign, case, &result.metrics, errored);
+    if plan.kind == crate::manoeuvre::Casualty::KIND {
+        casualty_limits(&mut result.verdicts, &summary.outcome);
+    }
     stages.metrics_s = t_metrics.elapsed().as_secs_f64();
     let t_write = Instant::now();
     let written = if keeps_trace(campaign.traces, &result) {
@@ -364,6 +367,37 @@ pub fn run_in_memory(campaign: &Campaign, case: &Case) -> Result<InMemoryRun, St
 /// The verdicts of every requirement of the case's manoeuvre. A metric that was not reached
 /// (the run surfaced or reached the depth limit first, or errored) is `not_reached`, which fails
 /// a required criterion.
+/// The limit rule of a casualty run (issue 10): one that ends at the depth limit has passed its
+/// collapse margin and fails every required criterion, whatever the truncated metric says; one
+/// that ends at the surface limit has surfaced, the recovery an emergency blow aims for: a
+/// surfaced boat goes no deeper, so its metrics are those of the run up to then and are judged
+/// on their values, except a criterion on the shallowest point (`min_depth_m`: broaching),
+/// which fails. Each verdict so decided says which limit ended the run.
+pub fn casualty_limits(verdicts: &mut [Verdict], outcome: &Outcome) {
+    for v in verdicts {
+        match *outcome {
+            Outcome::DepthLimit { t } if v.severity == Severity::Required => {
+                v.status = Status::Fail;
+                // the truncated metric's margin says nothing of the case
+                v.margin = None;
+                v.note = Some(format!(
+                    "the run ended at the depth limit at t = {} s: past the collapse margin, \
+                     every required criterion fails",
+                    super::record::people(t)
+                ));
+            }
+            Outcome::Surfaced { t } if v.metric == "min_depth_m" => {
+                v.status = Status::Fail;
+                v.note = Some(format!(
+                    "the boat broached: the run ended at the surface limit at t = {} s",
+                    super::record::people(t)
+                ));
+            }
+            _ => {}
+        }
+    }
+}
+
 fn judge(campaign: &Campaign, case: &Case, metrics: &Metrics, errored: bool) -> Vec<Verdict> {
     let approach = case
         .params
@@ -387,4 +421,62 @@ fn judge(campaign: &Campaign, case: &Case, metrics: &Metrics, errored: bool) -> 
             evaluate(r, value, &ctx)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod casualty_limit_tests {
+    use super::*;
+    use crate::campaign::limit::Bound;
+
+    fn verdict(metric: &str, severity: Severity, status: Status) -> Verdict {
+        Verdict {
+            id: format!("R-{metric}"),
+            metric: metric.into(),
+            unit: crate::campaign::limit::Unit::Metre,
+            value: Some(120.0),
+            limit: Some(Bound::AtMost { value: 300.0 }),
+            limit_text: "<= 300 m".into(),
+            margin: Some(180.0),
+            status,
+            severity,
+            source: None,
+            note: None,
+        }
+    }
+
+    #[test]
+    fn a_casualty_at_the_depth_limit_fails_every_required_criterion() {
+        let mut v = vec![
+            verdict("max_depth_m", Severity::Required, Status::Pass),
+            verdict("air_used_kg", Severity::Required, Status::Pass),
+            verdict("max_abs_theta_deg", Severity::Advisory, Status::Pass),
+        ];
+        casualty_limits(&mut v, &Outcome::DepthLimit { t: 42.0 });
+        assert_eq!(v[0].status, Status::Fail);
+        assert_eq!(v[1].status, Status::Fail);
+        assert!(v[0].margin.is_none());
+        assert!(
+            v[0].note
+                .as_deref()
+                .unwrap()
+                .contains("depth limit at t = 42 s")
+        );
+        // an advisory criterion is judged on its value, as always
+        assert_eq!(v[2].status, Status::Pass);
+    }
+
+    #[test]
+    fn a_surfaced_casualty_fails_only_its_broaching_criterion() {
+        let mut v = vec![
+            verdict("max_depth_m", Severity::Required, Status::Pass),
+            verdict("min_depth_m", Severity::Required, Status::Pass),
+        ];
+        casualty_limits(&mut v, &Outcome::Surfaced { t: 300.5 });
+        assert_eq!(v[0].status, Status::Pass);
+        assert_eq!(v[1].status, Status::Fail);
+        assert!(v[1].note.as_deref().unwrap().contains("surface limit"));
+        let before = v.clone();
+        casualty_limits(&mut v, &Outcome::Completed);
+        assert_eq!(v, before);
+    }
 }

@@ -12,8 +12,17 @@
 //! (relative to the datum, like every ordered deflection), `rpm`; `jam: {plane: 1-4|bow, deg}`
 //! or `jam: {mode: stern|rudder, deg}` (absolute: the jammed planes run to that angle and ignore
 //! later commands); `blow`, `stop_blow` (tank groups), `flood: {compartment, hole_area_m2}`,
-//! `isolate` (a compartment). Within one event the actions apply in that order. `control`
-//! actions (the autopilot switched mid-run) are not supported yet.
+//! `isolate` (a compartment); `control: off` or a `control` block (the autopilot switched off,
+//! or on with new orders: [`pilots`]). Within one event the actions apply in that order, the
+//! `control` switch last.
+//!
+//! The campaign's `control` of a casualty is the normal operation before it: that autopilot is
+//! on from t = 0 until an event switches it off or another on. While an autopilot is on it
+//! drives its modes (the planes for depth, the rudder for heading) whatever the events order
+//! for them: an event that takes the planes by hand puts `control: off` beside its orders (an
+//! event whose own `control` block drives a mode it also orders is refused). A jammed plane
+//! stays at its jam angle whatever the autopilot commands: the autopilot does not know of the
+//! jam and steers with the planes that still answer.
 
 use serde::{Deserialize, Serialize};
 
@@ -22,8 +31,9 @@ use super::prepare::{Context, MetricHints, Plan, Planned};
 use super::registry::{FigureFamily, Kind, MetricFamily};
 use super::schedule::CommandChange;
 use super::start::{KNOT, manoeuvre_spec};
-use crate::autopilot::ControlSpec;
+use crate::autopilot::{ControlSpec, Modes, Order, Orders};
 use crate::physics::ballast::BallastAction;
+use crate::physics::contribution::{ControlLaw, ExtraState};
 use crate::physics::dynamics::Commands;
 use crate::physics::forces::planes::unmix;
 use crate::physics::simulate::Control;
@@ -86,7 +96,7 @@ pub struct EventSpec {
     /// A plane (or the four stern planes of a mode) jams.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub jam: Option<JamSpec>,
-    /// The autopilot switched on or off (not supported yet).
+    /// The autopilot switched off (`off`) or on with these orders (from when the event fires).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub control: Option<ControlSpec>,
     /// Tank groups whose blow valves open.
@@ -287,9 +297,18 @@ impl Kind for Casualty {
     }
 }
 
+mod pilots;
+use pilots::{Pilot, Pilots};
+
 /// One resolved event.
 #[derive(Debug, Clone)]
 struct Event {
+    /// `name`, or `events[i]`.
+    label: String,
+    /// Whether the event is a failure (has a `jam` or `flood` action).
+    failure: bool,
+    /// `Some(None)`: `control: off`; `Some(Some(k))`: autopilot k on.
+    control: Option<Option<usize>>,
     /// Arming time when known before the run (`at_s`, or 0 for a bare `when`).
     at: Option<f64>,
     /// (event index, delay [s]) of an `after` trigger.
@@ -313,6 +332,52 @@ impl Plan for Casualty {
         }
         let names: Vec<Option<&str>> = self.events.iter().map(|e| e.name.as_deref()).collect();
         let mut events = Vec::with_capacity(self.events.len());
+        let mut pilots: Vec<Pilot> = Vec::new();
+        let mut records = Vec::new();
+        // builds autopilot `o` (refused when it drives a mode in `ordered`), returns its index
+        let mut pilot = |pilots: &mut Vec<Pilot>,
+                         o: &Orders,
+                         k: &str,
+                         ordered: Modes|
+         -> Result<usize, ManoeuvreError> {
+            let bad = |m: String| check.invalid(k, m);
+            if o.depth.is_none() && o.heading.is_none() {
+                return Err(bad(
+                    "a `control` block needs `depth` or `heading` (or write `control: off`)".into(),
+                ));
+            }
+            if (o.depth.is_some() && (ordered.stern || ordered.bow))
+                || (o.heading.is_some() && ordered.rudder)
+            {
+                return Err(bad(
+                    "this event orders a plane mode its own autopilot drives: give the orders \
+                     with `control: off`, or leave them to the autopilot"
+                        .into(),
+                ));
+            }
+            let (law, record) = crate::autopilot::build(
+                o,
+                check.vessel,
+                ctx.options,
+                ctx.start_point(),
+                Modes::ALL,
+            )
+            .map_err(|e| bad(e.to_string()))?;
+            pilots.push(Pilot {
+                law,
+                hold_depth: matches!(o.depth, Some(Order::Hold)),
+                hold_heading: matches!(o.heading, Some(Order::Hold)),
+            });
+            records.push(record);
+            Ok(pilots.len() - 1)
+        };
+        // the campaign's `control`: normal operation, on from the start
+        let normal = match &self.control {
+            Some(ControlSpec::On(o)) if o.depth.is_some() || o.heading.is_some() => {
+                Some(pilot(&mut pilots, o, "control", Modes::default())?)
+            }
+            _ => None,
+        };
         for (i, e) in self.events.iter().enumerate() {
             let label = match &e.name {
                 Some(n) => format!("events[{i}] ({n})"),
@@ -328,12 +393,22 @@ impl Plan for Casualty {
                     format!("`{n}` is already the name of events[{j}]"),
                 ));
             }
-            if e.control.is_some() {
-                return Err(bad(
-                    "control",
-                    "switching the autopilot in an event is not supported yet".into(),
-                ));
-            }
+            let control = match &e.control {
+                None => None,
+                Some(ControlSpec::Off) => Some(None),
+                Some(ControlSpec::On(o)) => {
+                    let orders_modes = Modes {
+                        rudder: e.rudder_deg.is_some(),
+                        stern: e.stern_deg.is_some()
+                            || [e.plane1_deg, e.plane2_deg, e.plane3_deg, e.plane4_deg]
+                                .iter()
+                                .any(Option::is_some),
+                        bow: e.bow_deg.is_some(),
+                    };
+                    let k = pilot(&mut pilots, o, &key("control"), orders_modes)?;
+                    Some(Some(k))
+                }
+            };
             let after = match &e.after {
                 Some(a) => {
                     let Some(j) = names.iter().position(|m| *m == Some(a.as_str())) else {
@@ -480,6 +555,9 @@ impl Plan for Casualty {
                 actions.push(BallastAction::Isolate(compartment("isolate", c)?));
             }
             events.push(Event {
+                failure: e.jam.is_some() || e.flood.is_some(),
+                label: e.name.clone().unwrap_or_else(|| format!("events[{i}]")),
+                control,
                 at,
                 after,
                 when: e.when.clone(),
@@ -523,14 +601,39 @@ impl Plan for Casualty {
         times.sort_by(f64::total_cmp);
         times.dedup();
         hints.scheduled_times_s = times;
+        hints.has_ballast = ballast.is_some();
+        let n_states: usize = pilots.iter().map(|p| p.law.states().len()).sum();
+        let max = crate::physics::state::N_EXTRA_MAX;
+        let n_ballast = ballast.map_or(0, |b| 2 * b.tanks.len() + b.compartments.len());
+        if n_states + n_ballast > max {
+            return Err(check.invalid(
+                "events",
+                format!(
+                    "the script's autopilots need {n_states} integrator states and the ballast \
+                     {n_ballast}; at most {max} extra states are supported: use fewer `control` \
+                     blocks"
+                ),
+            ));
+        }
         let state = State::from_vector(&ctx.start.initial);
-        Ok(Planned::new(CasualtyControl::new(
+        let control = CasualtyControl::new(
             datum.config,
             datum.commands(),
             events,
             ctx.start.depth_m,
+            Pilots::new(pilots),
+            normal,
             &state,
-        )))
+        );
+        let autopilot = normal.map(|k| records[k].clone());
+        Ok(Planned {
+            autopilot,
+            ..Planned::new(control)
+        })
+    }
+
+    fn steers_itself(&self) -> bool {
+        true
     }
 }
 
@@ -551,6 +654,7 @@ pub struct CasualtyControl {
     jam_bow: Option<f64>,
     z_start: f64,
     ballast: bool,
+    pilots: Pilots,
 }
 
 impl CasualtyControl {
@@ -559,6 +663,8 @@ impl CasualtyControl {
         initial: Commands,
         events: Vec<Event>,
         z_start: f64,
+        pilots: Pilots,
+        normal: Option<usize>,
         state: &State,
     ) -> CasualtyControl {
         let n = events.len();
@@ -573,7 +679,11 @@ impl CasualtyControl {
             jam_planes: [None; 4],
             jam_bow: None,
             z_start,
+            pilots,
         };
+        if normal.is_some() {
+            c.pilots.switch(normal, 0.0, state);
+        }
         c.on_switch(0.0, state);
         c
     }
@@ -613,6 +723,9 @@ impl CasualtyControl {
         }
         if let Some(b) = self.jam_bow {
             self.current.delta_b = b;
+        }
+        if let Some(to) = e.control {
+            self.pilots.switch(to, t, state);
         }
         let dependents: Vec<(usize, f64)> = (0..self.events.len())
             .filter_map(|j| match self.events[j].after {
@@ -685,6 +798,61 @@ impl Control for CasualtyControl {
 
     fn drives_ballast(&self) -> bool {
         self.ballast
+    }
+
+    fn law(&self) -> Option<&dyn ControlLaw> {
+        self.pilots.any().then_some(self as &dyn ControlLaw)
+    }
+
+    fn fired_events(&self) -> Vec<crate::physics::simulate::FiredEvent> {
+        let mut fired: Vec<_> = self
+            .events
+            .iter()
+            .zip(&self.fired)
+            .filter_map(|(e, t)| {
+                t.map(|t| crate::physics::simulate::FiredEvent {
+                    name: e.label.clone(),
+                    t,
+                    failure: e.failure,
+                })
+            })
+            .collect();
+        fired.sort_by(|a, b| a.t.total_cmp(&b.t));
+        fired
+    }
+}
+
+impl CasualtyControl {
+    /// Puts the jammed planes back at their jam angles after an autopilot's commands.
+    fn hold_jams(&self, c: &mut Commands) {
+        for (d, j) in c.delta.iter_mut().zip(self.jam_planes) {
+            if let Some(j) = j {
+                *d = j;
+            }
+        }
+        if let Some(b) = self.jam_bow {
+            c.delta_b = b;
+        }
+    }
+}
+
+/// The script's autopilots as the run's control law (only when it has any).
+impl ControlLaw for CasualtyControl {
+    fn states(&self) -> &[ExtraState] {
+        self.pilots.states()
+    }
+
+    fn commands(&self, t: f64, s: &State, x: &[f64], c: &mut Commands, dx: &mut [f64]) {
+        self.pilots.commands(t, s, x, c, dx);
+        self.hold_jams(c);
+    }
+
+    fn channels(&self) -> &[String] {
+        self.pilots.channels()
+    }
+
+    fn channel_values(&self, t: f64, s: &State, x: &[f64], c: &Commands, out: &mut [f64]) {
+        self.pilots.channel_values(self.config, t, s, x, c, out);
     }
 }
 

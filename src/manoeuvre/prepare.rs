@@ -38,12 +38,35 @@ pub(crate) trait Plan {
     fn own_orders(&self) -> Option<Orders> {
         None
     }
+    /// Whether the kind builds its autopilots itself from its `control` (a casualty script,
+    /// which switches them during the run) instead of being wrapped by the campaign's.
+    fn steers_itself(&self) -> bool {
+        false
+    }
 }
 
 /// What [`Plan::plan`] sees.
 pub(crate) struct Context<'a> {
     pub check: Checker<'a>,
     pub start: &'a Start,
+    /// The model switches of the run (for an autopilot's gain design).
+    pub options: crate::physics::dynamics::ModelOptions,
+}
+
+impl Context<'_> {
+    /// The start as the autopilot's design needs it.
+    pub fn start_point(&self) -> StartPoint {
+        start_point(self.start)
+    }
+}
+
+fn start_point(start: &Start) -> StartPoint {
+    StartPoint {
+        speed_mps: start.speed_mps,
+        depth_m: start.depth_m,
+        heading_rad: start.heading_rad,
+        datum: [start.datum.rudder, start.datum.stern, start.datum.bow],
+    }
 }
 
 /// What [`Plan::plan`] returns.
@@ -53,6 +76,8 @@ pub(crate) struct Planned {
     pub ndot_max: Option<f64>,
     /// Largest shaft torque [N m]; the data set's when `None`.
     pub q_max: Option<f64>,
+    /// The autopilot the run starts with, of a kind that steers itself.
+    pub autopilot: Option<AutopilotRecord>,
 }
 
 impl Planned {
@@ -62,6 +87,7 @@ impl Planned {
             control: Box::new(control),
             ndot_max: None,
             q_max: None,
+            autopilot: None,
         }
     }
 }
@@ -159,9 +185,14 @@ impl Manoeuvre {
         let ctx = Context {
             check,
             start: &start,
+            options: run.options,
         };
         let mut planned = plan.plan(&ctx, &mut hints)?;
-        let autopilot = steer(self, plan, &start, vessel, run, &mut hints, &mut planned)?;
+        let autopilot = if plan.steers_itself() {
+            planned.autopilot.take()
+        } else {
+            steer(self, plan, &start, vessel, run, &mut hints, &mut planned)?
+        };
         if let Some(n) = planned.ndot_max {
             hints.ndot_max_rpm_s = n;
         }
@@ -233,12 +264,7 @@ fn steer(
         (None, Some(ControlSpec::On(o))) if o.depth.is_some() || o.heading.is_some() => *o,
         (None, _) => return Ok(None),
     };
-    let point = StartPoint {
-        speed_mps: start.speed_mps,
-        depth_m: start.depth_m,
-        heading_rad: start.heading_rad,
-        datum: [start.datum.rudder, start.datum.stern, start.datum.bow],
-    };
+    let point = start_point(start);
     let (law, record) =
         crate::autopilot::build(&orders, vessel, run.options, point, plan.free_modes())
             .map_err(|e| bad(e.to_string()))?;
@@ -453,6 +479,9 @@ pub struct MetricHints {
     pub depth_target_m: Option<f64>,
     /// The ordered heading of a course change [rad] (the `course_change` kind).
     pub heading_target_rad: Option<f64>,
+    /// Whether the vessel has a ballast section (a casualty that never blows or floods then
+    /// used 0 kg of air and flooded 0 m^3, rather than "not reached").
+    pub has_ballast: bool,
 }
 
 impl MetricHints {
@@ -481,6 +510,7 @@ impl MetricHints {
             pitch_max_rad: None,
             depth_target_m: None,
             heading_target_rad: None,
+            has_ballast: false,
         }
     }
 }

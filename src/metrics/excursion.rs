@@ -12,6 +12,9 @@
 //! | `counter_manoeuvre_at_s` | [`FailureParams::t_counter`], or the first switch after the first sample |
 //! | `depth_rate_arrested_at_s` | the first time after the counter manoeuvre at which dz0/dt (docs/model.md Sec. 11, from u v w phi theta of each sample) changes sign from its sign at the counter manoeuvre, linear between samples |
 //! | `time_to_arrest_depth_rate_s` | that minus `counter_manoeuvre_at_s` |
+//!
+//! A casualty script counts the arrest from its first failure event instead, where the boat is
+//! still at rest in depth: [`FailureParams::departure_mps`].
 //! | `final_depth_m`, `final_theta_deg` | at the last sample |
 //!
 //! Acceleration ([`acceleration`]):
@@ -37,6 +40,17 @@ pub struct FailureParams {
     /// Time of the counter manoeuvre [s]; `None`: the first switch record after the first sample
     /// (11 s in the thesis runs).
     pub t_counter: Option<f64>,
+    /// Whether `t_counter` is final: `None` then means no counter manoeuvre (a casualty whose
+    /// failure never fired) instead of the first switch.
+    #[serde(default)]
+    pub counter_given: bool,
+    /// 0: the arrest is the first sign change of dz0/dt from its sign at `t_counter` (a counter
+    /// manoeuvre, when the boat already moves off depth). > 0 [m/s]: the boat is at rest in
+    /// depth at `t_counter` (a failure), so the arrest is that of its departure from depth: the
+    /// first sign change of dz0/dt after abs(dz0/dt) first reaches this value (a boat that
+    /// never departs that fast has no arrest: "not reached").
+    #[serde(default)]
+    pub departure_mps: f64,
 }
 
 /// The failure metrics of the module table, in that order.
@@ -59,10 +73,14 @@ pub fn failure(samples: &[Sample], switches: &[SwitchRecord], p: &FailureParams)
     let theta_abs = Series::of(samples, |s| s.theta.abs()).extreme(t0, t_end, 1.0);
     let t_counter = p
         .t_counter
-        .or_else(|| switches.iter().map(|s| s.t).find(|&t| t > t0))
+        .or_else(|| {
+            (!p.counter_given)
+                .then(|| switches.iter().map(|s| s.t).find(|&t| t > t0))
+                .flatten()
+        })
         .filter(|&t| t >= t0 && t <= t_end);
     let zdot = Series::of(samples, |s| earth_velocity(s)[2]);
-    let arrested = t_counter.and_then(|tc| arrest(&zdot, tc));
+    let arrested = t_counter.and_then(|tc| arrest(&zdot, tc, p.departure_mps));
 
     let mut m = Metrics::new();
     m.insert("max_depth_excursion_m", excursion.map(|p| p.value));
@@ -87,10 +105,17 @@ pub fn failure(samples: &[Sample], switches: &[SwitchRecord], p: &FailureParams)
 
 /// The first time after `tc` at which the depth rate `zdot` takes the sign opposite to the one it
 /// has at `tc` (or, when it is 0 there, the first non-zero one after): the zero of the straight
-/// line between the last sample with that sign (or `tc`) and the first sample past zero.
-fn arrest(zdot: &Series, tc: f64) -> Option<f64> {
+/// line between the last sample with that sign (or `tc`) and the first sample past zero. With
+/// a `departure` rate > 0 [m/s] the sign is that of the first sample past `tc` with
+/// abs(zdot) >= `departure`, and the change is looked for after it.
+fn arrest(zdot: &Series, tc: f64, departure: f64) -> Option<f64> {
     let at_tc = zdot.at(tc, Interpolation::Linear)?;
-    let sign = if at_tc != 0.0 {
+    let mut from = tc;
+    let sign = if departure > 0.0 {
+        let k = (0..zdot.len()).find(|&k| zdot.t[k] > tc && zdot.y[k].abs() >= departure)?;
+        from = zdot.t[k];
+        zdot.y[k].signum()
+    } else if at_tc != 0.0 {
         at_tc.signum()
     } else {
         let (_, &v) = zdot
@@ -100,7 +125,7 @@ fn arrest(zdot: &Series, tc: f64) -> Option<f64> {
             .find(|&(&t, &v)| t > tc && v != 0.0)?;
         v.signum()
     };
-    let i = (1..zdot.len()).find(|&i| zdot.t[i] > tc && sign * zdot.y[i] < 0.0)?;
+    let i = (1..zdot.len()).find(|&i| zdot.t[i] > from && sign * zdot.y[i] < 0.0)?;
     let (t0, t1) = (zdot.t[i - 1], zdot.t[i]);
     let (y0, y1) = (zdot.y[i - 1], zdot.y[i]);
     let t = if sign * y0 <= 0.0 {
@@ -259,6 +284,8 @@ mod tests {
         // extreme finds the next sign change.
         let p = FailureParams {
             t_counter: Some(30.0),
+            counter_given: true,
+            departure_mps: 0.0,
         };
         let m = failure(&excursion_run(-A), &switches(), &p);
         assert_abs_diff_eq!(

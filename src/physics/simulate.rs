@@ -70,6 +70,21 @@ pub trait Control {
     fn drives_ballast(&self) -> bool {
         false
     }
+    /// The scripted events that fired during the run (a casualty's), in firing order.
+    fn fired_events(&self) -> Vec<FiredEvent> {
+        Vec::new()
+    }
+}
+
+/// An event of a scripted control that fired during the run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FiredEvent {
+    /// The event's `name`, or `events[i]`.
+    pub name: String,
+    /// When it fired [s].
+    pub t: f64,
+    /// Whether it is a failure (an event with a `jam` or `flood` action).
+    pub failure: bool,
 }
 
 /// Commands that never change.
@@ -166,6 +181,9 @@ pub struct RunSummary {
     /// then the control law's.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub channels: Vec<String>,
+    /// The scripted events that fired ([`Control::fired_events`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub events: Vec<FiredEvent>,
 }
 
 /// The outcome when state `y` at `t` is already beyond a validity limit.
@@ -234,6 +252,7 @@ pub fn simulate(
             switches: Vec::new(),
             t_end: 0.0,
             channels,
+            events: Vec::new(),
         };
     }
     let mut summary = if n_extra == 0 && n_channels == 0 {
@@ -246,6 +265,7 @@ pub fn simulate(
         run::<N_EXTENDED>(model, setup, solver, initial, control, sink)
     };
     summary.channels = channels;
+    summary.events = control.fired_events();
     summary
 }
 
@@ -519,5 +539,6 @@ fn run<const N: usize>(
         switches,
         t_end: t,
         channels: Vec::new(),
+        events: Vec::new(),
     }
 }

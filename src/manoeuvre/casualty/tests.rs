@@ -211,11 +211,6 @@ fn script_errors_name_the_event_and_key() {
         e.contains("events[0].flood.compartment: no compartment `galley`"),
         "{e}"
     );
-    let e = prepare_err(&v, json!([{"at_s": 1, "control": "off"}]));
-    assert!(
-        e.contains("events[0].control: ") && e.contains("not supported yet"),
-        "{e}"
-    );
     let e = prepare_err(&v, json!([{"stern_deg": 5}]));
     assert!(e.contains("events[0]: needs a trigger"), "{e}");
     let e = prepare_err(
@@ -259,4 +254,164 @@ fn the_yaml_reader_locates_a_bad_when() {
         e.contains("unknown operator `~`") && e.contains("line 5"),
         "{e}"
     );
+}
+
+/// The column of extra channel `name` in the samples of `summary`.
+fn channel(summary: &RunSummary, name: &str) -> usize {
+    summary
+        .channels
+        .iter()
+        .position(|c| c == name)
+        .unwrap_or_else(|| panic!("no channel {name} in {:?}", summary.channels))
+}
+
+#[test]
+fn the_campaigns_control_holds_depth_until_an_event_switches_it_off() {
+    let v = flipper();
+    let keys = |events: Value| {
+        json!({"speed_kn": 8, "depth_m": 120, "start_trim": "neutral",
+               "control": {"depth": "hold"}, "events": events})
+    };
+    // a 10 deg stern order the autopilot overrides while it is on ...
+    let held = manoeuvre("casualty", keys(json!([{"at_s": 20, "stern_deg": 10}])));
+    let (s_held, held) = run(&v, &held, 150.0);
+    let dz_held = held
+        .iter()
+        .map(|s| (s.z0 - 120.0).abs())
+        .fold(0.0, f64::max);
+    assert!(dz_held < 0.5, "held within {dz_held} m");
+    assert_eq!(
+        s_held.channels.last().map(String::as_str),
+        Some("ap_heading_ref_deg")
+    );
+    // ... and that takes the boat off depth once the event also switches it off
+    let off = manoeuvre(
+        "casualty",
+        keys(json!([{"at_s": 20, "stern_deg": 10, "control": "off"}])),
+    );
+    let (s_off, off) = run(&v, &off, 150.0);
+    let dz_off = off.iter().map(|s| (s.z0 - 120.0).abs()).fold(0.0, f64::max);
+    assert!(dz_off > 10.0, "left depth by {dz_off} m");
+    // before the switch both runs are the same run
+    for (a, b) in held.iter().zip(&off).take_while(|(a, _)| a.t <= 20.0) {
+        assert_eq!(a, b, "at t = {}", a.t);
+    }
+    // with the autopilot off its channels show the script's commands and no reference
+    let r = channel(&s_off, "ap_depth_ref_m");
+    let ds = channel(&s_off, "ap_ds_deg");
+    let last = off.last().unwrap();
+    assert!(last.extra[r].is_nan());
+    assert!((last.extra[ds] - (10.0 + off[0].extra[ds])).abs() < 1e-9);
+    assert!(!held.last().unwrap().extra[r].is_nan());
+}
+
+#[test]
+fn an_events_control_block_takes_the_boat_from_the_depth_it_is_at_when_it_fires() {
+    let v = flipper();
+    let m = manoeuvre(
+        "casualty",
+        json!({"speed_kn": 8, "depth_m": 120, "start_trim": "neutral", "events": [
+            {"name": "dive", "at_s": 5, "stern_deg": 8},
+            {"name": "recover", "when": "depth_change_m > 15", "control": {"depth": "hold"}}
+        ]}),
+    );
+    let ap = m.prepare(&v, &RunSettings::new(400.0)).unwrap().autopilot;
+    assert!(ap.is_none(), "no autopilot at the start: {ap:?}");
+    let (summary, samples) = run(&v, &m, 400.0);
+    let fired: Vec<(&str, f64)> = summary
+        .events
+        .iter()
+        .map(|e| (e.name.as_str(), e.t))
+        .collect();
+    assert_eq!(fired.len(), 2, "{fired:?}");
+    assert_eq!(fired[0], ("dive", 5.0));
+    let t_rec = fired[1].1;
+    let at = |t: f64| samples.iter().find(|s| s.t >= t).unwrap();
+    // the first sample at or after the event (up to 0.5 s later, at under 1 m/s)
+    let z_rec = at(t_rec).z0;
+    assert!((z_rec - 135.0).abs() < 0.5, "fired at {z_rec} m");
+    // the hold order is the depth at the event: the reference starts there and stays
+    let r = channel(&summary, "ap_depth_ref_m");
+    assert!(at(t_rec - 1.0).extra[r].is_nan());
+    let last = samples.last().unwrap();
+    assert!(
+        (last.extra[r] - z_rec).abs() < 0.5,
+        "{} vs {z_rec}",
+        last.extra[r]
+    );
+    // the boat overshoots the held depth and comes back to it
+    assert!(
+        (last.z0 - last.extra[r]).abs() < 1.0,
+        "ended at {} m",
+        last.z0
+    );
+}
+
+#[test]
+fn an_autopilot_does_not_move_a_jammed_plane() {
+    let v = flipper();
+    let m = manoeuvre(
+        "casualty",
+        json!({"speed_kn": 8, "depth_m": 150, "start_trim": "neutral",
+               "control": {"depth": "hold"}, "events": [
+            {"at_s": 5, "jam": {"plane": 2, "deg": 20}}
+        ]}),
+    );
+    let (_, samples) = run(&v, &m, 120.0);
+    let last = samples.last().unwrap();
+    assert!(
+        (last.delta[1] - 20f64.to_radians()).abs() < 1e-9,
+        "{}",
+        last.delta[1]
+    );
+    // the other planes still answer the autopilot
+    assert!(
+        samples
+            .iter()
+            .any(|s| (s.delta[0] - samples[0].delta[0]).abs() > 1e-3)
+    );
+}
+
+#[test]
+fn control_errors_name_the_event() {
+    let v = flipper();
+    let e = prepare_err(
+        &v,
+        json!([{"at_s": 1, "stern_deg": 5, "control": {"depth": "hold"}}]),
+    );
+    assert!(
+        e.contains("events[0].control") && e.contains("control: off"),
+        "{e}"
+    );
+    let e = prepare_err(&v, json!([{"at_s": 1, "control": {"pitch_max_deg": 5}}]));
+    assert!(
+        e.contains("events[0].control") && e.contains("`depth` or `heading`"),
+        "{e}"
+    );
+    // a bare heading order with a rudder order in the same event is refused too
+    let e = prepare_err(
+        &v,
+        json!([{"at_s": 1, "rudder_deg": 5, "control": {"heading": "hold"}}]),
+    );
+    assert!(e.contains("events[0].control"), "{e}");
+}
+
+#[test]
+fn fired_events_say_which_are_failures() {
+    let v = flipper();
+    let m = manoeuvre(
+        "casualty",
+        json!({"speed_kn": 6, "depth_m": 100, "events": [
+            {"name": "order", "at_s": 2, "rpm": 80},
+            {"name": "jam", "at_s": 4, "jam": {"mode": "stern", "deg": 10}},
+            {"name": "never", "when": "depth_m > 1000", "rpm": 0}
+        ]}),
+    );
+    let (summary, _) = run(&v, &m, 20.0);
+    let fired: Vec<(&str, f64, bool)> = summary
+        .events
+        .iter()
+        .map(|e| (e.name.as_str(), e.t, e.failure))
+        .collect();
+    assert_eq!(fired, vec![("order", 2.0, false), ("jam", 4.0, true)]);
 }
