@@ -16,6 +16,7 @@
 //! - [`schema`]: the JSON Schema of the format (`subsim schema`).
 
 pub mod case_result;
+pub mod envelope;
 pub mod evaluate;
 pub mod files;
 pub mod junit;
