@@ -16,7 +16,7 @@
 //! | manoeuvres (command logic, start conditions) | [`manoeuvre`] |
 //! | metrics of a trajectory | [`metrics`] |
 //! | reference series: reading, comparison, discrepancy localisation | [`compare`] |
-//! | campaigns: spec, plan, prepare-and-run of a case, verdicts, results, JUnit mapping | [`campaign`] |
+//! | campaigns: spec, plan, prepare-and-run of a case, verdicts, results, JUnit mapping, safe operating envelopes | [`campaign`] |
 //! | SVG line charts (verification figures, report) | [`plot`] |
 //! | HTML campaign report from results.json and traces | [`report`] |
 //! | subcommands of the binary | [`commands`] |

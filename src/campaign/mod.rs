@@ -15,6 +15,7 @@
 //! - [`evaluate`]: which metrics a case of each manoeuvre kind gets.
 //! - [`schema`]: the JSON Schema of the format (`subsim schema`).
 
+pub mod case;
 pub mod case_result;
 pub mod envelope;
 pub mod evaluate;

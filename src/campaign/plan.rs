@@ -11,14 +11,16 @@ use serde::Serialize;
 use serde_json::{Map, Value};
 use sha2::{Digest, Sha256};
 
+pub use super::case::Case;
+use super::envelope::plan::{EnvelopePlan, check_envelope};
 use super::evaluate::metric_names;
 use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
-use super::spec::{CampaignSpec, DefaultsSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode};
+use super::spec::{
+    CampaignSpec, DefaultsSpec, EnvelopeSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode,
+};
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
-use crate::manoeuvre::{Manoeuvre, ManoeuvreError, PreparedRun, RunSettings};
-use crate::physics::dynamics::ModelOptions;
-use crate::physics::integrator::{Method, SolverOptions};
+use crate::manoeuvre::{Manoeuvre, ManoeuvreError, PreparedRun};
 use crate::physics::solver;
 use crate::yaml::{describe, nearest};
 
@@ -78,56 +80,6 @@ pub struct ManoeuvrePlan {
     pub reference: Option<ReferencePlan>,
 }
 
-/// One fully resolved case.
-#[derive(Debug, Clone, Serialize)]
-pub struct Case {
-    /// Position in the campaign (results are ordered by it).
-    pub index: usize,
-    /// Stable, readable, unique id, e.g. `turning-circle-speed_kn=8-rudder_deg=-35`.
-    pub id: String,
-    /// Index into [`Campaign::manoeuvres`].
-    pub manoeuvre: usize,
-    /// The manoeuvre keys of this case, as resolved (defaults, `with`, sweep, case).
-    pub params: Map<String, Value>,
-    /// Duration [s].
-    pub duration_s: f64,
-    /// Output sample interval [s].
-    pub sample_s: f64,
-    /// Relative tolerance.
-    pub rtol: f64,
-    /// Constant step [s] instead of the adaptive one.
-    pub fixed_step_s: Option<f64>,
-    /// Cross-flow drag on.
-    pub cross_flow: bool,
-    /// Sail vortex on.
-    pub vortex: bool,
-    /// The typed manoeuvre.
-    #[serde(skip)]
-    pub spec: Manoeuvre,
-}
-
-impl Case {
-    /// The run settings of this case.
-    pub fn run_settings(&self) -> RunSettings {
-        RunSettings {
-            duration_s: self.duration_s,
-            sample_s: self.sample_s,
-            solver: match self.fixed_step_s {
-                Some(h) => SolverOptions {
-                    method: Method::Fixed { h },
-                    max_steps: solver::MAX_STEPS,
-                },
-                None => solver::adaptive(self.rtol, solver::ATOL_SCALE, solver::H_MAX),
-            },
-            options: ModelOptions {
-                cross_flow: self.cross_flow,
-                vortex: self.vortex,
-                ..ModelOptions::default()
-            },
-        }
-    }
-}
-
 /// A validated, planned campaign.
 #[derive(Debug)]
 pub struct Campaign {
@@ -139,6 +91,8 @@ pub struct Campaign {
     pub vessel: LoadedVessel,
     pub manoeuvres: Vec<ManoeuvrePlan>,
     pub cases: Vec<Case>,
+    /// The envelope searches, one per manoeuvre with an `envelope`, in campaign order.
+    pub envelopes: Vec<EnvelopePlan>,
     /// Which cases write their traces (`traces:`, default all).
     pub traces: TraceMode,
     /// The run of each case (by index) as validation prepared it, until the case takes it.
@@ -277,6 +231,7 @@ fn plan(
     let mut names = BTreeSet::new();
     let mut requirement_ids = BTreeSet::new();
     let mut case_ids = BTreeSet::new();
+    let mut envelopes = Vec::new();
     for (mi, entry) in spec.manoeuvres.iter().enumerate() {
         let e = &entry.value;
         let at = format!("manoeuvres[{mi}]");
@@ -369,6 +324,12 @@ fn plan(
             }
             cases.push(case);
         }
+        if let Some(env) = &e.envelope
+            && let Some(plan) =
+                plan_envelope(&mut p, &at, e, env, kind, &defaults, manoeuvres.len() - 1)
+        {
+            envelopes.push(plan);
+        }
         if let Some(r) = &e.reference
             && cases.len() - first_case > 1
         {
@@ -398,11 +359,64 @@ fn plan(
             vessel,
             manoeuvres,
             cases,
+            envelopes,
             traces: spec.traces.unwrap_or_default(),
             prepared,
         }),
         _ => Err(CampaignError::Invalid(list)),
     }
+}
+
+/// The envelope of entry `e` ([`super::envelope`]): its keys checked, then the case its runs
+/// copy, resolved from `defaults` and `with` with `speed_kn` and the searched key set by the
+/// envelope (at each end of the range, so that a value the kind refuses is found now).
+fn plan_envelope(
+    p: &mut Problems,
+    at: &str,
+    e: &ManoeuvreEntrySpec,
+    env: &serde_saphyr::Spanned<EnvelopeSpec>,
+    kind: &str,
+    defaults: &DefaultsSpec,
+    manoeuvre: usize,
+) -> Option<EnvelopePlan> {
+    let checked = match check_envelope(at, e, env, kind) {
+        Ok(c) => c,
+        Err(problems) => {
+            for (loc, path, message) in problems {
+                p.at(&loc, path, message);
+            }
+            return None;
+        }
+    };
+    let mut base = None;
+    for value in [checked.range.lo, checked.range.hi] {
+        let mut keys = base_keys(at, e, defaults);
+        let mut params: Map<String, Value> = keys
+            .iter()
+            .map(|(k, v, ..)| (k.clone(), v.clone()))
+            .collect();
+        if let Err(m) = checked.set(&mut params, checked.speeds_kn[0], value) {
+            p.at(
+                &env.value.search.referenced,
+                format!("{at}.envelope.search"),
+                m,
+            );
+            return None;
+        }
+        for (k, v) in params {
+            if keys.iter().all(|(key, old, ..)| *key != k || *old != v) {
+                set_key(&mut keys, &k, v, env.referenced, format!("{at}.envelope"));
+            }
+        }
+        let resolved = Resolved {
+            keys,
+            id_keys: Vec::new(),
+            explicit_index: None,
+        };
+        base = resolve_case(p, at, e, kind, resolved, (usize::MAX, manoeuvre), defaults);
+        base.as_ref()?;
+    }
+    Some(EnvelopePlan::new(checked, base?, &e.name.value, kind))
 }
 
 fn is_id(s: &str) -> bool {
@@ -469,15 +483,19 @@ fn check_requirements(
     out
 }
 
+/// A case's keys before typing, each with the position and YAML path of the value that set it.
+type Keys = Vec<(String, Value, serde_saphyr::Location, String)>;
+
 /// A case before typing: keys with the position of the value that set each (for errors).
 struct Resolved {
-    keys: Vec<(String, Value, serde_saphyr::Location, String)>,
+    keys: Keys,
     /// The keys that distinguish this case (sweep and explicit-case keys), for the id.
     id_keys: Vec<(String, Value)>,
     explicit_index: Option<usize>,
 }
 
-fn set(
+/// Sets key `k` of `keys` (replacing an earlier value).
+fn set_key(
     keys: &mut Vec<(String, Value, serde_saphyr::Location, String)>,
     k: &str,
     v: Value,
@@ -491,19 +509,16 @@ fn set(
     }
 }
 
-fn expand(
-    p: &mut Problems,
-    at: &str,
-    e: &ManoeuvreEntrySpec,
-    defaults: &DefaultsSpec,
-) -> Vec<Resolved> {
+/// The keys every case of entry `e` (at YAML path `at`) starts from: the defaults' start keys,
+/// then `with`.
+fn base_keys(at: &str, e: &ManoeuvreEntrySpec, defaults: &DefaultsSpec) -> Keys {
     let entry_loc = e.name.referenced;
     let mut base = Vec::new();
     for (k, v) in defaults.start_keys() {
-        set(&mut base, k, v, entry_loc, format!("defaults.{k}"));
+        set_key(&mut base, k, v, entry_loc, format!("defaults.{k}"));
     }
     for (k, v) in &e.with.0 {
-        set(
+        set_key(
             &mut base,
             k,
             v.value.clone(),
@@ -511,6 +526,16 @@ fn expand(
             format!("{at}.with.{k}"),
         );
     }
+    base
+}
+
+fn expand(
+    p: &mut Problems,
+    at: &str,
+    e: &ManoeuvreEntrySpec,
+    defaults: &DefaultsSpec,
+) -> Vec<Resolved> {
+    let base = base_keys(at, e, defaults);
     // Sweep: cartesian product, first key slowest.
     let mut combos: Vec<Vec<(String, Value, serde_saphyr::Location, String)>> = vec![vec![]];
     for (k, list) in &e.sweep.0 {
@@ -550,7 +575,7 @@ fn expand(
             let mut id_keys = Vec::new();
             if let Some(ci) = ci {
                 for (k, v) in &e.cases[ci].value.0 {
-                    set(
+                    set_key(
                         &mut keys,
                         k,
                         v.value.clone(),
@@ -561,7 +586,7 @@ fn expand(
                 }
             }
             for (k, v, loc, path) in combo {
-                set(&mut keys, k, v.clone(), *loc, path.clone());
+                set_key(&mut keys, k, v.clone(), *loc, path.clone());
                 id_keys.push((k.clone(), v.clone()));
             }
             out.push(Resolved {

@@ -116,6 +116,12 @@ pub fn run_cases_in_order<T: Send>(
 
 /// Runs one case; never panics on numerics or I/O: failures are outcomes.
 pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
+    run_case_to(campaign, case, Some(out))
+}
+
+/// Runs one case like [`run_case`]; with `out` = `None` it writes nothing (no case folder, no
+/// trace): the runs of an envelope search, judged exactly like the campaign's cases.
+pub fn run_case_to(campaign: &Campaign, case: &Case, out: Option<&Path>) -> CaseResult {
     let t0 = Instant::now();
     let plan = &campaign.manoeuvres[case.manoeuvre];
     let vessel = &campaign.vessel.vessel;
@@ -153,7 +159,7 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
             return done(result, stages);
         }
     };
-    let dir = out.join("cases").join(&case.id);
+    let dir = out.map(|out| out.join("cases").join(&case.id));
     let mut samples: Vec<Sample> =
         Vec::with_capacity(((case.duration_s / case.sample_s) as usize).min(1 << 16) + 2);
     let t_simulate = Instant::now();
@@ -192,10 +198,12 @@ pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
     result.verdicts = judge(campaign, case, &result.metrics, errored);
     stages.metrics_s = t_metrics.elapsed().as_secs_f64();
     let t_write = Instant::now();
-    let written = if keeps_trace(campaign.traces, &result) {
-        write_traces(&dir, &samples, &summary.channels)
-    } else {
-        remove_stale_traces(&dir)
+    let written = match &dir {
+        None => Ok(()),
+        Some(dir) if keeps_trace(campaign.traces, &result) => {
+            write_traces(dir, &samples, &summary.channels)
+        }
+        Some(dir) => remove_stale_traces(dir),
     };
     if let Err(e) = written {
         // A case whose trace cannot be written is an error, judged as one.

@@ -19,7 +19,7 @@ pub fn kind_keys(kind: &str) -> Vec<&'static str> {
 }
 
 /// The JSON schema of one manoeuvre key, from its name.
-fn key_schema(key: &str) -> Value {
+pub fn key_schema(key: &str) -> Value {
     match key {
         "plane" => {
             json!({"type": "string", "enum": ["rudder", "stern", "bow", "horizontal", "vertical"]})
@@ -77,6 +77,22 @@ fn sweep_schema(kind: &str) -> Value {
     json!({"type": "object", "properties": props, "additionalProperties": false})
 }
 
+/// The `envelope` key of a manoeuvre (crate::campaign::envelope).
+fn envelope_schema() -> Value {
+    json!({
+        "type": "object", "additionalProperties": false,
+        "required": ["speeds_kn", "search", "range", "resolution"],
+        "description": "safe operating envelope: per speed, the band(s) of the searched key where every required criterion passes",
+        "properties": {
+            "speeds_kn": {"type": "array", "items": {"type": "number"}, "minItems": 1},
+            "search": {"type": "string", "description": "a numeric manoeuvre key (depth_m) or events.<name>.<key>"},
+            "range": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2},
+            "resolution": {"type": "number", "exclusiveMinimum": 0},
+            "coarse": {"type": "integer", "minimum": 2, "default": 8}
+        }
+    })
+}
+
 /// The campaign schema (draft 2020-12).
 pub fn campaign_schema() -> Value {
     let variants: Vec<Value> = Manoeuvre::KINDS
@@ -123,7 +139,8 @@ pub fn campaign_schema() -> Value {
                     "name": {"type": "string", "pattern": "^[A-Za-z0-9._-]+$"},
                     "kind": {"enum": Manoeuvre::KINDS},
                     "with": {"type": "object"}, "sweep": {"type": "object"},
-                    "cases": {"type": "array"}, "requirements": {"type": "array"}
+                    "cases": {"type": "array"}, "requirements": {"type": "array"},
+                    "envelope": envelope_schema()
                 },
                 "allOf": variants
             }}

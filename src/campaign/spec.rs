@@ -230,4 +230,25 @@ pub struct ManoeuvreEntrySpec {
     pub requirements: Vec<Spanned<RequirementSpec>>,
     /// A legacy simulator's output to compare the (single) case with.
     pub reference: Option<Spanned<ReferenceSpec>>,
+    /// The safe operating envelope to search, besides the cases ([`super::envelope`]).
+    #[serde(default)]
+    pub envelope: Option<Spanned<EnvelopeSpec>>,
+}
+
+/// `envelope: {speeds_kn: [...], search: depth_m, range: [LO, HI], resolution: R, coarse: 8}`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvelopeSpec {
+    /// One search per speed [kn].
+    pub speeds_kn: Spanned<Vec<f64>>,
+    /// The searched key: a manoeuvre key (`depth_m`) or one inside a named event
+    /// (`events.<name>.delay_s`).
+    pub search: Spanned<String>,
+    /// `[LO, HI]`, in the unit of the searched key.
+    pub range: Spanned<Vec<f64>>,
+    /// Bisection stops at this interval, in the unit of the searched key.
+    pub resolution: Spanned<f64>,
+    /// Evenly spaced first samples, LO and HI included (default 8).
+    #[serde(default)]
+    pub coarse: Option<Spanned<i64>>,
 }

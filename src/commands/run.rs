@@ -7,9 +7,12 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::CommandError;
+use crate::campaign::envelope;
+use crate::campaign::envelope::file::{EnvelopeFile, SpeedEnvelope};
+use crate::campaign::envelope::run::{SearchRef, run_searches, searches};
 use crate::campaign::files::{CaseFiles, RunFiles, write_all};
 use crate::campaign::plan::{Campaign, Case, load_campaign};
-use crate::campaign::record::{CaseRecord, Totals};
+use crate::campaign::record::{CaseRecord, Totals, people};
 use crate::campaign::results::{Results, Timings};
 use crate::campaign::runner::{CaseResult, run_cases_in_order};
 use crate::campaign::spec::TraceMode;
@@ -108,7 +111,9 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         eprintln!("warning: {w}");
     }
     let cases = select(&campaign, opts.filter.as_deref(), shard);
-    if cases.is_empty() && !(shard.is_some() && opts.filter.is_none()) {
+    let all_searches = searches(&campaign);
+    let chosen = select_searches(&all_searches, opts.filter.as_deref(), shard);
+    if cases.is_empty() && chosen.is_empty() && !(shard.is_some() && opts.filter.is_none()) {
         return Err(CommandError::Input(format!(
             "{}: no case selected{}",
             opts.campaign.display(),
@@ -131,6 +136,15 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     });
     if opts.list {
         print_list(&campaign, &cases);
+        for s in &chosen {
+            println!(
+                "envelope  {} ({} over {:?} {})",
+                s.id(),
+                s.plan.search_text,
+                [s.plan.range.lo, s.plan.range.hi],
+                s.plan.unit
+            );
+        }
         return Ok(RunReport { exit_code: 0, out });
     }
     std::fs::create_dir_all(&out).map_err(|source| {
@@ -185,6 +199,19 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         return Err(e.into());
     }
     let shard_text = shard.map(|(k, n)| format!("{k}/{n}"));
+    // The envelope searches, after the cases, on the same threads.
+    let envelope = if campaign.envelopes.is_empty() {
+        remove_stale_envelope(&out)?;
+        None
+    } else {
+        let progress = |k: usize, n: usize, s: &SearchRef, e: &SpeedEnvelope| {
+            eprintln!("[envelope {k}/{n}] {}: {} run(s)", s.id(), e.runs);
+        };
+        let found = run_searches(&campaign, &chosen, jobs, &progress);
+        let file = EnvelopeFile::new(&campaign, shard_text.clone(), found);
+        file.write(&out)?;
+        Some(file)
+    };
     let totals = files.totals();
     files.write_results(&Results::head(&campaign, shard_text, totals))?;
     let mut timings = Timings {
@@ -195,8 +222,13 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     };
     files.write_timings(&timings)?;
     print_summary(&mut files, &totals, timings.wall_s, &out)?;
+    if let Some(file) = &envelope {
+        print_envelope(file, &out);
+    }
     // The report needs the output folder only: the plan is not kept beside it.
     drop(cases);
+    drop(chosen);
+    drop(all_searches);
     drop(campaign);
     // Report (src/report): rendered from the files just written, not from `results`.
     let report_opts = crate::report::ReportOptions {
@@ -250,6 +282,91 @@ fn print_list(campaign: &Campaign, cases: &[&Case]) {
             m.requirements.len()
         );
     }
+}
+
+/// The envelope searches selected by filter (on their ids) and shard (on their numbers).
+pub fn select_searches<'c>(
+    all: &[SearchRef<'c>],
+    filter: Option<&str>,
+    shard: Option<(usize, usize)>,
+) -> Vec<SearchRef<'c>> {
+    all.iter()
+        .filter(|s| filter.is_none_or(|f| matches(f, &s.id())))
+        .filter(|s| shard.is_none_or(|(k, n)| s.index % n == k))
+        .copied()
+        .collect()
+}
+
+/// Removes an envelope.json an earlier run left, so that the report never shows an envelope
+/// the campaign no longer has.
+fn remove_stale_envelope(out: &Path) -> Result<(), OutputError> {
+    let path = out.join(envelope::file::FILE);
+    match std::fs::remove_file(&path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(OutputError::io(
+            &path,
+            "remove the previous run's envelope",
+            e,
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// One line per speed: the safe bands, the boundaries, and the runs against the grid.
+fn print_envelope(file: &EnvelopeFile, out: &Path) {
+    for m in &file.manoeuvres {
+        for s in &m.speeds {
+            let bands = if s.bands.is_empty() {
+                "no safe value".to_string()
+            } else {
+                s.bands
+                    .iter()
+                    .map(|b| format!("{}..{} {}", people(b.from), people(b.to), m.unit))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            eprintln!(
+                "envelope {} at {} kn: {} safe {bands}; {} run(s) against a grid of {} ({:.0} %)",
+                m.name,
+                people(s.speed_kn),
+                m.search,
+                s.runs,
+                s.grid_runs,
+                100.0 * s.run_ratio
+            );
+        }
+    }
+    eprintln!(
+        "envelope: {} run(s) against grids of {}: {}",
+        file.runs,
+        file.grid_runs,
+        out.join(envelope::file::FILE).display()
+    );
+}
+
+/// Merges the shards' envelope.json into `out` (nothing when no shard has one).
+fn merge_envelopes(out: &Path, shards: &[PathBuf]) -> Result<(), CommandError> {
+    let mut parts = Vec::new();
+    for dir in shards {
+        match EnvelopeFile::read(dir) {
+            Ok(Some(f)) => parts.push(f),
+            Ok(None) => {}
+            Err(e) => return Err(CommandError::Input(e.to_string())),
+        }
+    }
+    if parts.is_empty() {
+        return remove_stale_envelope(out).map_err(CommandError::Output);
+    }
+    if parts.len() != shards.len() {
+        return Err(CommandError::Input(format!(
+            "merge: {} of {} shard folders have no {}",
+            shards.len() - parts.len(),
+            shards.len(),
+            envelope::file::FILE
+        )));
+    }
+    let merged = envelope::file::merge(parts).map_err(|e| CommandError::Input(e.to_string()))?;
+    merged.write(out)?;
+    Ok(())
 }
 
 /// The manoeuvre names in campaign order (the suites of junit.xml).
@@ -364,6 +481,7 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
         })
     })?;
     write_all(out, &m, &timings)?;
+    merge_envelopes(out, shards)?;
     eprintln!(
         "merged {} shard(s): {} of {} cases -> {}",
         shards.len(),

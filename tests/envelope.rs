@@ -1,0 +1,240 @@
+//! The safe operating envelope (issue 10) on a real but small casualty campaign
+//! (`tests/campaigns/envelope.yaml`): its boundaries agree with the grid at the resolution and
+//! cost at most a fifth of it, shards merge into the single run's envelope.json (bit for bit,
+//! whatever `--jobs`), and bad `envelope` keys give located errors.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{root, stderr, subsim, tempdir};
+use subsim::campaign::envelope::run::{run_search, safety_of, searches};
+use subsim::campaign::plan::load_campaign;
+use subsim::campaign::runner::run_case_to;
+
+fn test_campaign() -> PathBuf {
+    root().join("tests/campaigns/envelope.yaml")
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn run(args: &[&str]) -> std::process::Output {
+    let o = subsim(args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    o
+}
+
+#[test]
+fn every_boundary_agrees_with_the_grid_at_a_fifth_of_its_runs() {
+    let campaign = load_campaign(&test_campaign()).unwrap_or_else(|e| panic!("{e}"));
+    let all = searches(&campaign);
+    assert_eq!(all.len(), 3);
+    for s in &all {
+        let found = run_search(&campaign, s);
+        let r = s.plan.range;
+        // The grid at the resolution: LO + k R for k = 0 ..= floor((HI - LO) / R).
+        let grid: Vec<(f64, bool)> = (0..r.grid_runs())
+            .map(|k| {
+                let x = r.lo + k as f64 * r.resolution;
+                let case = s.plan.case_at(s.speed_kn, x).expect("a valid case");
+                let record = run_case_to(&campaign, &case, None).record;
+                (x, safety_of(&record).is_safe())
+            })
+            .collect();
+        let changes: Vec<(f64, f64)> = grid
+            .windows(2)
+            .filter(|w| w[0].1 != w[1].1)
+            .map(|w| {
+                if w[0].1 {
+                    (w[0].0, w[1].0)
+                } else {
+                    (w[1].0, w[0].0)
+                }
+            })
+            .collect();
+        eprintln!(
+            "{}: {} runs against a grid of {}, boundaries {:?}, grid {:?}",
+            s.id(),
+            found.runs,
+            found.grid_runs,
+            found
+                .boundaries
+                .iter()
+                .map(|b| (b.safe, b.unsafe_))
+                .collect::<Vec<_>>(),
+            changes
+        );
+        assert_eq!(found.grid_runs, grid.len());
+        assert!(
+            !changes.is_empty(),
+            "{}: the test case has a boundary",
+            s.id()
+        );
+        assert_eq!(changes.len(), found.boundaries.len(), "{}", s.id());
+        for (b, (safe, unsafe_)) in found.boundaries.iter().zip(&changes) {
+            assert!(
+                (b.safe - safe).abs() <= r.resolution,
+                "{}: {b:?} vs grid {safe}",
+                s.id()
+            );
+            assert!(
+                (b.unsafe_ - unsafe_).abs() <= r.resolution,
+                "{}: {b:?} vs grid {unsafe_}",
+                s.id()
+            );
+            assert!((b.safe - b.unsafe_).abs() <= r.resolution);
+            assert!(b.failed.starts_with("REQ-"), "{b:?}");
+        }
+        assert!(
+            5 * found.runs <= found.grid_runs,
+            "{}: {} runs for a grid of {}",
+            s.id(),
+            found.runs,
+            found.grid_runs
+        );
+    }
+}
+
+#[test]
+fn shards_merge_into_the_single_runs_envelope_whatever_the_jobs() {
+    let dir = tempdir("envelope-shards");
+    let c = test_campaign();
+    let c = c.to_str().unwrap();
+    let single = dir.join("single");
+    run(&["run", c, "--out", single.to_str().unwrap(), "--jobs", "2"]);
+    let mut shards = Vec::new();
+    for k in 0..2 {
+        let out = dir.join(format!("shard{k}"));
+        run(&[
+            "run",
+            c,
+            "--out",
+            out.to_str().unwrap(),
+            "--jobs",
+            "1",
+            "--shard",
+            &format!("{k}/2"),
+        ]);
+        let part: serde_json::Value =
+            serde_json::from_str(&read(&out.join("envelope.json"))).unwrap();
+        assert_eq!(part["shard"], format!("{k}/2"));
+        shards.push(out);
+    }
+    let merged = dir.join("merged");
+    let mut args = vec!["merge", "--out", merged.to_str().unwrap()];
+    args.extend(shards.iter().map(|s| s.to_str().unwrap()));
+    run(&args);
+    assert_eq!(
+        read(&single.join("envelope.json")),
+        read(&merged.join("envelope.json")),
+        "merged shards (1 thread) == single run (2 threads)"
+    );
+    // A doubled shard is refused.
+    let twice = dir.join("twice");
+    let o = subsim(&[
+        "merge",
+        "--out",
+        twice.to_str().unwrap(),
+        shards[0].to_str().unwrap(),
+        shards[0].to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+/// A campaign in `dir` with one casualty manoeuvre whose `envelope` line is `envelope`.
+fn bad_campaign(dir: &Path, name: &str, extra: &str, envelope: &str) -> PathBuf {
+    let vessel = root().join("coefficients/flipper_topolino.yaml");
+    let text = format!(
+        "vessel: {}
+defaults: {{duration_s: 30}}
+manoeuvres:
+  - name: jam
+    kind: casualty
+    with:
+      speed_kn: 6
+      events:
+        - {{name: jam, at_s: 0, jam: {{mode: stern, deg: 15}}}}
+{extra}    envelope: {envelope}
+    requirements:
+      - {{id: REQ-DEEP, metric: max_depth_m, limit: \"<= 300 m\"}}
+",
+        vessel.display()
+    );
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn errors_of(path: &Path) -> String {
+    let o = subsim(&["run", path.to_str().unwrap(), "--list"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    stderr(&o)
+}
+
+#[test]
+fn bad_envelope_keys_are_located_errors_reported_together() {
+    let dir = tempdir("envelope-bad");
+    let all = bad_campaign(
+        &dir,
+        "all.yaml",
+        "",
+        "{speeds_kn: [], search: depth_m, range: [300, 10], resolution: 0, coarse: 1}",
+    );
+    let e = errors_of(&all);
+    for path in ["speeds_kn", "range", "resolution", "coarse"] {
+        assert!(
+            e.contains("all.yaml:10:") && e.contains(&format!("manoeuvres[0].envelope.{path}")),
+            "{path}: {e}"
+        );
+    }
+    let cases: [(&str, &str, &str, &str); 5] = [
+        (
+            "unknown",
+            "",
+            "{speeds_kn: [4], search: rudder_deg, range: [0, 10], resolution: 1}",
+            "is not a key of a casualty",
+        ),
+        (
+            "nobody",
+            "",
+            "{speeds_kn: [4], search: events.crew.delay_s, range: [0, 10], resolution: 1}",
+            "no event is named `crew`",
+        ),
+        (
+            "swept",
+            "    sweep: {depth_m: [50, 100]}\n",
+            "{speeds_kn: [4], search: depth_m, range: [20, 300], resolution: 1}",
+            "manoeuvres[0].sweep.depth_m: the envelope sets `depth_m`",
+        ),
+        (
+            "speed",
+            "",
+            "{speeds_kn: [4], search: speed_kn, range: [2, 10], resolution: 1}",
+            "the envelope's other axis",
+        ),
+        (
+            "text",
+            "",
+            "{speeds_kn: [4], search: start_trim, range: [0, 1], resolution: 1}",
+            "`start_trim` is not a numeric key",
+        ),
+    ];
+    for (name, extra, envelope, expected) in cases {
+        let file = format!("{name}.yaml");
+        let e = errors_of(&bad_campaign(&dir, &file, extra, envelope));
+        assert!(
+            e.contains(&format!("{file}:")) && e.contains(expected),
+            "{name}: {e}"
+        );
+    }
+    // A typo in a key of `envelope` is a syntax error that names the key.
+    let e = errors_of(&bad_campaign(
+        &dir,
+        "typo.yaml",
+        "",
+        "{speeds_kn: [4], search: depth_m, range: [20, 300], resolutoin: 1}",
+    ));
+    assert!(e.contains("typo.yaml:") && e.contains("resolutoin"), "{e}");
+}
