@@ -1,7 +1,7 @@
 //! The safe operating envelope (issue 10) on a real but small casualty campaign
 //! (`tests/campaigns/envelope.yaml`): its boundaries agree with the grid at the resolution and
 //! cost at most a fifth of it, shards merge into the single run's envelope.json (bit for bit,
-//! whatever `--jobs`), and bad `envelope` keys give located errors.
+//! whatever `--jobs`), bad `envelope` keys give located errors, and the report shows the section.
 
 mod common;
 
@@ -141,6 +141,53 @@ fn shards_merge_into_the_single_runs_envelope_whatever_the_jobs() {
         shards[0].to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+#[test]
+fn the_run_writes_envelope_json_and_the_report_shows_the_envelope() {
+    let dir = tempdir("envelope-report");
+    let out = dir.join("out");
+    let o = run(&[
+        "run",
+        test_campaign().to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert!(
+        e.contains("envelope jam-dive at 4 kn: depth_m safe "),
+        "{e}"
+    );
+    assert!(e.contains("against a grid of 151"), "{e}");
+    let env: serde_json::Value = serde_json::from_str(&read(&out.join("envelope.json"))).unwrap();
+    assert_eq!(env["campaign"], "envelope-test");
+    assert_eq!(env["total_searches"], 3);
+    let jam = &env["manoeuvres"][0];
+    assert_eq!(
+        (jam["search"].as_str(), jam["unit"].as_str()),
+        (Some("depth_m"), Some("m"))
+    );
+    let at4 = &jam["speeds"][0];
+    assert_eq!(at4["speed_kn"], 4.0);
+    assert_eq!(at4["boundaries"].as_array().map(Vec::len), Some(2));
+    assert_eq!(at4["grid_runs"], 151);
+    let html = read(&out.join("report.html"));
+    assert!(html.contains("<h2>Safe operating envelope</h2>"));
+    assert!(
+        html.contains("Safe operating envelope: depth_m"),
+        "the depth diagram"
+    );
+    assert!(
+        html.contains("Safe operating envelope: events.crew.delay_s"),
+        "the delay diagram"
+    );
+    // The report renders from the folder alone, and without envelope.json has no section.
+    let r = subsim(&["report", out.to_str().unwrap()]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    std::fs::remove_file(out.join("envelope.json")).unwrap();
+    let r = subsim(&["report", out.to_str().unwrap()]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    assert!(!read(&out.join("report.html")).contains("Safe operating envelope"));
 }
 
 /// A campaign in `dir` with one casualty manoeuvre whose `envelope` line is `envelope`.

@@ -82,6 +82,16 @@ impl LimitLine {
     }
 }
 
+/// A filled polygon under the curves (e.g. a safe band), in chart units, drawn translucent in
+/// a palette colour so that overlapping areas show through each other.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Area {
+    /// Vertices in order; non-finite ones are skipped. It is included in the axis range.
+    pub points: Vec<(f64, f64)>,
+    /// Index into [`PALETTE`] (taken modulo its length).
+    pub colour: usize,
+}
+
 /// Where the legend goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LegendPosition {
@@ -107,6 +117,8 @@ pub struct LineChart {
     pub y_label: String,
     /// Curves, drawn in order (later on top).
     pub series: Vec<Series>,
+    /// Filled areas, drawn under the limit lines and the curves.
+    pub areas: Vec<Area>,
     /// Horizontal lines (constant y).
     pub y_limits: Vec<LimitLine>,
     /// Vertical lines (constant x).

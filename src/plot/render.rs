@@ -47,6 +47,18 @@ const DASH_MARKS: [(f64, &str, &str); 2] = [
 const SERIES_DASH: usize = 0;
 const LIMIT_DASH: usize = 1;
 
+/// Opacity of a filled [`super::Area`].
+const AREA_OPACITY: f64 = 0.22;
+
+/// The finite vertices of the chart's areas.
+fn area_points(chart: &LineChart) -> impl Iterator<Item = (f64, f64)> + '_ {
+    chart
+        .areas
+        .iter()
+        .flat_map(|a| a.points.iter().copied())
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+}
+
 /// Registers the embedded font once; later calls return the first outcome.
 fn ensure_font() -> Result<(), PlotError> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
@@ -432,12 +444,14 @@ pub(super) fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<Strin
         .series
         .iter()
         .flat_map(|s| s.points.iter().filter(|p| p.1.is_finite()).map(|p| p.0))
-        .chain(chart.x_limits.iter().map(|l| l.value));
+        .chain(chart.x_limits.iter().map(|l| l.value))
+        .chain(area_points(chart).map(|p| p.0));
     let ys = chart
         .series
         .iter()
         .flat_map(|s| s.points.iter().filter(|p| p.0.is_finite()).map(|p| p.1))
-        .chain(chart.y_limits.iter().map(|l| l.value));
+        .chain(chart.y_limits.iter().map(|l| l.value))
+        .chain(area_points(chart).map(|p| p.1));
     let x_range = bounded(fixed(chart.x_range).unwrap_or_else(|| padded(extent(xs))));
     let y_range = bounded(fixed(chart.y_range).unwrap_or_else(|| padded(extent(ys))));
 
@@ -498,6 +512,21 @@ pub(super) fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<Strin
             size: (f64::from(plot_w), f64::from(plot_h)),
             invert_y: chart.invert_y,
         };
+        // Areas under everything, clamped to the frame.
+        for a in &chart.areas {
+            let clamp = |v: f64, (lo, hi): (f64, f64)| v.clamp(lo.min(hi), lo.max(hi));
+            let points: Vec<(f64, f64)> = a
+                .points
+                .iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .map(|p| (clamp(p.0, frame.x), clamp(p.1, frame.y)))
+                .collect();
+            if points.len() >= 3 {
+                let fill = colour(a.colour).mix(AREA_OPACITY).filled();
+                ctx.draw_series(std::iter::once(Polygon::new(points, fill)))
+                    .map_err(drawing)?;
+            }
+        }
         // Lines under the curves, labels over them.
         frame.draw_limit_lines(&mut ctx, &chart.y_limits, true)?;
         frame.draw_limit_lines(&mut ctx, &chart.x_limits, false)?;

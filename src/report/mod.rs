@@ -26,6 +26,9 @@
 //!    Print CSS lays it out on A4 (`@page { size: A4; margin: 12mm }`), every manoeuvre section
 //!    starts a new page and no figure is split by a page break.
 //!
+//! When the output folder has an `envelope.json`, [`envelope`] adds the "Safe operating
+//! envelope" section (diagram and table) from that file alone.
+//!
 //! With a baseline ([`baseline`]), the report starts with the design iteration: changed inputs
 //! (campaign and vessel hashes), requirements that newly fail or newly pass, and the metric
 //! deltas sorted by relative change.
@@ -39,6 +42,7 @@
 pub mod appendix;
 pub mod baseline;
 pub mod comparison;
+pub mod envelope;
 pub mod figures;
 pub mod model;
 pub mod record;
@@ -135,13 +139,23 @@ pub fn render_report(dir: &Path, opts: &ReportOptions) -> Result<Rendered, Repor
     let exit_code = results.exit_code();
     drop(results);
     drop(baseline);
-    let (sections, figures, notes) = (
+    let (sections, mut figures, mut notes) = (
         report.sections.len(),
         report.figure_count(),
         report.all_notes(),
     );
-    let ctx = template::context(&report)?;
+    let mut ctx = template::context(&report)?;
     drop(report);
+    // The envelope section ([`envelope`]), from envelope.json when the folder has one.
+    match envelope::envelope_view(dir) {
+        Ok(Some(view)) => {
+            figures += view.diagrams.len();
+            notes.extend(view.notes.iter().cloned());
+            ctx.insert("envelope", &view);
+        }
+        Ok(None) => {}
+        Err(note) => notes.push(note),
+    }
     Ok(Rendered {
         html: template::render_context(&ctx)?,
         exit_code,

@@ -2,7 +2,8 @@
 //! by name, and the report date.
 //!
 //! `report.html` is the page; it includes `cover.html`, `baseline.html`, `requirements.html`,
-//! `section.html` (once per manoeuvre, with `cases.html`), `comparison.html`, `appendix.html`, and inlines
+//! `section.html` (once per manoeuvre, with `cases.html`), `comparison.html`, `envelope.html` (when
+//! the output folder has an envelope.json), `appendix.html`, and inlines
 //! `report.css` and `sort.js`. Templates whose names end in `.html` are HTML-escaped; the SVGs
 //! are inserted with `| safe` (they come from [`crate::plot`], never from user text: titles and
 //! labels inside them are escaped by plotters).
@@ -15,7 +16,7 @@ use super::ReportError;
 use super::model::Report;
 
 /// The templates, by name.
-pub const TEMPLATES: [(&str, &str); 10] = [
+pub const TEMPLATES: [(&str, &str); 11] = [
     ("report.html", include_str!("../../templates/report.html")),
     ("cover.html", include_str!("../../templates/cover.html")),
     (
@@ -35,6 +36,10 @@ pub const TEMPLATES: [(&str, &str); 10] = [
     (
         "appendix.html",
         include_str!("../../templates/appendix.html"),
+    ),
+    (
+        "envelope.html",
+        include_str!("../../templates/envelope.html"),
     ),
     ("report.css", include_str!("../../templates/report.css")),
     ("sort.js", include_str!("../../templates/sort.js")),

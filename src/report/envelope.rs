@@ -1,0 +1,325 @@
+//! The "Safe operating envelope" section, from `envelope.json` in the output folder alone
+//! (absent file: no section): one diagram per searched key, speed [kn] across and the searched
+//! key (e.g. the start depth [m]) up, each manoeuvre's safe band shaded in its colour with its
+//! boundary curves, so that several casualties overlay into the boat's operating envelope, the
+//! requirement limits in the key's unit drawn as lines; and a table of the bands, the
+//! boundaries (last safe and first unsafe value, the criterion that failed) and the runs spent
+//! against the grid at the resolution.
+
+use serde::Serialize;
+
+use super::figures::{Figure, SWEEP_H, render};
+use crate::campaign::envelope::file::{EnvelopeFile, ManoeuvreEnvelope, SpeedEnvelope};
+use crate::campaign::envelope::search::Band;
+use crate::campaign::record::people;
+use crate::plot::{Area, LegendPosition, LimitLine, LineChart, LineStyle, Series};
+
+/// Most limit lines on one diagram.
+const MAX_LIMITS: usize = 6;
+
+/// The section as the template sees it.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct EnvelopeView {
+    /// E.g. `47 runs against grids of 423 at the resolution (11 %)`.
+    pub summary: String,
+    pub diagrams: Vec<Figure>,
+    pub rows: Vec<EnvelopeRow>,
+    pub notes: Vec<String>,
+}
+
+/// One row of the table: a manoeuvre at one speed.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct EnvelopeRow {
+    pub manoeuvre: String,
+    /// E.g. `depth_m [m]`.
+    pub search: String,
+    /// [kn].
+    pub speed: String,
+    /// E.g. `31.43 .. 292.6 m`, or `none`.
+    pub bands: String,
+    /// E.g. `safe 292.6 m / unsafe 293.9 m: REQ-DEEP: value ...`, one per boundary.
+    pub boundaries: Vec<String>,
+    pub runs: usize,
+    pub grid_runs: usize,
+    /// [%].
+    pub ratio: String,
+}
+
+/// The section of the output folder `dir`: `Ok(None)` without envelope.json; `Err` (a note for
+/// the report) when the file cannot be read.
+pub fn envelope_view(dir: &std::path::Path) -> Result<Option<EnvelopeView>, String> {
+    let file = EnvelopeFile::read(dir).map_err(|e| e.to_string())?;
+    Ok(file.map(|f| view(&f)))
+}
+
+/// The view of `file`.
+pub fn view(file: &EnvelopeFile) -> EnvelopeView {
+    let mut notes = Vec::new();
+    let mut diagrams = Vec::new();
+    // One diagram per searched key and unit, in campaign order of first appearance.
+    let mut keys: Vec<(&str, &str)> = Vec::new();
+    for m in &file.manoeuvres {
+        if !keys.contains(&(m.search.as_str(), m.unit.as_str())) {
+            keys.push((m.search.as_str(), m.unit.as_str()));
+        }
+    }
+    for (search, unit) in keys {
+        let group: Vec<(usize, &ManoeuvreEnvelope)> = file
+            .manoeuvres
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| m.search == search && m.unit == unit)
+            .collect();
+        match diagram(search, unit, &group) {
+            Ok(f) => diagrams.push(f),
+            Err(e) => notes.push(e),
+        }
+    }
+    let rows = file
+        .manoeuvres
+        .iter()
+        .flat_map(|m| m.speeds.iter().map(move |s| row(m, s)))
+        .collect();
+    let summary = format!(
+        "{} run{} against grids of {} at the resolution ({} %)",
+        file.runs,
+        if file.runs == 1 { "" } else { "s" },
+        file.grid_runs,
+        people(100.0 * file.runs as f64 / file.grid_runs.max(1) as f64)
+    );
+    EnvelopeView {
+        summary,
+        diagrams,
+        rows,
+        notes,
+    }
+}
+
+fn with_unit(x: f64, unit: &str) -> String {
+    if unit.is_empty() {
+        people(x)
+    } else {
+        format!("{} {unit}", people(x))
+    }
+}
+
+fn row(m: &ManoeuvreEnvelope, s: &SpeedEnvelope) -> EnvelopeRow {
+    let bands = if s.bands.is_empty() {
+        match &s.all_unsafe {
+            Some(why) => format!("none ({why})"),
+            None => "none".into(),
+        }
+    } else {
+        s.bands
+            .iter()
+            .map(|b| format!("{} .. {}", people(b.from), with_unit(b.to, &m.unit)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    EnvelopeRow {
+        manoeuvre: m.name.clone(),
+        search: axis_label(&m.search, &m.unit),
+        speed: people(s.speed_kn),
+        bands,
+        boundaries: s
+            .boundaries
+            .iter()
+            .map(|b| {
+                format!(
+                    "safe {} / unsafe {}: {}",
+                    with_unit(b.safe, &m.unit),
+                    with_unit(b.unsafe_, &m.unit),
+                    b.failed
+                )
+            })
+            .collect(),
+        runs: s.runs,
+        grid_runs: s.grid_runs,
+        ratio: people(100.0 * s.run_ratio),
+    }
+}
+
+fn axis_label(search: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        search.to_string()
+    } else {
+        format!("{search} [{unit}]")
+    }
+}
+
+/// The diagram of the manoeuvres `group` (with their index, for the colour), which all search
+/// `search` in `unit`.
+fn diagram(
+    search: &str,
+    unit: &str,
+    group: &[(usize, &ManoeuvreEnvelope)],
+) -> Result<Figure, String> {
+    let title = format!("Safe operating envelope: {search}");
+    let mut chart = LineChart::new(title, "speed [kn]", axis_label(search, unit));
+    // A depth grows downwards, as on every depth plot of the report.
+    chart.invert_y = unit == "m" && search.contains("depth");
+    chart.legend = LegendPosition::Auto;
+    let all_speeds: Vec<f64> = group
+        .iter()
+        .flat_map(|(_, m)| m.speeds.iter().map(|s| s.speed_kn))
+        .collect();
+    let half = strip_half_width(&all_speeds);
+    let mut limits: Vec<(String, f64)> = Vec::new();
+    for (colour, m) in group {
+        let mut speeds: Vec<&SpeedEnvelope> = m.speeds.iter().collect();
+        speeds.sort_by(|a, b| a.speed_kn.total_cmp(&b.speed_kn));
+        let bands = speeds.iter().map(|s| s.bands.len()).max().unwrap_or(0);
+        for b in 0..bands {
+            let edge = |pick: fn(&Band) -> f64| {
+                speeds
+                    .iter()
+                    .map(|s| (s.speed_kn, s.bands.get(b).map_or(f64::NAN, pick)))
+                    .collect::<Vec<_>>()
+            };
+            let (lower, upper) = (edge(|x| x.from), edge(|x| x.to));
+            let whole = speeds.len() >= 2 && speeds.iter().all(|s| s.bands.len() == bands);
+            if whole {
+                let mut points = lower.clone();
+                points.extend(upper.iter().rev());
+                chart.areas.push(Area {
+                    points,
+                    colour: *colour,
+                });
+            } else {
+                for ((x, lo), (_, hi)) in lower.iter().zip(&upper) {
+                    if lo.is_finite() && hi.is_finite() {
+                        chart.areas.push(Area {
+                            points: vec![
+                                (x - half, *lo),
+                                (x + half, *lo),
+                                (x + half, *hi),
+                                (x - half, *hi),
+                            ],
+                            colour: *colour,
+                        });
+                    }
+                }
+            }
+            let name = if b == 0 {
+                m.name.clone()
+            } else {
+                String::new()
+            };
+            chart
+                .series
+                .push(Series::new(name, upper).with_colour(*colour));
+            chart.series.push(
+                Series::new("", lower)
+                    .with_colour(*colour)
+                    .with_style(LineStyle::Dashed),
+            );
+        }
+        for s in &speeds {
+            for l in &s.limits {
+                let label = format!("{} {}", l.id, l.limit);
+                if !limits.iter().any(|(t, v)| *t == label && *v == l.value) {
+                    limits.push((label, l.value));
+                }
+            }
+        }
+    }
+    for (label, value) in limits.into_iter().take(MAX_LIMITS) {
+        chart.y_limits.push(LimitLine::new(value, label));
+    }
+    let names: Vec<&str> = group.iter().map(|(_, m)| m.name.as_str()).collect();
+    let caption = format!(
+        "Safe band of {search} against speed for {}: shaded, upper boundary solid, lower dashed (each the last safe value found); limits in {} drawn as lines.",
+        names.join(", "),
+        if unit.is_empty() {
+            "the key's unit"
+        } else {
+            unit
+        }
+    );
+    render(&chart, SWEEP_H, caption)
+}
+
+/// Half the width of a per-speed strip [kn]: a third of the closest speed spacing, 0.3 kn for
+/// one speed.
+fn strip_half_width(speeds: &[f64]) -> f64 {
+    let mut s: Vec<f64> = speeds.to_vec();
+    s.sort_by(f64::total_cmp);
+    s.dedup();
+    s.windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min)
+        .min(0.9)
+        / 3.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::campaign::envelope::file::LimitMark;
+    use crate::campaign::envelope::search::Boundary;
+
+    fn speed(search: usize, speed_kn: f64, from: f64, to: f64) -> SpeedEnvelope {
+        SpeedEnvelope {
+            search,
+            speed_kn,
+            bands: vec![Band { from, to }],
+            boundaries: vec![Boundary {
+                safe: to,
+                unsafe_: to + 1.0,
+                failed: "REQ-DEEP: value 300.2 m, limit <= 300 m".into(),
+            }],
+            runs: 12,
+            grid_runs: 100,
+            run_ratio: 0.12,
+            all_unsafe: None,
+            limits: vec![LimitMark {
+                id: "REQ-DEEP".into(),
+                metric: "max_depth_m".into(),
+                limit: "<= 300 m".into(),
+                value: 300.0,
+            }],
+        }
+    }
+
+    #[test]
+    fn two_casualties_overlay_on_one_depth_diagram_with_the_limit() {
+        let m = |name: &str, first: usize| ManoeuvreEnvelope {
+            name: name.into(),
+            kind: "casualty".into(),
+            search: "depth_m".into(),
+            unit: "m".into(),
+            range: [10.0, 310.0],
+            resolution: 2.0,
+            coarse: 8,
+            speeds: vec![
+                speed(first, 4.0, 30.0, 290.0),
+                speed(first + 1, 8.0, 30.0, 250.0),
+            ],
+        };
+        let file = EnvelopeFile {
+            subsim_version: "0".into(),
+            campaign: "c".into(),
+            campaign_sha256: String::new(),
+            vessel: "v".into(),
+            vessel_sha256: String::new(),
+            shard: None,
+            total_searches: 4,
+            runs: 48,
+            grid_runs: 400,
+            manoeuvres: vec![m("jam", 0), m("flood", 2)],
+        };
+        let v = view(&file);
+        assert_eq!(v.diagrams.len(), 1, "{:?}", v.notes);
+        assert_eq!(v.rows.len(), 4);
+        assert_eq!(v.rows[0].bands, "30 .. 290 m");
+        assert!(v.rows[0].boundaries[0].starts_with("safe 290 m / unsafe 291 m: REQ-DEEP"));
+        let svg = &v.diagrams[0].svg;
+        assert_eq!(
+            svg.matches("<polygon").count(),
+            2,
+            "one shaded band per casualty"
+        );
+        assert!(svg.contains("REQ-DEEP"), "the limit is drawn");
+        assert!(v.summary.starts_with("48 runs against grids of 400"));
+    }
+}
