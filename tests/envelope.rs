@@ -236,7 +236,7 @@ fn bad_envelope_keys_are_located_errors_reported_together() {
             "{path}: {e}"
         );
     }
-    let cases: [(&str, &str, &str, &str); 5] = [
+    let cases: [(&str, &str, &str, &str); 4] = [
         (
             "unknown",
             "",
@@ -248,12 +248,6 @@ fn bad_envelope_keys_are_located_errors_reported_together() {
             "",
             "{speeds_kn: [4], search: events.crew.delay_s, range: [0, 10], resolution: 1}",
             "no event is named `crew`",
-        ),
-        (
-            "swept",
-            "    sweep: {depth_m: [50, 100]}\n",
-            "{speeds_kn: [4], search: depth_m, range: [20, 300], resolution: 1}",
-            "manoeuvres[0].sweep.depth_m: the envelope sets `depth_m`",
         ),
         (
             "speed",

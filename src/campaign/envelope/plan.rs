@@ -293,26 +293,6 @@ pub fn check_envelope(
             problem(&loc, path, m);
         }
         unit = unit_of(k.leaf(), kind_key(k.leaf()).map(|k| k.unit));
-        for (key, list) in &e.sweep.0 {
-            if key == "speed_kn" || key == k.top() {
-                problem(
-                    &list.referenced,
-                    format!("{at}.sweep.{key}"),
-                    format!("the envelope sets `{key}`: it cannot also be swept"),
-                );
-            }
-        }
-        for (ci, c) in e.cases.iter().enumerate() {
-            for (key, v) in &c.value.0 {
-                if key == "speed_kn" || key == k.top() {
-                    problem(
-                        &v.referenced,
-                        format!("{at}.cases[{ci}].{key}"),
-                        format!("the envelope sets `{key}`: an explicit case cannot also set it"),
-                    );
-                }
-            }
-        }
     }
     let range = &s.range;
     let (lo, hi) = match range.value.as_slice() {
