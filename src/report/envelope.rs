@@ -164,7 +164,16 @@ fn diagram(
         .flat_map(|(_, m)| m.speeds.iter().map(|s| s.speed_kn))
         .collect();
     let half = strip_half_width(&all_speeds);
-    let mut limits: Vec<(String, f64)> = Vec::new();
+    let mut limits: Vec<(String, Vec<String>, f64)> = Vec::new();
+    // Several casualties over the same speeds, one band each: the boat's operating envelope is
+    // where all of them are safe. It alone is shaded; each casualty draws its boundaries.
+    let overall = combined(group);
+    if let Some(points) = &overall {
+        chart.areas.push(Area {
+            points: points.clone(),
+            colour: group.len(),
+        });
+    }
     for (colour, m) in group {
         let mut speeds: Vec<&SpeedEnvelope> = m.speeds.iter().collect();
         speeds.sort_by(|a, b| a.speed_kn.total_cmp(&b.speed_kn));
@@ -178,7 +187,9 @@ fn diagram(
             };
             let (lower, upper) = (edge(|x| x.from), edge(|x| x.to));
             let whole = speeds.len() >= 2 && speeds.iter().all(|s| s.bands.len() == bands);
-            if whole {
+            if overall.is_some() {
+                // the combined envelope is shaded instead
+            } else if whole {
                 let mut points = lower.clone();
                 points.extend(upper.iter().rev());
                 chart.areas.push(Area {
@@ -216,20 +227,37 @@ fn diagram(
         }
         for s in &speeds {
             for l in &s.limits {
-                let label = format!("{} {}", l.id, l.limit);
-                if !limits.iter().any(|(t, v)| *t == label && *v == l.value) {
-                    limits.push((label, l.value));
+                // one line per limit value, naming the requirements that set it
+                match limits
+                    .iter_mut()
+                    .find(|(t, _, v)| *t == l.limit && *v == l.value)
+                {
+                    Some((_, ids, _)) if !ids.contains(&l.id) => ids.push(l.id.clone()),
+                    Some(_) => {}
+                    None => limits.push((l.limit.clone(), vec![l.id.clone()], l.value)),
                 }
             }
         }
     }
-    for (label, value) in limits.into_iter().take(MAX_LIMITS) {
-        chart.y_limits.push(LimitLine::new(value, label));
+    for (limit, ids, value) in limits.into_iter().take(MAX_LIMITS) {
+        let named = if ids.len() > 2 {
+            format!("{}, {} and {} more", ids[0], ids[1], ids.len() - 2)
+        } else {
+            ids.join(", ")
+        };
+        chart
+            .y_limits
+            .push(LimitLine::new(value, format!("{limit} ({named})")));
     }
     let names: Vec<&str> = group.iter().map(|(_, m)| m.name.as_str()).collect();
     let caption = format!(
-        "Safe band of {search} against speed for {}: shaded, upper boundary solid, lower dashed (each the last safe value found); limits in {} drawn as lines.",
+        "Safe band of {search} against speed for {}: {}, upper boundary solid, lower dashed (each the last safe value found); limits in {} drawn as lines.",
         names.join(", "),
+        if overall.is_some() {
+            "shaded where every one of them is safe (the combined envelope)"
+        } else {
+            "shaded"
+        },
         if unit.is_empty() {
             "the key's unit"
         } else {
@@ -237,6 +265,45 @@ fn diagram(
         }
     );
     render(&chart, SWEEP_H, caption)
+}
+
+/// The outline of the combined envelope of `group`: at each speed, from the deepest lower to
+/// the shallowest upper boundary of its casualties, when there are two or more, all at the same
+/// two or more speeds with one band each, and the bands overlap at every speed.
+fn combined(group: &[(usize, &ManoeuvreEnvelope)]) -> Option<Vec<(f64, f64)>> {
+    if group.len() < 2 {
+        return None;
+    }
+    fn sorted(m: &ManoeuvreEnvelope) -> Vec<&SpeedEnvelope> {
+        let mut v: Vec<&SpeedEnvelope> = m.speeds.iter().collect();
+        v.sort_by(|a, b| a.speed_kn.total_cmp(&b.speed_kn));
+        v
+    }
+    let first = sorted(group[0].1);
+    if first.len() < 2 {
+        return None;
+    }
+    let mut lower = Vec::with_capacity(first.len());
+    let mut upper = Vec::with_capacity(first.len());
+    for (k, s0) in first.iter().enumerate() {
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for (_, m) in group {
+            let speeds = sorted(m);
+            let s = speeds.get(k).filter(|s| s.speed_kn == s0.speed_kn)?;
+            let [band] = s.bands.as_slice() else {
+                return None;
+            };
+            lo = lo.max(band.from);
+            hi = hi.min(band.to);
+        }
+        if lo > hi {
+            return None;
+        }
+        lower.push((s0.speed_kn, lo));
+        upper.push((s0.speed_kn, hi));
+    }
+    lower.extend(upper.into_iter().rev());
+    Some(lower)
 }
 
 /// Half the width of a per-speed strip [kn]: a third of the closest speed spacing, 0.3 kn for
@@ -316,10 +383,39 @@ mod tests {
         let svg = &v.diagrams[0].svg;
         assert_eq!(
             svg.matches("<polygon").count(),
-            2,
-            "one shaded band per casualty"
+            1,
+            "the combined envelope alone is shaded"
         );
         assert!(svg.contains("REQ-DEEP"), "the limit is drawn");
         assert!(v.summary.starts_with("48 runs against grids of 400"));
+    }
+
+    #[test]
+    fn the_combined_envelope_is_where_every_casualty_is_safe() {
+        let m = |name: &str, bands: [(f64, f64); 2]| ManoeuvreEnvelope {
+            name: name.into(),
+            kind: "casualty".into(),
+            search: "depth_m".into(),
+            unit: "m".into(),
+            range: [10.0, 310.0],
+            resolution: 2.0,
+            coarse: 8,
+            speeds: vec![
+                speed(0, 8.0, bands[1].0, bands[1].1),
+                speed(1, 4.0, bands[0].0, bands[0].1),
+            ],
+        };
+        let dive = m("dive", [(20.0, 290.0), (20.0, 230.0)]);
+        let rise = m("rise", [(20.0, 300.0), (90.0, 300.0)]);
+        let outline = combined(&[(0, &dive), (1, &rise)]).unwrap();
+        assert_eq!(
+            outline,
+            vec![(4.0, 20.0), (8.0, 90.0), (8.0, 230.0), (4.0, 290.0)]
+        );
+        // no overlap at a speed: nothing is safe there, no combined band is drawn
+        let deep = m("deep", [(250.0, 300.0), (250.0, 300.0)]);
+        assert!(combined(&[(0, &dive), (1, &deep)]).is_none());
+        // one casualty alone is its own band
+        assert!(combined(&[(0, &dive)]).is_none());
     }
 }
