@@ -279,3 +279,66 @@ fn bad_envelope_keys_are_located_errors_reported_together() {
     ));
     assert!(e.contains("typo.yaml:") && e.contains("resolutoin"), "{e}");
 }
+
+/// The bands of manoeuvre `name` of `env`: (speed [kn], from, to) of its one band per speed.
+fn one_band_per_speed(env: &serde_json::Value, name: &str) -> Vec<(f64, f64, f64)> {
+    let m = env["manoeuvres"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == name)
+        .unwrap_or_else(|| panic!("no envelope of {name}"));
+    m["speeds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            let bands = s["bands"].as_array().unwrap();
+            assert_eq!(bands.len(), 1, "{name} at {}: {bands:?}", s["speed_kn"]);
+            let f = |k: &str| bands[0][k].as_f64().unwrap();
+            (s["speed_kn"].as_f64().unwrap(), f("from"), f("to"))
+        })
+        .collect()
+}
+
+#[test]
+fn the_casualty_campaign_gives_the_boats_envelope() {
+    let dir = tempdir("envelope-casualties");
+    let out = dir.join("out");
+    let campaign = root().join("campaigns/casualties.yaml");
+    let o = subsim(&[
+        "run",
+        campaign.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--traces",
+        "none",
+    ]);
+    // some deep starts of the large floods pass the test depth: a failed review, not an error
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let env: serde_json::Value = serde_json::from_str(&read(&out.join("envelope.json"))).unwrap();
+    assert_eq!(env["total_searches"], 6 * 7 + 6);
+    let (runs, grid) = (
+        env["runs"].as_f64().unwrap(),
+        env["grid_runs"].as_f64().unwrap(),
+    );
+    assert!(runs <= grid / 5.0, "{runs} runs against {grid}");
+    // A stern-plane jam to dive is the more dangerous the faster the boat goes: the deepest
+    // safe start depth falls with speed; a jam to rise the same for the shallowest (broaching).
+    let dive = one_band_per_speed(&env, "jam-dive");
+    let rise = one_band_per_speed(&env, "jam-rise");
+    for w in dive.windows(2) {
+        assert!(w[1].2 <= w[0].2, "jam-dive upper bound {w:?}");
+    }
+    for w in rise.windows(2) {
+        assert!(w[1].1 >= w[0].1, "jam-rise lower bound {w:?}");
+    }
+    assert!(dive[0].2 - dive[6].2 > 30.0, "{dive:?}");
+    assert!(rise[6].1 - rise[0].1 > 100.0, "{rise:?}");
+    // how long the crew may take to answer the jam falls with speed too
+    let delay = one_band_per_speed(&env, "jam-dive-reaction");
+    assert!(delay.last().unwrap().2 < delay[0].2, "{delay:?}");
+    let html = read(&out.join("report.html"));
+    assert!(html.contains("shaded where every one of them is safe (the combined envelope)"));
+    assert!(html.contains("Safe operating envelope: events.react.delay_s"));
+}
