@@ -181,6 +181,14 @@ fn the_run_writes_envelope_json_and_the_report_shows_the_envelope() {
         html.contains("Safe operating envelope: events.crew.delay_s"),
         "the delay diagram"
     );
+    // the casualty figures draw the ballast channels of a case that floods and blows
+    for what in ["blown volume", "flooded volume", "air in the banks"] {
+        assert!(html.contains(&format!("flood-crew: {what}")), "{what}");
+    }
+    assert!(
+        !html.contains("jam-dive: blown volume"),
+        "no ballast channels, no figure"
+    );
     // The report renders from the folder alone, and without envelope.json has no section.
     let r = subsim(&["report", out.to_str().unwrap()]);
     assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));

@@ -167,6 +167,25 @@ pub fn read_trace_csv(path: impl AsRef<Path>) -> Result<Vec<Sample>, OutputError
     parse_trace_csv(BufReader::new(file), path)
 }
 
+/// The names of the extra channels of a trace CSV (the header's columns after the 26), read from
+/// its header line alone.
+pub fn read_trace_channels(path: impl AsRef<Path>) -> Result<Vec<String>, OutputError> {
+    let path = path.as_ref();
+    let file = File::open(path).map_err(|e| OutputError::io(path, "open", e))?;
+    let mut line = String::new();
+    BufReader::new(file)
+        .read_line(&mut line)
+        .map_err(|e| OutputError::io(path, "read line 1", e))?;
+    let text = line.trim_end_matches(['\n', '\r']);
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    check_header(text, path, 1)?;
+    Ok(text
+        .split(',')
+        .skip(CHANNELS.len())
+        .map(|c| c.trim().to_string())
+        .collect())
+}
+
 /// Parse a trace CSV from `reader`; `origin` is the file name used in error messages.
 pub fn parse_trace_csv<R: BufRead>(
     mut reader: R,

@@ -33,7 +33,7 @@ use std::path::{Path, PathBuf};
 
 pub use crate::physics::channels::{self, CHANNELS, CSV_HEADER, Channel};
 pub use atomic::{AtomicFile, write_atomic, write_json_atomic};
-pub use csv_trace::{CsvTraceWriter, parse_trace_csv, read_trace_csv};
+pub use csv_trace::{CsvTraceWriter, parse_trace_csv, read_trace_channels, read_trace_csv};
 pub use mcap_trace::{
     FRAME_TRANSFORM, McapTraceWriter, SAMPLE_SCHEMA, SAMPLE_TOPIC, TF_TOPIC, sample_type,
 };

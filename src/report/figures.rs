@@ -70,6 +70,8 @@ pub fn render(chart: &LineChart, height: u32, caption: String) -> Result<Figure,
 pub struct Shown<'a> {
     pub case: &'a CaseRecord,
     pub samples: Vec<Sample>,
+    /// The names of the samples' extra channels ([`Sample::extra`]).
+    pub channels: Vec<String>,
     /// Legend text: the swept values (or the case id).
     pub label: String,
     /// Palette index.
@@ -199,9 +201,56 @@ pub fn trace_figures(shown: &[Shown<'_>], hull: Hull) -> (Vec<Figure>, Vec<Strin
                 add(stern_planes_figure(first));
                 add(roll_figure(shown));
             }
+            if shown.iter().any(|s| !s.channels.is_empty()) {
+                for (what, prefix, suffix, label) in BALLAST_FIGURES {
+                    if let Some(f) = channel_total_figure(shown, what, prefix, suffix, label) {
+                        add(f);
+                    }
+                }
+            }
         }
     }
     (figures, notes)
+}
+
+/// The ballast figures of a casualty (docs/model.md Sec. 16.7): per shown case the total over
+/// the tank groups or compartments of the channels `<prefix>*<suffix>`.
+const BALLAST_FIGURES: [(&str, &str, &str, &str); 3] = [
+    ("blown volume", "blown_", "_m3", "blown [m3]"),
+    ("flooded volume", "flooded_", "_m3", "flooded [m3]"),
+    ("air in the banks", "air_", "_kg", "air [kg]"),
+];
+
+/// One series per shown case of the sum of its channels `<prefix>*<suffix>` against time, or
+/// `None` when no shown case has such a channel (a run that left the ballast out).
+fn channel_total_figure(
+    shown: &[Shown<'_>],
+    what: &str,
+    prefix: &str,
+    suffix: &str,
+    y_label: &str,
+) -> Option<Result<Figure, String>> {
+    let mut chart = LineChart::new(title(shown, what), "t [s]", y_label);
+    for s in shown {
+        let cols: Vec<usize> = s
+            .channels
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.starts_with(prefix) && c.ends_with(suffix))
+            .map(|(i, _)| i)
+            .collect();
+        if cols.is_empty() {
+            continue;
+        }
+        let total = |x: &Sample| cols.iter().map(|&i| x.extra[i]).sum::<f64>();
+        chart = chart.with_series(
+            Series::new(s.label.clone(), pts(&s.samples, total)).with_colour(s.colour),
+        );
+    }
+    if chart.series.is_empty() {
+        return None;
+    }
+    Some(render(&chart, TIME_H, caption(shown, what)))
 }
 
 /// Limit lines of requirements on `metrics` over the shown cases: `at(case, start, limit)`
@@ -516,6 +565,7 @@ mod tests {
         let shown = Shown {
             case: &c,
             samples: Vec::new(),
+            channels: Vec::new(),
             label: String::new(),
             colour: 0,
         };

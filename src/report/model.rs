@@ -359,6 +359,7 @@ fn section(
         match c.trace(dir) {
             Ok(samples) => shown.push(Shown {
                 case: c,
+                channels: c.trace_channels(dir),
                 samples,
                 label: case_label(c, &swept),
                 colour: shown.len(),

@@ -87,6 +87,8 @@ pub trait CaseView {
     fn trace_path(&self, dir: &Path) -> PathBuf;
     /// Its trace, or a note saying why there is none.
     fn trace(&self, dir: &Path) -> Result<Vec<Sample>, String>;
+    /// The names of its trace's extra channels (none when it has no readable trace).
+    fn trace_channels(&self, dir: &Path) -> Vec<String>;
     /// The CSS class of its status.
     fn class(&self) -> &'static str;
 }
@@ -109,6 +111,10 @@ impl CaseView for CaseRecord {
             )),
             Err(e) => Err(format!("{}: trace unreadable: {e}", self.id)),
         }
+    }
+
+    fn trace_channels(&self, dir: &Path) -> Vec<String> {
+        crate::output::read_trace_channels(self.trace_path(dir)).unwrap_or_default()
     }
 
     fn class(&self) -> &'static str {
