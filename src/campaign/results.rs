@@ -76,6 +76,38 @@ pub struct VesselSummary {
     pub max_deflection_rad: f64,
     /// The key coefficients ([`KEY_COEFFICIENTS`]) the data set has, in that order.
     pub coefficients: Vec<Coefficient>,
+    /// The ballast section (docs/model.md Sec. 16), when the data set has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ballast: Option<BallastSummary>,
+}
+
+/// The tank groups and compartments of a data set's ballast section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BallastSummary {
+    pub tank_groups: Vec<TankGroupSummary>,
+    pub compartments: Vec<CompartmentSummary>,
+}
+
+/// One main-ballast-tank group and its air bank.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TankGroupSummary {
+    pub name: String,
+    /// Floodable volume V_k [m^3].
+    pub volume_m3: f64,
+    /// Air bank volume V_b [m^3].
+    pub bank_volume_m3: f64,
+    /// Initial bank pressure p_b0 [Pa].
+    pub bank_pressure_pa: f64,
+}
+
+/// One floodable compartment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompartmentSummary {
+    pub name: String,
+    /// Floodable volume V_c [m^3].
+    pub volume_m3: f64,
+    /// Compartment point a_c, body axes [m].
+    pub at_m: [f64; 3],
 }
 
 /// One hydrodynamic coefficient of the data set (non-dimensional, as the file writes it).
@@ -124,6 +156,27 @@ impl VesselSummary {
                     })
                 })
                 .collect(),
+            ballast: d.ballast.as_ref().map(|b| BallastSummary {
+                tank_groups: b
+                    .tanks
+                    .iter()
+                    .map(|t| TankGroupSummary {
+                        name: t.name.clone(),
+                        volume_m3: t.volume,
+                        bank_volume_m3: t.air.bottle_volume,
+                        bank_pressure_pa: t.air.pressure,
+                    })
+                    .collect(),
+                compartments: b
+                    .compartments
+                    .iter()
+                    .map(|c| CompartmentSummary {
+                        name: c.name.clone(),
+                        volume_m3: c.volume,
+                        at_m: c.at,
+                    })
+                    .collect(),
+            }),
         }
     }
 }
@@ -280,6 +333,24 @@ fn shape(path: &Path, e: &serde_path_to_error::Error<serde_json::Error>) -> Resu
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_vessel_summary_records_the_ballast_section() {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("coefficients/flipper_topolino.yaml");
+        let mut v = crate::dataset::load_vessel(&path).unwrap().vessel;
+        let b = VesselSummary::of(&v).ballast.expect("a ballast section");
+        let names: Vec<&str> = b.tank_groups.iter().map(|t| t.name.as_str()).collect();
+        assert_eq!(names, ["fwd", "aft"]);
+        let data = v.data.ballast.as_ref().unwrap();
+        assert_eq!(b.tank_groups[1].volume_m3, data.tanks[1].volume);
+        assert_eq!(b.compartments[0].name, "engine_room");
+        assert_eq!(b.compartments[0].at_m, data.compartments[0].at);
+        // without the section the summary has no `ballast` field at all
+        v.data.ballast = None;
+        let json = serde_json::to_value(VesselSummary::of(&v)).unwrap();
+        assert!(json.get("ballast").is_none());
+    }
 
     #[test]
     fn a_bad_record_names_the_file_and_the_json_path() {
