@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use common::{root, stderr, subsim, tempdir};
 use subsim::campaign::envelope::run::{run_search, safety_of, searches};
+use subsim::campaign::envelope::search::grid_changes;
 use subsim::campaign::plan::load_campaign;
 use subsim::campaign::runner::run_case_to;
 
@@ -43,17 +44,7 @@ fn every_boundary_agrees_with_the_grid_at_a_fifth_of_its_runs() {
                 (x, safety_of(&record).is_safe())
             })
             .collect();
-        let changes: Vec<(f64, f64)> = grid
-            .windows(2)
-            .filter(|w| w[0].1 != w[1].1)
-            .map(|w| {
-                if w[0].1 {
-                    (w[0].0, w[1].0)
-                } else {
-                    (w[1].0, w[0].0)
-                }
-            })
-            .collect();
+        let changes = grid_changes(&grid);
         eprintln!(
             "{}: {} runs against a grid of {}, boundaries {:?}, grid {:?}",
             s.id(),

@@ -102,8 +102,13 @@ pub fn run_cases_in_order<T: Send>(
             }
         }
     };
-    let threads = jobs.clamp(1, total.max(1));
-    if threads == 1 {
+    on_threads(jobs.clamp(1, total.max(1)), &work);
+}
+
+/// Runs `work` on `threads` threads (on this one when 1) until every copy returns: each takes
+/// its items from a shared counter.
+pub(crate) fn on_threads(threads: usize, work: &(dyn Fn() + Sync)) {
+    if threads <= 1 {
         work();
     } else {
         std::thread::scope(|s| {

@@ -143,16 +143,7 @@ pub fn run_searches(
             slots.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(found);
         }
     };
-    let threads = jobs.clamp(1, total.max(1));
-    if threads == 1 {
-        work();
-    } else {
-        std::thread::scope(|sc| {
-            for _ in 0..threads {
-                sc.spawn(work);
-            }
-        });
-    }
+    crate::campaign::runner::on_threads(jobs.clamp(1, total.max(1)), &work);
     slots
         .into_inner()
         .unwrap_or_else(|e| e.into_inner())

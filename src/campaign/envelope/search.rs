@@ -91,6 +91,21 @@ pub struct Found {
     pub all_unsafe: Option<String>,
 }
 
+/// The safe/unsafe changes of a grid of (value, safe) points in order: each as (the safe
+/// value, the unsafe one) of a neighbouring pair that differs (what [`search`] must find).
+pub fn grid_changes(grid: &[(f64, bool)]) -> Vec<(f64, f64)> {
+    grid.windows(2)
+        .filter(|w| w[0].1 != w[1].1)
+        .map(|w| {
+            if w[0].1 {
+                (w[0].0, w[1].0)
+            } else {
+                (w[1].0, w[0].0)
+            }
+        })
+        .collect()
+}
+
 /// Searches `range` with `safety`, which is called once per run, in a fixed order (coarse
 /// points ascending, then each change's bisection), so the result depends only on `safety`.
 pub fn search(range: &SearchRange, safety: &mut dyn FnMut(f64) -> Safety) -> Found {
@@ -314,17 +329,7 @@ mod tests {
                 (x, safety(x).is_safe())
             })
             .collect();
-        let changes: Vec<(f64, f64)> = grid
-            .windows(2)
-            .filter(|w| w[0].1 != w[1].1)
-            .map(|w| {
-                if w[0].1 {
-                    (w[0].0, w[1].0)
-                } else {
-                    (w[1].0, w[0].0)
-                }
-            })
-            .collect();
+        let changes = grid_changes(&grid);
         assert_eq!(changes.len(), found.boundaries.len());
         for (b, (safe, unsafe_)) in found.boundaries.iter().zip(changes) {
             assert!((b.safe - safe).abs() <= r.resolution, "{b:?} vs {safe}");
