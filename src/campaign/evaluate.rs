@@ -88,9 +88,7 @@ pub fn ballast_metrics(samples: &[Sample], channels: &[String], has_ballast: boo
         cols("air_", "_kg"),
     );
     let sum = |cols: &[usize], s: &Sample| -> f64 { cols.iter().map(|&i| s.extra[i]).sum() };
-    let idle = (channels.iter().all(|c| !c.starts_with("blown_")) && has_ballast)
-        .then_some(0.0)
-        .filter(|_| !samples.is_empty());
+    let idle = (has_ballast && !samples.is_empty()).then_some(0.0);
     let mut m = Metrics::new();
     if blown.is_empty() {
         m.insert("max_blown_m3", idle);
