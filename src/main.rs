@@ -340,7 +340,7 @@ fn report(a: ReportArgs) -> Result<u8, CommandError> {
         path.display(),
         r.sections,
         r.figures,
-        r.html.len() / 1024,
+        r.bytes / 1024,
         t0.elapsed().as_secs_f64()
     );
     Ok(r.exit_code)

@@ -118,7 +118,6 @@ const KNOWN_CIRCLES: &[&[&str]] = &[
         "physics::vessel",
     ],
     &["plot", "plot::render"],
-    &["report", "report::template"],
     &["report::figures", "report::track", "report::zigzag"],
 ];
 

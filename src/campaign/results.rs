@@ -322,6 +322,120 @@ impl Results {
     }
 }
 
+impl Results {
+    /// Reads a `results.json` one case record at a time, for a reader that need not hold them
+    /// all (the report of a large sweep): `each` gets the records in file order, and the rest
+    /// of the file is returned with no cases. Errors as [`Results::read`]; a case record of the
+    /// wrong shape is reported at its JSON path (`cases[3].verdicts[0].status`) before `each`
+    /// sees it.
+    pub fn read_each(
+        path: &Path,
+        each: &mut dyn FnMut(CaseRecord),
+    ) -> Result<Results, ResultsError> {
+        let de = &mut serde_json::Deserializer::from_reader(Results::open(path)?);
+        let mut track = serde_path_to_error::Track::new();
+        let head = serde::de::DeserializeSeed::deserialize(
+            Streamed { each },
+            serde_path_to_error::Deserializer::new(&mut *de, &mut track),
+        )
+        .and_then(|head| de.end().map(|()| head))
+        .map_err(|e| shape(path, &serde_path_to_error::Error::new(track.path(), e)))?;
+        // The fields besides the cases are few and small: read as a value, then typed.
+        serde_path_to_error::deserialize(serde_json::Value::Object(head))
+            .map_err(|e| shape(path, &e))
+    }
+
+    /// Hands the case records of a `results.json` that [`Results::read_each`] read before to
+    /// `each` again, in file order; faster, as a reader that read the file before need not
+    /// track JSON paths (an error names the file and the position only).
+    pub fn read_each_again(
+        path: &Path,
+        each: &mut dyn FnMut(CaseRecord),
+    ) -> Result<(), ResultsError> {
+        let de = &mut serde_json::Deserializer::from_reader(Results::open(path)?);
+        serde::de::DeserializeSeed::deserialize(Streamed { each }, &mut *de)
+            .and_then(|_| de.end())
+            .map_err(|e| ResultsError::Shape {
+                path: path.to_path_buf(),
+                at: String::new(),
+                message: e.to_string(),
+            })
+    }
+
+    fn open(path: &Path) -> Result<std::io::BufReader<std::fs::File>, ResultsError> {
+        let file = std::fs::File::open(path).map_err(|source| ResultsError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Ok(std::io::BufReader::new(file))
+    }
+}
+
+/// The top level of a `results.json` whose `cases` go to a callback one by one; the other
+/// fields are kept as JSON values (with an empty `cases` array when the file has the key).
+struct Streamed<'f> {
+    each: &'f mut dyn FnMut(CaseRecord),
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for Streamed<'_> {
+    type Value = serde_json::Map<String, serde_json::Value>;
+
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_map(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for Streamed<'_> {
+    type Value = serde_json::Map<String, serde_json::Value>;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a results.json object")
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        let mut head = serde_json::Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if key == "cases" {
+                map.next_value_seed(EachCase {
+                    each: &mut *self.each,
+                })?;
+                head.insert(key, serde_json::Value::Array(Vec::new()));
+            } else {
+                head.insert(key, map.next_value()?);
+            }
+        }
+        Ok(head)
+    }
+}
+
+/// The `cases` array, handed on record by record.
+struct EachCase<'f> {
+    each: &'f mut dyn FnMut(CaseRecord),
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for EachCase<'_> {
+    type Value = ();
+
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for EachCase<'_> {
+    type Value = ();
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("an array of case records")
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        while let Some(c) = seq.next_element::<CaseRecord>()? {
+            (self.each)(c);
+        }
+        Ok(())
+    }
+}
+
 fn shape(path: &Path, e: &serde_path_to_error::Error<serde_json::Error>) -> ResultsError {
     ResultsError::Shape {
         path: path.to_path_buf(),
@@ -366,6 +480,28 @@ mod tests {
             m.starts_with("out/results.json: not a subsim results.json: at `cases[0].counters.steps`: invalid type"),
             "{m}"
         );
+        let dir = std::env::temp_dir().join(format!("subsim-read-each-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("results.json");
+        std::fs::write(&file, text).unwrap();
+        let e = Results::read_each(&file, &mut |_| {}).expect_err("steps is not a number");
+        assert!(
+            e.to_string()
+                .contains("not a subsim results.json: at `cases[0].counters.steps`: invalid type"),
+            "{e}"
+        );
+        let good = text.replace(r#""counters": {"steps": "many"}"#, r#""kind": "k""#);
+        std::fs::write(&file, &good).unwrap();
+        let mut steps = Vec::new();
+        let head = Results::read_each(&file, &mut |c| steps.push(c.counters.steps)).unwrap();
+        let whole = Results::parse(path, &good).unwrap();
+        assert_eq!(steps, [0]);
+        assert!(head.cases.is_empty());
+        assert_eq!(
+            (head.campaign, head.manoeuvres),
+            (whole.campaign, whole.manoeuvres)
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
         let e = Results::parse(path, "{").expect_err("not JSON");
         assert!(e.to_string().starts_with("out/results.json: "), "{e}");
         let e = Results::read(Path::new("/nonexistent/results.json")).expect_err("no file");

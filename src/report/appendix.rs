@@ -1,6 +1,7 @@
 //! The appendix: a summary of the data set (the vessel summary results.json records; a record
 //! of an older subsim without one is noted) with its key coefficients, the solver defaults, and
-//! the solver counters and neutral trim of every case.
+//! the solver counters and neutral trim of every case ([`solver_row`]) and the gains of every
+//! steered case ([`autopilot_row`]), rendered as the records are read.
 
 use serde::Serialize;
 
@@ -16,16 +17,13 @@ pub struct Entry {
     pub value: String,
 }
 
-/// The appendix: the data set and the solver work per case.
+/// The appendix, but for its per-case rows ([`solver_row`], [`autopilot_row`]).
 #[derive(Debug, Clone, Serialize)]
 pub struct Appendix {
     pub vessel: Vec<Entry>,
     pub coefficients: Vec<Entry>,
     pub vessel_note: String,
     pub solver: String,
-    pub counters: Vec<SolverRow>,
-    /// The autopilot gains of the steered cases (results.json `autopilot`).
-    pub autopilots: Vec<AutopilotRow>,
 }
 
 /// The autopilot of one steered case: orders and the gains used.
@@ -40,7 +38,7 @@ pub struct AutopilotRow {
 }
 
 /// One case's autopilot row, from its record (`None` for an open-loop case).
-fn autopilot_row(c: &CaseRecord) -> Option<AutopilotRow> {
+pub fn autopilot_row(c: &CaseRecord) -> Option<AutopilotRow> {
     let a = c.autopilot.as_ref()?;
     let row = |k: &str| -> String {
         a["gains"][k].as_array().map_or("-".into(), |v| {
@@ -91,9 +89,9 @@ fn entry(key: &str, value: String) -> Entry {
     }
 }
 
-/// The appendix of `results` and its `cases`, and the hull outline the track plots draw (from
-/// the vessel summary of results.json; the vessel file is not read again).
-pub fn appendix(results: &Results, cases: &[CaseRecord]) -> (Appendix, Hull) {
+/// The appendix of `results`, and the hull outline the track plots draw (from the vessel
+/// summary of results.json; the vessel file is not read again).
+pub fn appendix(results: &Results) -> (Appendix, Hull) {
     let mut vessel = vec![
         entry("name", results.vessel.clone()),
         entry("file", results.vessel_file.clone()),
@@ -132,28 +130,6 @@ pub fn appendix(results: &Results, cases: &[CaseRecord]) -> (Appendix, Hull) {
         }
         None => "vessel data set not summarised: results.json has no vessel summary (written by an older subsim)".to_string(),
     };
-    let counter = |n: u64| n.to_string();
-    let trim = |c: &CaseRecord, k: &str, f: fn(f64) -> f64| {
-        c.trim
-            .as_ref()
-            .and_then(|t| t.get(k))
-            .and_then(|v| v.as_f64())
-            .map_or("-".to_string(), |x| num(f(x)))
-    };
-    let counters = cases
-        .iter()
-        .map(|c| SolverRow {
-            case: c.id.clone(),
-            outcome: c.outcome.describe(),
-            steps: counter(c.counters.steps),
-            rejected: counter(c.counters.rejected),
-            rhs_evals: counter(c.counters.rhs_evals),
-            trim_iterations: trim(c, "iterations", |x| x),
-            trim_residual: trim(c, "residual", |x| x),
-            trim_rpm: trim(c, "rpm", |x| x),
-            trim_theta_deg: trim(c, "theta_rad", f64::to_degrees),
-        })
-        .collect();
     let solver = format!(
         "Adaptive Dormand-Prince 5(4); defaults: relative tolerance {}, absolute tolerances {} x those of docs/model.md Sec. 13.1, largest step {} s, step budget {} (a campaign may set its own tolerance; see the campaign file).",
         num(solver::RTOL),
@@ -167,11 +143,32 @@ pub fn appendix(results: &Results, cases: &[CaseRecord]) -> (Appendix, Hull) {
             coefficients,
             vessel_note,
             solver,
-            counters,
-            autopilots: cases.iter().filter_map(autopilot_row).collect(),
         },
         hull,
     )
+}
+
+/// The solver counters and trim of case `c`.
+pub fn solver_row(c: &CaseRecord) -> SolverRow {
+    let counter = |n: u64| n.to_string();
+    let trim = |k: &str, f: fn(f64) -> f64| {
+        c.trim
+            .as_ref()
+            .and_then(|t| t.get(k))
+            .and_then(|v| v.as_f64())
+            .map_or("-".to_string(), |x| num(f(x)))
+    };
+    SolverRow {
+        case: c.id.clone(),
+        outcome: c.outcome.describe(),
+        steps: counter(c.counters.steps),
+        rejected: counter(c.counters.rejected),
+        rhs_evals: counter(c.counters.rhs_evals),
+        trim_iterations: trim("iterations", |x| x),
+        trim_residual: trim("residual", |x| x),
+        trim_rpm: trim("rpm", |x| x),
+        trim_theta_deg: trim("theta_rad", f64::to_degrees),
+    }
 }
 
 fn triple(v: [f64; 3]) -> String {

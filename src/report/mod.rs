@@ -3,14 +3,16 @@
 //! `subsim run` writes it after `results.json`; `subsim report DIR [--baseline OLD_DIR]`
 //! renders it again from the files alone.
 //!
-//! Data flows in three steps:
+//! Data flows in three steps, and the case records are read one at a time ([`cases`]), a few
+//! times over, so that the memory a report needs does not grow with the number of cases:
 //!
-//! 1. [`model`]: `results.json` is read into tolerant case records ([`record`]) and turned into
-//!    a report model of plain, serialisable view types, every number already formatted for
-//!    people: the cover, the requirement table (case x requirement), one section per manoeuvre
-//!    in campaign order, the reference comparisons ([`model::Report::comparisons`], filled from
-//!    a case's `comparison` field when the comparison stage wrote one; see [`comparison`]) and
-//!    the [`appendix`] (data set summary, solver counters per case).
+//! 1. [`model`]: `results.json` is read into tolerant case records ([`record`]), summed up in
+//!    a [`digest`] (totals, sweep points, the rows a section lists) and turned into a report
+//!    model of plain, serialisable view types, every number already formatted for people: the
+//!    cover, one section per manoeuvre in campaign order, the reference comparisons
+//!    ([`model::Report::comparisons`], filled from a case's `comparison` field when the
+//!    comparison stage wrote one; see [`comparison`]) and the head of the [`appendix`] (data
+//!    set summary).
 //! 2. [`figures`], [`track`], [`zigzag`] and [`sweep`]: the plots a naval architect expects
 //!    per manoeuvre kind, as inline SVG from [`crate::plot`]: the horizontal track with hull
 //!    outlines and the advance / transfer / tactical-diameter limits, zig-zag angle and rudder
@@ -20,8 +22,11 @@
 //!    [`ReportOptions::max_traces`] representative cases per manoeuvre and every series is
 //!    decimated to [`figures::MAX_POINTS`] points. A trace that is missing or unreadable
 //!    becomes a note in the report, not a failure.
-//! 3. [`template`]: the model is the context of the Tera templates in `templates/`, compiled
-//!    into the binary with `include_str!`, so the report needs nothing at run time. The page has
+//! 3. [`page`] and [`template`]: the page is written in page order from the Tera templates in
+//!    `templates/` (compiled into the binary with `include_str!`, so the report needs nothing
+//!    at run time): the model's parts as they are, and the rows of each case (the requirement
+//!    table, case x requirement; solver counters and autopilot gains per case) as the records
+//!    are read again. The page has
 //!    no external asset and no network access; the only script is a small inline table sorter.
 //!    Print CSS lays it out on A4 (`@page { size: A4; margin: 12mm }`), every manoeuvre section
 //!    starts a new page and no figure is split by a page break.
@@ -41,21 +46,27 @@
 
 pub mod appendix;
 pub mod baseline;
+pub mod cases;
 pub mod comparison;
+pub mod digest;
 pub mod envelope;
+pub mod error;
 pub mod figures;
 pub mod model;
+pub mod page;
 pub mod record;
 pub mod sweep;
 pub mod template;
 pub mod track;
 pub mod zigzag;
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::campaign::results::{Results, ResultsError};
-use crate::output::{OutputError, write_atomic};
+use crate::campaign::results::Results;
+use crate::output::AtomicFile;
 
+pub use error::ReportError;
 pub use template::report_date;
 
 /// What a report is rendered with besides the output folder.
@@ -79,26 +90,11 @@ impl Default for ReportOptions {
     }
 }
 
-/// Why a report could not be rendered or written.
-#[derive(Debug, thiserror::Error)]
-pub enum ReportError {
-    /// `results.json` (of the run or of the baseline) is missing or not a subsim results file
-    /// (the error names the file and the JSON path).
-    #[error(transparent)]
-    Results(#[from] ResultsError),
-    /// A template did not render (a bug of subsim, not of the data).
-    #[error("report template: {0}")]
-    Template(String),
-    /// `report.html` could not be written.
-    #[error(transparent)]
-    Output(#[from] OutputError),
-}
-
-/// A rendered report.
+/// What a report rendered.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rendered {
-    /// The page.
-    pub html: String,
+    /// Bytes of the page.
+    pub bytes: usize,
     /// Manoeuvre sections.
     pub sections: usize,
     /// Figures (inline SVGs).
@@ -109,67 +105,70 @@ pub struct Rendered {
     pub exit_code: u8,
 }
 
-/// Reads `dir/results.json` (a file is taken as the results file itself).
-pub fn read_results(dir: &Path) -> Result<Results, ReportError> {
-    let file = if dir.is_file() {
+/// The results file of the output folder `dir` (a file is taken as the results file itself).
+fn results_file(dir: &Path) -> PathBuf {
+    if dir.is_file() {
         dir.to_path_buf()
     } else {
         dir.join("results.json")
-    };
-    Ok(Results::read(&file)?)
+    }
 }
 
-/// Renders the report of the output folder `dir`.
-pub fn render_report(dir: &Path, opts: &ReportOptions) -> Result<Rendered, ReportError> {
-    let results = read_results(dir)?;
+/// Reads `dir/results.json` (a file is taken as the results file itself).
+pub fn read_results(dir: &Path) -> Result<Results, ReportError> {
+    Ok(Results::read(&results_file(dir))?)
+}
+
+/// Renders the report of the output folder `dir` into `out` (named `path` in errors).
+pub fn render_report(
+    dir: &Path,
+    opts: &ReportOptions,
+    out: &mut dyn Write,
+    path: &Path,
+) -> Result<Rendered, ReportError> {
+    // The design iteration compares whole records: with a baseline, both runs are read.
     let baseline = match &opts.baseline {
-        Some(old) => Some((old.as_path(), read_results(old)?)),
+        Some(old) => Some((old.as_path(), read_results(old)?, read_results(dir)?)),
         None => None,
     };
     let date = opts.date.clone().unwrap_or_else(report_date);
-    let report = model::build(
+    let (report, cases) = model::build(
         dir,
-        &results,
-        baseline.as_ref().map(|(p, r)| (*p, r)),
+        &results_file(dir),
+        baseline.as_ref().map(|(p, old, new)| (*p, old, new)),
         &date,
         opts.max_traces,
-    );
-    // Each stage's input is dropped once the next is built (records, then the model, then
-    // the template context), so that a large sweep holds at most two of them at a time.
-    let exit_code = results.exit_code();
-    drop(results);
+    )?;
     drop(baseline);
-    let (sections, mut figures, mut notes) = (
-        report.sections.len(),
-        report.figure_count(),
-        report.all_notes(),
-    );
-    let mut ctx = template::context(&report)?;
-    drop(report);
+    let (mut figures, mut notes) = (report.figure_count(), report.all_notes());
     // The envelope section ([`envelope`]), from envelope.json when the folder has one.
-    match envelope::envelope_view(dir) {
-        Ok(Some(view)) => {
-            figures += view.diagrams.len();
-            notes.extend(view.notes.iter().cloned());
-            ctx.insert("envelope", &view);
+    let envelope = match envelope::envelope_view(dir) {
+        Ok(view) => view,
+        Err(note) => {
+            notes.push(note);
+            None
         }
-        Ok(None) => {}
-        Err(note) => notes.push(note),
+    };
+    if let Some(view) = &envelope {
+        figures += view.diagrams.len();
+        notes.extend(view.notes.iter().cloned());
     }
+    let bytes = page::write_page(out, path, &report, &cases, envelope.as_ref())?;
     Ok(Rendered {
-        html: template::render_context(&ctx)?,
-        exit_code,
-        sections,
+        bytes,
+        sections: report.sections.len(),
         figures,
         notes,
+        exit_code: report.exit_code,
     })
 }
 
-/// Renders the report of `dir` and writes it atomically to `dir/report.html`; returns the path
-/// and what was rendered.
+/// Renders the report of `dir` and writes it atomically to `dir/report.html` (a temporary file
+/// in the folder, renamed into place when complete); returns the path and what was rendered.
 pub fn write_report(dir: &Path, opts: &ReportOptions) -> Result<(PathBuf, Rendered), ReportError> {
-    let rendered = render_report(dir, opts)?;
     let path = dir.join("report.html");
-    write_atomic(&path, rendered.html.as_bytes())?;
+    let mut file = AtomicFile::create(&path)?;
+    let rendered = render_report(dir, opts, &mut file, &path)?;
+    file.commit()?;
     Ok((path, rendered))
 }

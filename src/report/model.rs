@@ -1,6 +1,12 @@
 //! The report model: what the templates show, built from `results.json` (and the traces, for
 //! the figures). Every field is plain data with numbers already formatted; nothing here knows
 //! about HTML.
+//!
+//! The model holds what does not grow with the number of cases: the cover, the sections (with
+//! their figures and the cases they list), the comparisons and the head of the appendix. The
+//! rows of one case (its requirement rows, [`requirement_rows`]; its solver counters and
+//! autopilot, [`super::appendix`]) are made when the page is written, as the records are read
+//! again ([`super::page`]).
 
 use std::path::Path;
 
@@ -8,15 +14,16 @@ use serde::Serialize;
 
 use super::appendix::{Appendix, appendix};
 use super::baseline::{BaselineView, compare};
+use super::cases::Cases;
 use super::comparison::{self, ComparisonView};
+pub use super::digest::{CaseRow, MAX_CASE_ROWS};
+use super::digest::{Digest, ManoeuvreDigest};
 use super::figures::{Figure, Shown, trace_figures};
 use super::record::{CaseRecord, CaseView, VerdictView};
-use super::sweep::{case_label, fixed_params, representatives, sweep_figures, swept_keys};
+use super::sweep::{case_label, fixed_params, representatives, sweep_figures};
 use super::track::Hull;
 use crate::campaign::limit::Unit;
-use crate::campaign::record::{CaseStatus, totals};
-use crate::campaign::requirement::Status;
-use crate::campaign::results::Results;
+use crate::campaign::results::{Results, ResultsError};
 
 /// The whole report.
 #[derive(Debug, Clone, Serialize)]
@@ -24,16 +31,18 @@ pub struct Report {
     pub cover: Cover,
     /// The design iteration, with `--baseline`.
     pub baseline: Option<BaselineView>,
-    /// One row per case x requirement, in case order.
-    pub requirements: Vec<RequirementRow>,
     /// One section per manoeuvre, in campaign order.
     pub sections: Vec<Section>,
     /// Reference comparisons: one per case whose record has a `comparison` field (written by
     /// the comparison stage); the section is rendered only when there is one.
     pub comparisons: Vec<ComparisonView>,
     pub appendix: Appendix,
+    /// Cases with an autopilot (rows of the appendix's gain table).
+    pub autopilots: usize,
     /// Notes about inputs that could not be read.
     pub notes: Vec<String>,
+    /// The campaign's exit code (0, 1 or 3) of the cases.
+    pub exit_code: u8,
 }
 
 /// The cover page.
@@ -122,18 +131,6 @@ pub struct Section {
     pub notes: Vec<String>,
 }
 
-/// One case of a section.
-#[derive(Debug, Clone, Serialize)]
-pub struct CaseRow {
-    pub id: String,
-    pub label: String,
-    pub outcome: String,
-    pub status: String,
-    pub class: String,
-    pub verdicts: String,
-    pub shown: bool,
-}
-
 impl Report {
     /// Figures in the whole report.
     pub fn figure_count(&self) -> usize {
@@ -176,62 +173,84 @@ pub fn anchor(name: &str) -> String {
     format!("m-{s}")
 }
 
-/// Builds the report of the output folder `dir` (results `results`), compared with `baseline`
-/// (folder, results) when given, dated `date`, plotting at most `max_traces` cases per figure.
-pub fn build(
-    dir: &Path,
-    results: &Results,
-    baseline: Option<(&Path, &Results)>,
-    date: &str,
-    max_traces: usize,
-) -> Report {
-    let notes = Vec::new();
-    // By case index; results.json is written in that order, so the records are used as read
-    // (a copy of every record would double the report's memory for a large sweep).
-    let sorted_copy;
-    let cases: &[CaseRecord] = if results.cases.is_sorted_by_key(|c| c.index) {
-        &results.cases
-    } else {
-        let mut copy = results.cases.clone();
-        copy.sort_by_key(|c| c.index);
-        sorted_copy = copy;
-        &sorted_copy
-    };
-    let comparisons = cases
-        .iter()
-        .filter_map(|c| comparison::view(dir, c))
-        .collect();
-    let (appendix, hull) = appendix(results, cases);
-    // Sections in campaign order; manoeuvres only the cases name come last.
-    let mut names: Vec<String> = results.manoeuvres.clone();
-    for c in cases {
-        if !names.contains(&c.manoeuvre) {
-            names.push(c.manoeuvre.clone());
-        }
-    }
-    let sections: Vec<Section> = names
-        .iter()
-        .map(|m| {
-            let of: Vec<&CaseRecord> = cases.iter().filter(|c| &c.manoeuvre == m).collect();
-            section(dir, m, &of, hull, max_traces.max(1))
-        })
-        .collect();
-    Report {
-        cover: cover(results, cases, &sections, date),
-        baseline: baseline.map(|(d, old)| compare(&d.display().to_string(), old, results)),
-        requirements: requirement_rows(cases),
-        sections,
-        comparisons,
-        appendix,
-        notes,
+/// The first pass over the records: the digest and the comparisons.
+#[derive(Default)]
+struct Gathered {
+    digest: Digest,
+    comparisons: Vec<ComparisonView>,
+}
+
+impl Gathered {
+    fn add(&mut self, dir: &Path, c: &CaseRecord) {
+        self.digest.add(c);
+        self.comparisons.extend(comparison::view(dir, c));
     }
 }
 
-fn cover(results: &Results, cases: &[CaseRecord], sections: &[Section], date: &str) -> Cover {
-    let t = totals(cases);
+/// Builds the report of the output folder `dir` from its results file `file`, compared with
+/// `baseline` (folder, results, and this run's results, both with their cases) when given,
+/// dated `date`, plotting at most `max_traces` cases per figure; returns it with the case
+/// records for the page's rows. Reads the records twice: once for the totals, the sweep points
+/// and the comparisons, once for the few cases whose traces are plotted.
+pub fn build(
+    dir: &Path,
+    file: &Path,
+    baseline: Option<(&Path, &Results, &Results)>,
+    date: &str,
+    max_traces: usize,
+) -> Result<(Report, Cases), ResultsError> {
+    let mut first = Gathered::default();
+    let (head, cases, in_order) = Cases::open(file, &mut |c| first.add(dir, c))?;
+    if !in_order {
+        first = Gathered::default();
+        cases.for_each(&mut |c| first.add(dir, c))?;
+    }
+    let Gathered {
+        mut digest,
+        comparisons,
+    } = first;
+    digest.in_campaign_order(&head.manoeuvres);
+    let picked: Vec<Vec<usize>> = digest
+        .manoeuvres
+        .iter()
+        .map(|m| representatives(m, max_traces.max(1)))
+        .collect();
+    let mut plotted: Vec<CaseRecord> = Vec::new();
+    cases.for_each(&mut |c| {
+        if picked.iter().flatten().any(|&i| i == c.index) {
+            plotted.push(c.clone());
+        }
+    })?;
+    let (appendix, hull) = appendix(&head);
+    let sections: Vec<Section> = digest
+        .manoeuvres
+        .iter()
+        .zip(&picked)
+        .map(|(m, picked)| {
+            let of: Vec<&CaseRecord> = plotted
+                .iter()
+                .filter(|c| c.manoeuvre == m.name && picked.contains(&c.index))
+                .collect();
+            section(dir, m, &of, hull)
+        })
+        .collect();
+    let report = Report {
+        cover: cover(&head, &digest, &sections, date),
+        baseline: baseline.map(|(d, old, new)| compare(&d.display().to_string(), old, new)),
+        sections,
+        comparisons,
+        appendix,
+        autopilots: digest.autopilots,
+        notes: Vec::new(),
+        exit_code: digest.totals.exit_code(),
+    };
+    Ok((report, cases))
+}
+
+fn cover(results: &Results, d: &Digest, sections: &[Section], date: &str) -> Cover {
+    let t = &d.totals;
     let (pass, fail, errors) = (t.pass, t.fail, t.errors);
-    let verdicts = cases.iter().flat_map(|c| c.verdicts.iter());
-    let (verdict, verdict_class) = if cases.is_empty() {
+    let (verdict, verdict_class) = if t.cases == 0 {
         ("NO CASES", "advisory")
     } else if errors > 0 {
         ("ERROR", "error")
@@ -242,8 +261,9 @@ fn cover(results: &Results, cases: &[CaseRecord], sections: &[Section], date: &s
     };
     let manoeuvres = sections
         .iter()
-        .map(|s| {
-            let of = totals(cases.iter().filter(|c| c.manoeuvre == s.name));
+        .zip(&d.manoeuvres)
+        .map(|(s, m)| {
+            let of = &m.totals;
             let (p, f, e) = (of.pass, of.fail, of.errors);
             ManoeuvreSummary {
                 name: s.name.clone(),
@@ -278,29 +298,22 @@ fn cover(results: &Results, cases: &[CaseRecord], sections: &[Section], date: &s
         total_cases: results.total_cases,
         verdict: verdict.into(),
         verdict_class: verdict_class.into(),
-        cases: cases.len(),
+        cases: t.cases,
         pass,
         fail,
         errors,
-        verdicts: verdicts.clone().count(),
-        verdicts_failed: verdicts
-            .clone()
-            .filter(|v| !v.advisory() && v.status == Status::Fail)
-            .count(),
-        verdicts_not_reached: verdicts
-            .clone()
-            .filter(|v| !v.advisory() && v.status == Status::NotReached)
-            .count(),
-        advisory_failed: verdicts
-            .filter(|v| v.advisory() && v.status != Status::Pass)
-            .count(),
+        verdicts: d.verdicts,
+        verdicts_failed: d.verdicts_failed,
+        verdicts_not_reached: d.verdicts_not_reached,
+        advisory_failed: d.advisory_failed,
         manoeuvres,
     }
 }
 
-fn requirement_rows(cases: &[CaseRecord]) -> Vec<RequirementRow> {
+/// The rows of case `c` in the requirement table, one per verdict.
+pub fn requirement_rows(c: &CaseRecord) -> Vec<RequirementRow> {
     let mut rows = Vec::new();
-    for c in cases {
+    {
         for v in &c.verdicts {
             let limit = match (&v.limit, v.limit_text.as_str()) {
                 (Some(b), text) => {
@@ -344,18 +357,11 @@ fn requirement_rows(cases: &[CaseRecord]) -> Vec<RequirementRow> {
     rows
 }
 
-fn section(
-    dir: &Path,
-    name: &str,
-    cases: &[&CaseRecord],
-    hull: Hull,
-    max_traces: usize,
-) -> Section {
-    let swept = swept_keys(cases);
-    let picked = representatives(cases, max_traces);
+fn section(dir: &Path, m: &ManoeuvreDigest, picked: &[&CaseRecord], hull: Hull) -> Section {
+    let swept = m.swept_keys();
     let mut notes = Vec::new();
     let mut shown: Vec<Shown<'_>> = Vec::new();
-    for c in &picked {
+    for c in picked {
         match c.trace(dir) {
             Ok(samples) => shown.push(Shown {
                 case: c,
@@ -368,8 +374,8 @@ fn section(
         }
     }
     let mut figures = Vec::new();
-    if cases.len() > 1 {
-        for f in sweep_figures(cases, &swept) {
+    if m.cases.len() > 1 {
+        for f in sweep_figures(m, &swept) {
             match f {
                 Ok(f) => figures.push(f),
                 Err(e) => notes.push(e),
@@ -379,71 +385,40 @@ fn section(
     let (trace_figs, trace_notes) = trace_figures(&shown, hull);
     figures.extend(trace_figs);
     notes.extend(trace_notes);
-    let mut requirements: Vec<String> = Vec::new();
-    for v in cases.iter().flat_map(|c| c.verdicts.iter()) {
-        let text = format!(
-            "{}: {} {}{}{}",
-            v.id,
-            v.metric,
-            v.limit_text,
-            if v.advisory() { " (advisory)" } else { "" },
-            v.source
-                .as_ref()
-                .map_or(String::new(), |s| format!(" - {s}"))
-        );
-        if !requirements.contains(&text) {
-            requirements.push(text);
+    let shown_ids: Vec<String> = shown.iter().map(|s| s.case.id.clone()).collect();
+    // The rows the digest kept (all cases of a small manoeuvre, else those that did not
+    // pass), and the plotted cases, in case order.
+    let mut listed = m.rows.clone();
+    for s in &shown {
+        if let Some(at) = m.cases.iter().position(|d| d.index == s.case.index)
+            && !listed.iter().any(|(a, _)| *a == at)
+        {
+            listed.push((at, CaseRow::of(s.case)));
         }
     }
-    let shown_ids: Vec<String> = shown.iter().map(|s| s.case.id.clone()).collect();
-    let listed: Vec<&&CaseRecord> = cases
-        .iter()
-        .filter(|c| {
-            cases.len() <= MAX_CASE_ROWS
-                || c.status() != CaseStatus::Pass
-                || shown_ids.contains(&c.id)
+    listed.sort_by_key(|(at, _)| *at);
+    let cases: Vec<CaseRow> = listed
+        .into_iter()
+        .map(|(_, mut row)| {
+            row.shown = shown_ids.contains(&row.id);
+            row
         })
         .collect();
     Section {
-        name: name.to_string(),
-        anchor: anchor(name),
-        kind: cases.first().map_or(String::new(), |c| c.kind.clone()),
+        name: m.name.clone(),
+        anchor: anchor(&m.name),
+        kind: m.kind.clone(),
         swept: swept.iter().map(|k| super::record::axis_label(k)).collect(),
-        fixed: fixed_params(cases, &swept),
-        requirements,
-        case_count: cases.len(),
-        hidden_cases: cases.len() - listed.len(),
-        cases: listed
-            .iter()
-            .map(|c| CaseRow {
-                id: c.id.clone(),
-                label: case_label(c, &swept),
-                outcome: c.outcome.describe(),
-                status: c.status().to_string(),
-                class: c.class().into(),
-                verdicts: if c.verdicts.is_empty() {
-                    "-".to_string()
-                } else {
-                    format!(
-                        "{} / {}",
-                        c.verdicts
-                            .iter()
-                            .filter(|v| v.status == Status::Pass)
-                            .count(),
-                        c.verdicts.len()
-                    )
-                },
-                shown: shown_ids.contains(&c.id),
-            })
-            .collect(),
+        fixed: fixed_params(m, &swept),
+        requirements: m.requirements.clone(),
+        case_count: m.cases.len(),
+        hidden_cases: m.cases.len() - cases.len(),
+        cases,
         shown: shown_ids,
         figures,
         notes,
     }
 }
-
-/// A section lists every case up to this many; beyond, only those that did not pass.
-pub const MAX_CASE_ROWS: usize = 30;
 
 #[cfg(test)]
 mod tests {
@@ -470,14 +445,19 @@ mod tests {
                 "metric": "max_depth_change_m", "unit": "m", "limit_text": "<= 20 m",
                 "status": "not_reached", "severity": "required"}]}),
         ]);
-        let report = build(Path::new("/nonexistent"), &r, None, "today", 4);
+        let dir = std::env::temp_dir().join(format!("subsim-model-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("results.json");
+        std::fs::write(&file, serde_json::to_string(&r).unwrap()).unwrap();
+        let (report, _) = build(Path::new("/nonexistent"), &file, None, "today", 4).unwrap();
         assert_eq!(report.cover.verdict, "ERROR");
         assert_eq!((report.cover.pass, report.cover.errors), (1, 1));
         assert_eq!(report.sections.len(), 2);
         assert_eq!(report.sections[0].figures.len(), 0);
-        assert_eq!(report.requirements.len(), 2);
-        assert_eq!(report.requirements[0].limit, "<= 4.5 L (<= 279 m)");
-        assert_eq!(report.requirements[1].class, "not-reached");
+        let rows: Vec<RequirementRow> = r.cases.iter().flat_map(requirement_rows).collect();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[0].limit, "<= 4.5 L (<= 279 m)");
+        assert_eq!(rows[1].class, "not-reached");
         let notes = report.all_notes();
         assert!(
             notes.iter().any(|n| n.starts_with("turn-a: no trace")),
@@ -493,9 +473,6 @@ mod tests {
                 .iter()
                 .any(|n| n.contains("vessel data set not summarised"))
         );
-        // Renders, and the same input renders the same page.
-        let page = super::super::template::render(&report).unwrap();
-        assert!(page.contains("dive-a: no trace (error: no trim)"));
-        assert_eq!(page, super::super::template::render(&report).unwrap());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

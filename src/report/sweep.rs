@@ -8,45 +8,13 @@ use std::cmp::Ordering;
 
 use serde_json::Value;
 
+use super::digest::{CaseDigest, ManoeuvreDigest, PlottedRequirement};
 use super::figures::{Figure, SWEEP_H, diamonds, render, span};
-use super::record::{CaseRecord, VerdictView, axis_label, param_label, param_text, split_unit};
+use super::record::{CaseRecord, axis_label, param_label, param_text, split_unit};
 use crate::campaign::limit::Unit;
 use crate::campaign::record::CaseStatus;
 use crate::campaign::requirement::Status;
 use crate::plot::{LimitLine, LineChart, LineStyle, PALETTE, Series};
-
-/// The parameters whose values differ between `cases`: `speed_kn` first, then deflections
-/// (`*_deg`), then the others, each group in key order.
-pub fn swept_keys(cases: &[&CaseRecord]) -> Vec<String> {
-    let Some(first) = cases.first() else {
-        return Vec::new();
-    };
-    let mut keys: Vec<String> = first
-        .params
-        .keys()
-        .filter(|k| {
-            cases
-                .iter()
-                .any(|c| c.params.get(*k) != first.params.get(*k))
-        })
-        .cloned()
-        .collect();
-    // Keys that only some cases have are swept too.
-    for c in cases {
-        for k in c.params.keys() {
-            if !first.params.contains_key(k) && !keys.contains(k) {
-                keys.push(k.clone());
-            }
-        }
-    }
-    let rank = |k: &str| match k {
-        "speed_kn" => 0,
-        k if k.ends_with("_deg") => 1,
-        _ => 2,
-    };
-    keys.sort_by(|a, b| rank(a).cmp(&rank(b)).then(a.cmp(b)));
-    keys
-}
 
 /// The legend text of a case in a sweep: its swept values, or its id when nothing is swept.
 pub fn case_label(case: &CaseRecord, swept: &[String]) -> String {
@@ -63,14 +31,14 @@ pub fn case_label(case: &CaseRecord, swept: &[String]) -> String {
 
 /// How close a case comes to failing: an error is worst, then a required verdict not reached
 /// or without margin, then the smallest margin relative to its limit.
-fn severity_score(case: &CaseRecord) -> f64 {
-    if case.status() == CaseStatus::Error {
+fn severity_score(case: &CaseDigest) -> f64 {
+    if case.status == CaseStatus::Error {
         return f64::NEG_INFINITY;
     }
     case.verdicts
         .iter()
-        .filter(|v| !v.advisory())
-        .map(|v| match (v.margin, v.limit_values().last()) {
+        .filter(|v| !v.advisory)
+        .map(|v| match (v.margin, v.limit) {
             (Some(m), Some(l)) => m / l.abs().max(1e-9),
             (Some(m), None) => m,
             _ => f64::MIN,
@@ -79,16 +47,17 @@ fn severity_score(case: &CaseRecord) -> f64 {
 }
 
 /// At most `max` cases that represent a sweep: the one closest to failing (or failed worst),
-/// the first and last of the sweep and the middle one, then the next closest to failing; in
-/// case order.
-pub fn representatives<'a>(cases: &[&'a CaseRecord], max: usize) -> Vec<&'a CaseRecord> {
+/// the first and last of the sweep and the middle one, then the next closest to failing; their
+/// case indices, in case order.
+pub fn representatives(m: &ManoeuvreDigest, max: usize) -> Vec<usize> {
+    let cases = &m.cases;
     if cases.len() <= max {
-        return cases.to_vec();
+        return cases.iter().map(|c| c.index).collect();
     }
     let mut by_score: Vec<usize> = (0..cases.len()).collect();
     by_score.sort_by(|&a, &b| {
-        severity_score(cases[a])
-            .total_cmp(&severity_score(cases[b]))
+        severity_score(&cases[a])
+            .total_cmp(&severity_score(&cases[b]))
             .then(a.cmp(&b))
     });
     let n = cases.len();
@@ -102,7 +71,7 @@ pub fn representatives<'a>(cases: &[&'a CaseRecord], max: usize) -> Vec<&'a Case
         }
     }
     picked.sort_unstable();
-    picked.into_iter().map(|i| cases[i]).collect()
+    picked.into_iter().map(|i| cases[i].index).collect()
 }
 
 fn cmp_values(a: &Value, b: &Value) -> Ordering {
@@ -129,24 +98,17 @@ struct Point {
     limit: Option<f64>,
 }
 
-/// A requirement as the sweep plots it.
-struct Plotted<'a> {
-    id: &'a str,
-    metric: &'a str,
-    unit: Unit,
-    limit_text: &'a str,
-}
-
 /// The sweep figures of a manoeuvre's cases: one per requirement.
-pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figure, String>> {
+pub fn sweep_figures(m: &ManoeuvreDigest, swept: &[String]) -> Vec<Result<Figure, String>> {
     let Some(x_key) = swept.first() else {
         return Vec::new();
     };
     let others = &swept[1..];
-    let group_of = |c: &CaseRecord| -> Vec<Value> {
+    let cases = &m.cases;
+    let group_of = |c: &CaseDigest| -> Vec<Value> {
         others
             .iter()
-            .map(|k| c.params.get(k).cloned().unwrap_or(Value::Null))
+            .map(|k| m.param(c, k).cloned().unwrap_or(Value::Null))
             .collect()
     };
     let mut groups: Vec<Vec<Value>> = Vec::new();
@@ -173,19 +135,10 @@ pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figu
             .collect();
     }
     // The requirements in order of first appearance.
-    let mut reqs: Vec<Plotted<'_>> = Vec::new();
-    for v in cases.iter().flat_map(|c| c.verdicts.iter()) {
-        if !reqs.iter().any(|r| r.id == v.id) {
-            reqs.push(Plotted {
-                id: &v.id,
-                metric: &v.metric,
-                unit: v.unit,
-                limit_text: &v.limit_text,
-            });
-        }
-    }
-    reqs.iter()
-        .map(|req| {
+    m.plotted
+        .iter()
+        .enumerate()
+        .map(|(at, req)| {
             // The points of each group, sorted by x.
             let rows: Vec<Vec<Point>> = groups
                 .iter()
@@ -194,12 +147,14 @@ pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figu
                         .iter()
                         .filter(|c| &group_of(c) == g)
                         .filter_map(|c| {
-                            let v = c.verdicts.iter().find(|v| v.id == req.id)?;
+                            let v = c.verdicts.iter().find(|v| v.req == at)?;
                             Some(Point {
-                                x: c.param(x_key).unwrap_or(f64::NAN),
+                                x: m.param(c, x_key)
+                                    .and_then(Value::as_f64)
+                                    .unwrap_or(f64::NAN),
                                 value: v.value.unwrap_or(f64::NAN),
                                 failed: v.status != Status::Pass,
-                                limit: v.limit_values().last().copied(),
+                                limit: v.limit,
                             })
                         })
                         .collect();
@@ -211,7 +166,7 @@ pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figu
                 .iter()
                 .map(|g| {
                     if others.is_empty() {
-                        req.metric.to_string()
+                        req.metric.clone()
                     } else {
                         let parts: Vec<String> = others
                             .iter()
@@ -222,7 +177,7 @@ pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figu
                     }
                 })
                 .collect();
-            let mut fig = sweep_figure(&cases[0].manoeuvre, req, x_key, others, &names, &rows);
+            let mut fig = sweep_figure(&m.name, req, x_key, others, &names, &rows);
             if let Ok(f) = &mut fig
                 && total_groups > groups.len()
             {
@@ -238,18 +193,19 @@ pub fn sweep_figures(cases: &[&CaseRecord], swept: &[String]) -> Vec<Result<Figu
 
 fn sweep_figure(
     manoeuvre: &str,
-    req: &Plotted<'_>,
+    req: &PlottedRequirement,
     x_key: &str,
     others: &[String],
     names: &[String],
     rows: &[Vec<Point>],
 ) -> Result<Figure, String> {
-    let Plotted {
+    let PlottedRequirement {
         id,
         metric,
         unit,
         limit_text,
-    } = *req;
+    } = req;
+    let unit = *unit;
     let y_label = if unit == Unit::Dimensionless {
         metric.replace('_', " ")
     } else {
@@ -331,20 +287,24 @@ fn sweep_figure(
 }
 
 /// The fixed (not swept) parameters of a manoeuvre, as `key = value` text.
-pub fn fixed_params(cases: &[&CaseRecord], swept: &[String]) -> Vec<String> {
-    cases.first().map_or(Vec::new(), |c| {
-        c.params
-            .iter()
-            .filter(|(k, _)| !swept.contains(k))
-            .map(|(k, v)| format!("{k} = {}", param_text(v)))
-            .collect()
-    })
+pub fn fixed_params(m: &ManoeuvreDigest, swept: &[String]) -> Vec<String> {
+    m.first
+        .iter()
+        .filter(|(k, _)| !swept.contains(k))
+        .map(|(k, v)| format!("{k} = {}", param_text(v)))
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use serde_json::json;
+
+    fn digest(cases: &[CaseRecord]) -> ManoeuvreDigest {
+        let mut m = ManoeuvreDigest::new("turn");
+        cases.iter().for_each(|c| m.add(c));
+        m
+    }
 
     fn case(i: usize, speed: f64, rudder: f64, margin: f64) -> CaseRecord {
         let v = json!({"index": i, "id": format!("c{i}"), "manoeuvre": "turn", "kind": "turning_circle",
@@ -359,13 +319,13 @@ mod tests {
     #[test]
     fn speed_is_the_primary_sweep_key() {
         let cs = [case(0, 4.0, -10.0, 5.0), case(1, 8.0, 10.0, 5.0)];
-        let refs: Vec<&CaseRecord> = cs.iter().collect();
-        assert_eq!(swept_keys(&refs), ["speed_kn", "rudder_deg"]);
+        let m = digest(&cs);
+        assert_eq!(m.swept_keys(), ["speed_kn", "rudder_deg"]);
         assert_eq!(
-            case_label(&cs[0], &swept_keys(&refs)),
+            case_label(&cs[0], &m.swept_keys()),
             "speed 4 kn, rudder -10 deg"
         );
-        assert_eq!(fixed_params(&refs, &swept_keys(&refs)), ["depth_m = 100"]);
+        assert_eq!(fixed_params(&m, &m.swept_keys()), ["depth_m = 100"]);
     }
 
     #[test]
@@ -380,10 +340,8 @@ mod tests {
                 )
             })
             .collect();
-        let refs: Vec<&CaseRecord> = cs.iter().collect();
-        let ids: Vec<usize> = representatives(&refs, 4).iter().map(|c| c.index).collect();
-        assert_eq!(ids, [0, 5, 6, 9]);
-        assert_eq!(representatives(&refs[..3], 4).len(), 3);
+        assert_eq!(representatives(&digest(&cs), 4), [0, 5, 6, 9]);
+        assert_eq!(representatives(&digest(&cs[..3]), 4).len(), 3);
     }
 
     #[test]
@@ -394,8 +352,8 @@ mod tests {
             case(2, 4.0, 10.0, 5.0),
             case(3, 8.0, 10.0, 5.0),
         ];
-        let refs: Vec<&CaseRecord> = cs.iter().collect();
-        let figs = sweep_figures(&refs, &swept_keys(&refs));
+        let m = digest(&cs);
+        let figs = sweep_figures(&m, &m.swept_keys());
         assert_eq!(figs.len(), 1);
         let f = figs[0].as_ref().unwrap();
         assert!(

@@ -1,22 +1,26 @@
 //! The Tera templates of `templates/`, compiled into the binary (`include_str!`) and registered
 //! by name, and the report date.
 //!
-//! `report.html` is the page; it includes `cover.html`, `baseline.html`, `requirements.html`,
-//! `section.html` (once per manoeuvre, with `cases.html`), `comparison.html`, `envelope.html` (when
-//! the output folder has an envelope.json), `appendix.html`, and inlines
-//! `report.css` and `sort.js`. Templates whose names end in `.html` are HTML-escaped; the SVGs
-//! are inserted with `| safe` (they come from [`crate::plot`], never from user text: titles and
-//! labels inside them are escaped by plotters).
+//! The page is written in pieces, in this order ([`super::page`]): `report.html` (head, cover,
+//! `baseline.html`, and `requirements.html`, the requirement table up to its rows),
+//! `requirement_rows.html` (the rows of one case, once per case), `requirements_end.html`,
+//! `sections.html` (`section.html` once per manoeuvre, with `cases.html`, then
+//! `comparison.html`, then `envelope.html` when the output folder has an envelope.json),
+//! `appendix.html` (up to the solver counter rows), `counter_rows.html` (once per case),
+//! `autopilots.html`, `autopilot_rows.html` (once per steered case) and `report_end.html`, which
+//! inlines `sort.js`; `report.html` inlines `report.css`. Each piece ends exactly where the next
+//! begins, so some files have no final newline. Templates whose names end in `.html` are
+//! HTML-escaped; the SVGs are inserted with `| safe` (they come from [`crate::plot`], never from
+//! user text: titles and labels inside them are escaped by plotters).
 
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use tera::{Context, Tera};
+use tera::Tera;
 
-use super::ReportError;
-use super::model::Report;
+use super::error::ReportError;
 
 /// The templates, by name.
-pub const TEMPLATES: [(&str, &str); 11] = [
+pub const TEMPLATES: [(&str, &str); 18] = [
     ("report.html", include_str!("../../templates/report.html")),
     ("cover.html", include_str!("../../templates/cover.html")),
     (
@@ -26,6 +30,18 @@ pub const TEMPLATES: [(&str, &str); 11] = [
     (
         "requirements.html",
         include_str!("../../templates/requirements.html"),
+    ),
+    (
+        "requirement_rows.html",
+        include_str!("../../templates/requirement_rows.html"),
+    ),
+    (
+        "requirements_end.html",
+        include_str!("../../templates/requirements_end.html"),
+    ),
+    (
+        "sections.html",
+        include_str!("../../templates/sections.html"),
     ),
     ("section.html", include_str!("../../templates/section.html")),
     ("cases.html", include_str!("../../templates/cases.html")),
@@ -41,6 +57,22 @@ pub const TEMPLATES: [(&str, &str); 11] = [
         "envelope.html",
         include_str!("../../templates/envelope.html"),
     ),
+    (
+        "counter_rows.html",
+        include_str!("../../templates/counter_rows.html"),
+    ),
+    (
+        "autopilots.html",
+        include_str!("../../templates/autopilots.html"),
+    ),
+    (
+        "autopilot_rows.html",
+        include_str!("../../templates/autopilot_rows.html"),
+    ),
+    (
+        "report_end.html",
+        include_str!("../../templates/report_end.html"),
+    ),
     ("report.css", include_str!("../../templates/report.css")),
     ("sort.js", include_str!("../../templates/sort.js")),
 ];
@@ -51,24 +83,6 @@ pub fn engine() -> Result<Tera, ReportError> {
     tera.add_raw_templates(TEMPLATES)
         .map_err(|e| ReportError::Template(e.to_string()))?;
     Ok(tera)
-}
-
-/// Renders the page of `report`.
-pub fn render(report: &Report) -> Result<String, ReportError> {
-    render_context(&context(report)?)
-}
-
-/// The template context of `report` (a copy of the whole model as template values: a caller
-/// that renders a large report drops the model before rendering, see [`super::render_report`]).
-pub fn context(report: &Report) -> Result<Context, ReportError> {
-    Context::from_serialize(report).map_err(|e| ReportError::Template(e.to_string()))
-}
-
-/// Renders the page from its template context.
-pub fn render_context(ctx: &Context) -> Result<String, ReportError> {
-    engine()?
-        .render("report.html", ctx)
-        .map_err(|e| ReportError::Template(format!("{e:?}")))
 }
 
 /// The date printed on a report: `SOURCE_DATE_EPOCH` (seconds since 1970-01-01 UTC, for
