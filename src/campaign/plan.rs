@@ -5,7 +5,6 @@
 use std::collections::BTreeSet;
 use std::fmt;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -95,23 +94,14 @@ pub struct Campaign {
     pub envelopes: Vec<EnvelopePlan>,
     /// Which cases write their traces (`traces:`, default all).
     pub traces: TraceMode,
-    /// The run of each case (by index) as validation prepared it, until the case takes it.
-    prepared: Vec<Mutex<Option<PreparedRun>>>,
 }
 
 impl Campaign {
-    /// The prepared run of `case`: the one validation made (each case is prepared once, when
-    /// the campaign is checked), handed over on the case's first run; a case run again (a
-    /// test, the thesis table after a run) is prepared anew.
+    /// The prepared run of `case`. Validation prepared every case to check it and kept none
+    /// (a prepared run is about 1.5 kB, so a large sweep would hold them all until they run):
+    /// the case is prepared again when it runs, on the case's thread.
     pub fn prepared(&self, case: &Case) -> Result<PreparedRun, ManoeuvreError> {
-        let validated = self
-            .prepared
-            .get(case.index)
-            .and_then(|slot| slot.lock().ok()?.take());
-        match validated {
-            Some(p) => Ok(p),
-            None => case.spec.prepare(&self.vessel.vessel, &case.run_settings()),
-        }
+        case.spec.prepare(&self.vessel.vessel, &case.run_settings())
     }
 }
 
@@ -226,8 +216,6 @@ fn plan(
 
     let mut manoeuvres = Vec::new();
     let mut cases: Vec<Case> = Vec::new();
-    // The run of each case, prepared once here; the runner takes it (`Campaign::prepared`).
-    let mut prepared = Vec::new();
     let mut names = BTreeSet::new();
     let mut requirement_ids = BTreeSet::new();
     let mut case_ids = BTreeSet::new();
@@ -302,18 +290,16 @@ fn plan(
             ) else {
                 continue;
             };
-            if let Some(v) = &vessel {
-                match case.spec.prepare(&v.vessel, &case.run_settings()) {
-                    Ok(run) => prepared.push(Mutex::new(Some(run))),
-                    Err(err) => {
-                        prepared.push(Mutex::new(None));
-                        p.at(
-                            &entry.referenced,
-                            format!("{at} case `{}`", case.id),
-                            err.to_string(),
-                        );
-                    }
-                }
+            // Prepared to check it, and dropped: the run prepares it again
+            // (`Campaign::prepared`).
+            if let Some(v) = &vessel
+                && let Err(err) = case.spec.prepare(&v.vessel, &case.run_settings())
+            {
+                p.at(
+                    &entry.referenced,
+                    format!("{at} case `{}`", case.id),
+                    err.to_string(),
+                );
             }
             if !case_ids.insert(case.id.clone()) {
                 p.at(
@@ -361,7 +347,6 @@ fn plan(
             cases,
             envelopes,
             traces: spec.traces.unwrap_or_default(),
-            prepared,
         }),
         _ => Err(CampaignError::Invalid(list)),
     }
@@ -724,25 +709,13 @@ fn fmt_num(x: f64) -> String {
 mod tests {
     use super::*;
 
-    fn taken(c: &Campaign) -> Vec<bool> {
-        c.prepared
-            .iter()
-            .map(|slot| slot.lock().expect("slot").is_none())
-            .collect()
-    }
-
     #[test]
-    fn validation_prepares_each_case_once_and_its_run_takes_that_preparation() {
+    fn a_case_runs_twice_alike() {
         let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/thesis.yaml");
         let campaign = load_campaign(&file).expect("the thesis campaign");
-        assert_eq!(campaign.prepared.len(), campaign.cases.len());
-        assert!(taken(&campaign).iter().all(|t| !t), "every case prepared");
         let case = &campaign.cases[1];
-        super::super::runner::run_in_memory(&campaign, case).expect("runs");
-        let after = taken(&campaign);
-        assert!(after[1], "the run took the validation's preparation");
-        assert_eq!(after.iter().filter(|t| **t).count(), 1, "{after:?}");
-        // A second run of the same case prepares anew.
-        super::super::runner::run_in_memory(&campaign, case).expect("runs again");
+        let once = super::super::runner::run_in_memory(&campaign, case).expect("runs");
+        let again = super::super::runner::run_in_memory(&campaign, case).expect("runs again");
+        assert_eq!(once.samples, again.samples);
     }
 }

@@ -7,8 +7,8 @@
 //! handful of finished cases, not the whole campaign, which lets the caller stream results.json
 //! and junit.xml while the cases run (memory flat in the number of cases).
 //!
-//! Each case takes the run its validation prepared ([`Campaign::prepared`]: a case is prepared
-//! once), keeps its samples in memory while it runs (the metrics need them), is judged, and
+//! Each case is prepared on its thread when it runs ([`Campaign::prepared`]; validation
+//! prepared it before, to check it, and kept nothing), keeps its samples in memory while it runs (the metrics need them), is judged, and
 //! then writes `cases/<id>/trace.csv` and `trace.mcap` (atomic files) if the campaign's
 //! [`TraceMode`] keeps its trace: deciding after the verdicts costs nothing for `--traces failed`
 //! (no temporary trace files to delete), and the write time is measured apart from the physics.
