@@ -11,7 +11,7 @@ use std::path::Path;
 
 use super::atomic::AtomicFile;
 use super::buffers;
-use super::channels::{CHANNELS, CSV_HEADER, Num};
+use super::channels::{CHANNELS, CSV_HEADER, Num, NumBuffer};
 use super::{OutputError, TraceSink, check_extra_channels};
 use crate::physics::sample::{N_EXTRA_CHANNELS, Sample};
 
@@ -28,7 +28,7 @@ pub struct CsvTraceWriter {
     /// The file's text so far.
     text: Vec<u8>,
     /// ryu's digit buffer, reused for every number.
-    digits: ryu::Buffer,
+    digits: NumBuffer,
     /// Per column: the previous row's value (bits) and its text.
     previous: Vec<Column>,
     /// Number of extra channels after the 26.
@@ -95,7 +95,7 @@ impl CsvTraceWriter {
             file,
             rows: 0,
             text,
-            digits: ryu::Buffer::new(),
+            digits: NumBuffer::new(),
             previous: vec![Column::EMPTY; CHANNELS.len() + extra.len()],
             n_extra: extra.len(),
         })

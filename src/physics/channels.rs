@@ -179,9 +179,36 @@ const fn str_eq(a: &str, b: &str) -> bool {
 #[derive(Debug, Clone, Copy)]
 pub struct Num(pub f64);
 
+/// The scratch space of [`Num::text`]: the digit generator's buffer and room for the text with
+/// its exponent rewritten.
+#[derive(Default)]
+pub struct NumBuffer {
+    digits: zmij::Buffer,
+    text: [u8; 24],
+}
+
+impl NumBuffer {
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+impl std::fmt::Debug for NumBuffer {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("NumBuffer")
+    }
+}
+
 impl Num {
     /// The text of the number, formatted in `buf` (or a constant for NaN and infinities).
-    pub fn text(self, buf: &mut ryu::Buffer) -> &str {
+    ///
+    /// The layout is that of the ryu crate's `format_finite` without a trailing `.0`: positional
+    /// for 1e-5 <= |x| < 1e16, otherwise one digit, the rest after a point, `e` and the exponent
+    /// without `+` or leading zeros (`1.5e20`, `2.5e-7`). The digits come from the zmij crate
+    /// (the same shortest round-trip digits as ryu and Rust's `{}`, about 2.5x faster than ryu
+    /// here; float formatting dominates writing large campaigns), whose only difference in
+    /// layout is the `+` of a positive exponent (`1.5e+20`), removed here.
+    pub fn text(self, buf: &mut NumBuffer) -> &str {
         let x = self.0;
         if x.is_nan() {
             return "NaN";
@@ -189,21 +216,30 @@ impl Num {
         if x.is_infinite() {
             return if x > 0.0 { "inf" } else { "-inf" };
         }
-        // ryu gives the same shortest round-trip digits as Rust's `{}` several times faster (float
-        // formatting dominates writing large campaigns), positional for 1e-5 <= |x| < 1e16.
-        let text = buf.format_finite(x);
+        let text = buf.digits.format_finite(x);
+        // A positive exponent has at most three digits: its `e+` is within the last five bytes.
+        let tail = text.len().saturating_sub(5);
+        if let Some(plus) = text.as_bytes()[tail..].iter().position(|b| *b == b'+') {
+            let plus = tail + plus;
+            let bytes = text.as_bytes();
+            let n = bytes.len() - 1;
+            buf.text[..plus].copy_from_slice(&bytes[..plus]);
+            buf.text[plus..n].copy_from_slice(&bytes[plus + 1..]);
+            // The bytes are ASCII digits, signs, `.` and `e`, copied from a `str`.
+            return std::str::from_utf8(&buf.text[..n]).unwrap_or("NaN");
+        }
         text.strip_suffix(".0").unwrap_or(text)
     }
 
     /// Append the text to `out` without going through `fmt` (the CSV writer's hot path).
-    pub fn push_to(self, buf: &mut ryu::Buffer, out: &mut Vec<u8>) {
+    pub fn push_to(self, buf: &mut NumBuffer, out: &mut Vec<u8>) {
         out.extend_from_slice(self.text(buf).as_bytes());
     }
 }
 
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.text(&mut ryu::Buffer::new()))
+        f.write_str(self.text(&mut NumBuffer::new()))
     }
 }
 
@@ -305,5 +341,64 @@ mod tests {
                 .parse::<f64>()
                 .is_ok_and(f64::is_nan)
         );
+    }
+
+    /// The text is byte for byte that of the ryu crate's shortest round-trip layout (without a
+    /// trailing `.0`), which the CSV traces have always had, over random bit patterns, random
+    /// values of every magnitude, and the edges of the positional range.
+    #[test]
+    fn num_text_is_the_ryu_layout_byte_for_byte() {
+        let mut ours = NumBuffer::new();
+        let mut ryu = ryu::Buffer::new();
+        let mut check = |x: f64| {
+            let expected = ryu.format_finite(x);
+            let expected = expected.strip_suffix(".0").unwrap_or(expected);
+            assert_eq!(Num(x).text(&mut ours), expected, "{x:e}");
+            assert_eq!(
+                Num(x).text(&mut ours).parse::<f64>().unwrap().to_bits(),
+                x.to_bits()
+            );
+        };
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            1e15,
+            1e16,
+            1e17,
+            9.999999999999998e15,
+            1e-5,
+            9.99999e-6,
+            1e-4,
+            5e-324,
+            -5e-324,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            1e100,
+            1e-100,
+            1e308,
+            123456789012345680.0,
+            2.5e-7,
+            1.5e20,
+        ] {
+            check(x);
+        }
+        let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+        for i in 0..200_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let x = match i % 3 {
+                0 => f64::from_bits(seed),
+                1 => (seed as f64 / u64::MAX as f64 - 0.5) * 10f64.powi(i % 60 - 30),
+                _ => (seed % 100_000) as f64 * 10f64.powi(i % 40 - 20),
+            };
+            if x.is_finite() {
+                check(x);
+            }
+        }
     }
 }
