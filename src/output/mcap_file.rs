@@ -1,18 +1,20 @@
 //! A small MCAP writer (format of mcap.dev/spec, version 0) for what `trace.mcap` needs: schemas
-//! and channels up front, messages in time order, zstd chunks, message indexes, and a summary
+//! and channels up front, messages in time order, chunks, message indexes, and a summary
 //! section with schemas, channels, statistics and chunk indexes (the layout Foxglove and the
 //! `mcap` crate's reader seek with).
 //!
-//! Why not the `mcap` crate's writer: it hands the compressor one small write per record field
-//! (seven per message), and the per-call cost of the zstd stream was about 40% of the zstd time
-//! of a traced campaign. Here a chunk is assembled uncompressed in memory and compressed in one
-//! call (one zstd context per thread, reused for every chunk of every file), and the whole file
-//! is built in memory and handed to the output in one write.
+//! Why not the `mcap` crate's writer: it hands its output one small write per record field
+//! (seven per message). Here a chunk is assembled in memory and the whole file is built in
+//! memory and handed to the output in one write.
+//!
+//! Chunks are stored uncompressed (compression `""`, which every MCAP reader takes). The
+//! doubles of a trace compress poorly: zstd gave 1.70:1 at level 1, 1.53:1 at -3 and 1.36:1 at
+//! its fast level -7, and at -7 it still cost about 11% of the CPU time of a traced campaign
+//! (the 1,000-case sweep, whole process, pairs against uncompressed chunks), more than the
+//! about 40% larger trace.mcap costs to write; lz4 compressed no better than zstd -3 and no faster.
 //!
 //! Records: opcode (1 byte), content length (u64), content; integers little-endian, strings and
 //! byte arrays with a u32 length, maps with a u32 byte length. CRCs are CRC-32 (IEEE).
-
-use std::cell::RefCell;
 
 use super::buffers;
 
@@ -35,46 +37,6 @@ mod op {
 
 /// Uncompressed chunk size [bytes] after which a chunk is closed.
 const CHUNK_SIZE: usize = 4 << 20;
-
-/// zstd level of the chunks: -7, one of zstd's fast levels. The doubles of a trace compress
-/// poorly at any level: on the chunks of a campaign, level 1 gave 1.70:1, -3 1.53:1 at about
-/// twice the speed of level 1, -7 1.36:1 at about twice the speed of -3; lz4 (which Foxglove
-/// also reads) gave 1.42:1, no faster than -3.
-const ZSTD_LEVEL: i32 = -7;
-
-/// A zstd context and its output buffer.
-struct Zstd {
-    compressor: zstd::bulk::Compressor<'static>,
-    frame: Vec<u8>,
-}
-
-thread_local! {
-    /// One zstd context per thread, reused for every chunk (a context costs an allocation of
-    /// several hundred kB and its set-up).
-    static ZSTD: RefCell<Option<Zstd>> = const { RefCell::new(None) };
-}
-
-/// Compress `data` as one zstd frame appended to `out`.
-fn compress_into(data: &[u8], out: &mut Vec<u8>) -> std::io::Result<()> {
-    ZSTD.with(|cell| {
-        let mut cell = cell.borrow_mut();
-        let z = match cell.as_mut() {
-            Some(z) => z,
-            None => cell.insert(Zstd {
-                compressor: zstd::bulk::Compressor::new(ZSTD_LEVEL)?,
-                frame: Vec::new(),
-            }),
-        };
-        z.frame.clear();
-        z.frame.reserve(zstd::zstd_safe::compress_bound(data.len()));
-        z.compressor.compress_to_buffer(data, &mut z.frame)?;
-        out.extend_from_slice(&z.frame);
-        if z.frame.capacity() > 16 << 20 {
-            z.frame = Vec::new();
-        }
-        Ok(())
-    })
-}
 
 fn put_u16(out: &mut Vec<u8>, v: u16) {
     out.extend_from_slice(&v.to_le_bytes());
@@ -235,7 +197,7 @@ impl McapFile {
         Ok(())
     }
 
-    /// Write the open chunk (compressed) and its message indexes.
+    /// Write the open chunk and its message indexes.
     fn close_chunk(&mut self) -> std::io::Result<()> {
         let Some((start, end)) = self.chunk_bounds.take() else {
             return Ok(());
@@ -251,12 +213,10 @@ impl McapFile {
         put_u64(out, end);
         put_u64(out, uncompressed_size);
         put_u32(out, crc);
-        put_str(out, b"zstd");
-        let size_at = out.len();
-        put_u64(out, 0);
-        compress_into(&self.chunk, out)?;
-        let compressed_size = (out.len() - size_at - 8) as u64;
-        out[size_at..size_at + 8].copy_from_slice(&compressed_size.to_le_bytes());
+        put_str(out, b"");
+        let compressed_size = uncompressed_size;
+        put_u64(out, compressed_size);
+        out.extend_from_slice(&self.chunk);
         let length = (out.len() - len_at - 8) as u64;
         out[len_at..len_at + 8].copy_from_slice(&length.to_le_bytes());
         let length = length + 9;
@@ -391,7 +351,7 @@ fn write_chunk_index(out: &mut Vec<u8>, c: &ChunkIndex) {
             }
         });
         put_u64(o, c.message_index_length);
-        put_str(o, b"zstd");
+        put_str(o, b"");
         put_u64(o, c.compressed_size);
         put_u64(o, c.uncompressed_size);
     });
@@ -463,7 +423,7 @@ mod tests {
         assert_eq!(counts["/b"], u64::from(n));
         let mut indexed = 0;
         for chunk in &summary.chunk_indexes {
-            assert_eq!(chunk.compression, "zstd");
+            assert_eq!(chunk.compression, "");
             let index = summary.read_message_indexes(&bytes, chunk).expect("index");
             for entries in index.values() {
                 indexed += entries.len();

@@ -13,8 +13,8 @@
 //!   units cannot drift apart. NaN and infinities are written as they are.
 //!
 //! Log and publish time are the simulation time in ns; every message also carries it as
-//! `timestamp`. The file is assembled in memory ([`McapFile`]: whole chunks compressed in one
-//! zstd call on the calling thread) and written in one piece on commit. Messages are encoded into
+//! `timestamp`. The file is assembled in memory ([`McapFile`], uncompressed chunks) and written
+//! in one piece on commit. Messages are encoded into
 //! one reused buffer: no allocation per sample.
 
 use std::io::Write;
@@ -414,7 +414,7 @@ mod tests {
             summary
                 .chunk_indexes
                 .iter()
-                .all(|c| c.compression == "zstd")
+                .all(|c| c.compression.is_empty())
         );
         for channel in summary.channels.values() {
             assert_eq!(channel.message_encoding, "protobuf");
