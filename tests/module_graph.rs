@@ -98,26 +98,7 @@ fn no_cycle_between_top_level_modules() {
 const KNOWN_CIRCLES: &[&[&str]] = &[
     &["campaign::limit", "campaign::limit::syntax"],
     &["campaign::reference", "campaign::spec"],
-    &[
-        "dataset::load",
-        "dataset::read",
-        "dataset::validate",
-        "dataset::walk",
-    ],
     &["manoeuvre", "manoeuvre::registry"],
-    &[
-        "physics::contribution",
-        "physics::dynamics",
-        "physics::forces::cross_flow",
-        "physics::forces::hydrodynamic",
-        "physics::forces::hydrostatics",
-        "physics::forces::planes",
-        "physics::forces::propulsion",
-        "physics::forces::rigid_body",
-        "physics::forces::vortex",
-        "physics::vessel",
-    ],
-    &["plot", "plot::render"],
     &["report::figures", "report::track", "report::zigzag"],
 ];
 

@@ -30,6 +30,7 @@
 //! `read` looks up (the hydrodynamic ones come from
 //! [`COEFFICIENT_KEYS`](crate::physics::coefficients::COEFFICIENT_KEYS)).
 
+mod diagnostic;
 mod load;
 mod read;
 mod tree;

@@ -2,7 +2,7 @@
 //! every other key is reported as unknown, with the nearest valid name), and conversions of single
 //! nodes to numbers, integers, strings and booleans that report what they found instead.
 
-use super::load::Diagnostic;
+use super::diagnostic::Diagnostic;
 use super::tree::{Node, Pos, SpannedNode, pos};
 
 /// The problems found so far in one file, in the order found.

@@ -24,7 +24,7 @@
 
 use std::fmt::Debug;
 
-use super::dynamics::Commands;
+use super::commands::Commands;
 use super::forces::Wrench;
 use super::state::State;
 

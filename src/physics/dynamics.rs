@@ -4,7 +4,7 @@
 //!
 //! Nothing here allocates: the right-hand side runs millions of times per campaign.
 
-use super::ballast::BallastCommands;
+pub use super::commands::Commands;
 use super::contribution::{Contribution, ControlLaw, ExtraLayout};
 use super::forces::propulsion::{ShaftLimits, TorqueLimiter, propeller_load, propulsion, rpm_rate};
 use super::forces::vortex::{SailHistory, VortexHeaveSign, vortex};
@@ -39,21 +39,6 @@ impl Default for ModelOptions {
             torque_limiter: TorqueLimiter::Continuous,
         }
     }
-}
-
-/// Commanded values, piecewise constant in time (docs/model.md Sec. 9.3, 10).
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
-pub struct Commands {
-    /// Stern-plane commands delta1c..delta4c [rad].
-    pub delta: [f64; 4],
-    /// Bow-plane command [rad].
-    pub delta_b: f64,
-    /// Shaft-speed command n_c [rpm].
-    pub n: f64,
-    /// Blow valves and holes of the vessel's ballast (docs/model.md Sec. 16.4-16.5); idle (every
-    /// valve closed, no hole) unless a casualty sets them.
-    #[serde(skip_serializing_if = "BallastCommands::is_idle")]
-    pub ballast: BallastCommands,
 }
 
 /// Everything the right-hand side reads besides the state: vessel, switches, commands, shaft

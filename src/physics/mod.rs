@@ -6,6 +6,7 @@
 //! - [`coefficients`]: the prime coefficients, one field per data-set key;
 //! - [`roots`]: Brent's method;
 //! - [`ballast`]: emergency main-ballast blow and flooding (docs/model.md Sec. 16), a contribution;
+//! - [`commands`]: the commanded plane angles, shaft speed and ballast valves;
 //! - [`sample`]: the 26 output channels;
 //! - [`channels`]: their table (names in file order, file units, the one SI <-> file conversion),
 //!   which the trace files, the metrics and the comparison all look channels up in.
@@ -13,6 +14,7 @@
 pub mod ballast;
 pub mod channels;
 pub mod coefficients;
+pub mod commands;
 pub mod contribution;
 pub mod dynamics;
 pub mod forces;

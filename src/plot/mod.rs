@@ -155,11 +155,6 @@ impl LineChart {
         self.series.push(series);
         self
     }
-
-    /// Renders the chart as a standalone SVG document of `width` x `height` pixels.
-    pub fn to_svg(&self, width: u32, height: u32) -> Result<String, PlotError> {
-        render::to_svg(self, width, height)
-    }
 }
 
 /// Series colours (Okabe-Ito, readable by most colour-blind viewers, without its yellow), as

@@ -430,7 +430,15 @@ fn auto_corner(occ: &Occupancy, plot: (f64, f64), size: (f64, f64)) -> LegendPos
     corners[occ.best(&at, size)]
 }
 
-pub(super) fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotError> {
+impl LineChart {
+    /// Renders the chart as a standalone SVG document of `width` x `height` pixels (defined
+    /// here, beside the drawing, so that the chart types of `plot` do not import the renderer).
+    pub fn to_svg(&self, width: u32, height: u32) -> Result<String, PlotError> {
+        to_svg(self, width, height)
+    }
+}
+
+fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotError> {
     if width < MIN_SIZE || height < MIN_SIZE {
         return Err(PlotError::TooSmall {
             width,
