@@ -99,7 +99,6 @@ const KNOWN_CIRCLES: &[&[&str]] = &[
     &["campaign::limit", "campaign::limit::syntax"],
     &["campaign::reference", "campaign::spec"],
     &["manoeuvre", "manoeuvre::registry"],
-    &["report::figures", "report::track", "report::zigzag"],
 ];
 
 #[test]

@@ -51,6 +51,7 @@ pub mod comparison;
 pub mod digest;
 pub mod envelope;
 pub mod error;
+pub mod figure;
 pub mod figures;
 pub mod model;
 pub mod page;

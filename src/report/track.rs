@@ -4,7 +4,7 @@
 //! the requirements on them drawn in: an advance limit across the original course, a transfer
 //! or tactical-diameter limit along it on the side of the turn.
 
-use super::figures::{Figure, MAX_POINTS, Shown, TRACK_H, diamonds, render, span};
+use super::figure::{Figure, MAX_POINTS, Shown, TRACK_H, diamonds, render, span};
 use super::record::{VerdictView, num};
 use crate::metrics::MetricValue;
 use crate::plot::{LimitLine, LineChart, LineStyle, Series, decimate};

@@ -4,7 +4,7 @@
 //! limit on the side of their peak. The run is shown up to a little after the last peak: after
 //! its last execute the order stands and the boat keeps turning.
 
-use super::figures::{Figure, Shown, TIME_H, diamonds, pts, render, span};
+use super::figure::{Figure, Shown, TIME_H, diamonds, pts, render, span};
 use super::record::{VerdictView, num};
 use crate::physics::sample::Sample;
 use crate::plot::{LimitLine, LineChart, LineStyle, Series};
