@@ -5,7 +5,7 @@
 use std::collections::BTreeSet;
 use std::fmt;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -18,7 +18,9 @@ use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
 use super::spec::{
     CampaignSpec, DefaultsSpec, EnvelopeSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode,
+    UncertaintySpec,
 };
+use super::uncertainty::plan::{UncertaintyPlan, plan_uncertainty};
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
 use crate::manoeuvre::{Manoeuvre, ManoeuvreError, PreparedRun};
 use crate::physics::solver;
@@ -78,6 +80,10 @@ pub struct ManoeuvrePlan {
     /// The legacy reference of the manoeuvre's single case, if any.
     #[serde(skip)]
     pub reference: Option<ReferencePlan>,
+    /// The uncertain coefficients its cases sample (its own block or the campaign's; shared, so
+    /// every manoeuvre under the campaign's block draws the same boats).
+    #[serde(skip)]
+    pub uncertainty: Option<Arc<UncertaintyPlan>>,
 }
 
 /// A validated, planned campaign.
@@ -97,6 +103,9 @@ pub struct Campaign {
     pub traces: TraceMode,
     /// The run of each case (by index) as validation prepared it, until the case takes it.
     prepared: Vec<Mutex<Option<PreparedRun>>>,
+    /// `subsim run --sample K`: every case runs the vessel of sample K of its uncertainty
+    /// design (with its trace) instead of the nominal one and its samples.
+    pub sample: Option<usize>,
 }
 
 impl Campaign {
@@ -232,6 +241,22 @@ fn plan(
     let mut requirement_ids = BTreeSet::new();
     let mut case_ids = BTreeSet::new();
     let mut envelopes = Vec::new();
+    let uncertain = |p: &mut Problems, u: &serde_saphyr::Spanned<UncertaintySpec>, at: &str| {
+        let v = vessel.as_ref()?;
+        match plan_uncertainty(u, at, &v.vessel.data) {
+            Ok(plan) => Some(Arc::new(plan)),
+            Err(problems) => {
+                for (loc, path, message) in problems {
+                    p.at(&loc, path, message);
+                }
+                None
+            }
+        }
+    };
+    let campaign_uncertainty = spec
+        .uncertainty
+        .as_ref()
+        .and_then(|u| uncertain(&mut p, u, "uncertainty"));
     for (mi, entry) in spec.manoeuvres.iter().enumerate() {
         let e = &entry.value;
         let at = format!("manoeuvres[{mi}]");
@@ -282,11 +307,26 @@ fn plan(
                 }
             }
         });
+        let uncertainty = match &e.uncertainty {
+            Some(u) => uncertain(&mut p, u, &format!("{at}.uncertainty")),
+            None => campaign_uncertainty.clone(),
+        };
+        let declared = e.uncertainty.is_some() || spec.uncertainty.is_some();
+        for (ri, r) in e.requirements.iter().enumerate() {
+            if r.value.probability.is_some() && !declared {
+                p.at(
+                    &r.referenced,
+                    format!("{at}.requirements[{ri}].probability"),
+                    "a probability target needs an `uncertainty` block (in the campaign or the manoeuvre)".into(),
+                );
+            }
+        }
         manoeuvres.push(ManoeuvrePlan {
             name: e.name.value.clone(),
             kind: kind.to_string(),
             requirements,
             reference,
+            uncertainty,
         });
         let first_case = cases.len();
         for resolved in expand(&mut p, &at, e, &defaults) {
@@ -362,6 +402,7 @@ fn plan(
             envelopes,
             traces: spec.traces.unwrap_or_default(),
             prepared,
+            sample: None,
         }),
         _ => Err(CampaignError::Invalid(list)),
     }

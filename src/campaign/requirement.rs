@@ -38,6 +38,10 @@ pub struct RequirementSpec {
     /// `required` (the default) or `advisory`.
     #[serde(default)]
     pub severity: Severity,
+    /// With an uncertainty block: the verdict passes only if the lower bound of P(pass)
+    /// meets this target (`">= 0.95"`, or `">= 95 %"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub probability: Option<String>,
 }
 
 /// Whether a requirement that is not met fails the campaign.
@@ -71,6 +75,9 @@ pub struct Requirement {
     pub limit: Limit,
     pub severity: Severity,
     pub source: Option<String>,
+    /// The target of the lower bound of P(pass) (`probability: ">= 0.95"`), in (0, 1].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub probability: Option<f64>,
 }
 
 impl Requirement {
@@ -114,6 +121,14 @@ impl Requirement {
                 "must not be empty (leave the key out instead)".to_string(),
             );
         }
+        let probability = match spec.probability.as_deref().map(parse_probability) {
+            Some(Ok(p)) => Some(p),
+            Some(Err(m)) => {
+                problem("probability", m);
+                None
+            }
+            None => None,
+        };
         let limit = Limit::parse(&spec.limit, &spec.metric);
         if let Err(e) = &limit {
             problems.push(RequirementError {
@@ -129,6 +144,7 @@ impl Requirement {
                 limit,
                 severity: spec.severity,
                 source: spec.source.clone(),
+                probability,
             }),
             _ => Err(problems),
         }
@@ -137,6 +153,23 @@ impl Requirement {
     /// The metric's unit, which the evaluated limit and the margin are in.
     pub fn unit(&self) -> Unit {
         self.limit.unit()
+    }
+}
+
+/// The target of `probability: ">= 0.95"` (or `">= 95 %"`): a number in (0, 1].
+pub fn parse_probability(text: &str) -> Result<f64, String> {
+    let bad =
+        || format!("`{text}`: expected `>= P` with P in (0, 1], e.g. \">= 0.95\" or \">= 95 %\"");
+    let rest = text.trim().strip_prefix(">=").ok_or_else(bad)?.trim();
+    let (number, scale) = match rest.strip_suffix('%') {
+        Some(n) => (n.trim(), 0.01),
+        None => (rest, 1.0),
+    };
+    let p = number.parse::<f64>().map_err(|_| bad())? * scale;
+    if p > 0.0 && p <= 1.0 {
+        Ok(p)
+    } else {
+        Err(bad())
     }
 }
 
@@ -281,7 +314,21 @@ mod tests {
             limit: limit.into(),
             source: None,
             severity: Severity::Required,
+            probability: None,
         }
+    }
+
+    #[test]
+    fn uncertainty_probability_targets_parse_as_fractions() {
+        assert_eq!(parse_probability(">= 0.95"), Ok(0.95));
+        assert_eq!(parse_probability(">= 90 %"), Ok(0.9));
+        assert!(parse_probability("<= 0.95").is_err());
+        assert!(parse_probability(">= 1.5").is_err());
+        assert!(parse_probability(">= 0").is_err());
+        let mut s = spec("REQ-P", "advance_m", "<= 300 m");
+        s.probability = Some("> 0.9".into());
+        let e = Requirement::from_spec(&s).unwrap_err();
+        assert_eq!(e[0].field, "probability");
     }
 
     fn req(metric: &str, limit: &str) -> Requirement {

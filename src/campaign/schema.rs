@@ -93,6 +93,35 @@ fn envelope_schema() -> Value {
     })
 }
 
+/// The `uncertainty` block (crate::campaign::uncertainty), at the top level or of a manoeuvre.
+fn uncertainty_schema() -> Value {
+    let positive = json!({"type": "number", "exclusiveMinimum": 0});
+    json!({
+        "type": "object", "additionalProperties": false,
+        "required": ["samples", "coefficients"],
+        "description": "uncertain coefficients: every case also runs N sampled vessels and reports P(pass) per requirement",
+        "properties": {
+            "samples": {"type": "integer", "minimum": 1, "description": "N sampled vessels (with method sobol: base samples, N (k + 2) runs)"},
+            "method": {"enum": ["lhs", "sobol", "random"], "default": "lhs"},
+            "seed": {"type": "integer", "minimum": 0, "default": 1},
+            "confidence": {"type": "number", "exclusiveMinimum": 0.5, "exclusiveMaximum": 1, "default": 0.95},
+            "traces": {"type": "integer", "minimum": 0, "default": 0, "description": "the first K samples keep their traces"},
+            "coefficients": {
+                "type": "object", "minProperties": 1,
+                "description": "vessel-file key or glob pattern (hydrodynamics.M_*, cross_flow.Cd, vortex.Cl, mass.zG; a bare name is hydrodynamics.) -> distribution",
+                "additionalProperties": {"oneOf": [
+                    {"type": "object", "additionalProperties": false, "required": ["rel_sd"], "properties": {"rel_sd": positive}},
+                    {"type": "object", "additionalProperties": false, "required": ["rel_range"], "properties": {"rel_range": positive}},
+                    {"type": "object", "additionalProperties": false, "required": ["sd"], "properties": {"sd": positive}},
+                    {"type": "object", "additionalProperties": false, "required": ["range"], "properties": {"range": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}}}
+                ]}
+            },
+            "correlate": {"type": "array", "items": {"type": "array", "minItems": 3, "maxItems": 3,
+                "prefixItems": [{"type": "string"}, {"type": "string"}, {"type": "number", "exclusiveMinimum": -1, "exclusiveMaximum": 1}]}}
+        }
+    })
+}
+
 /// The campaign schema (draft 2020-12).
 pub fn campaign_schema() -> Value {
     let variants: Vec<Value> = Manoeuvre::KINDS
@@ -122,6 +151,7 @@ pub fn campaign_schema() -> Value {
             "description": {"type": "string"},
             "vessel": {"type": "string", "description": "vessel data file, relative to the campaign file"},
             "traces": {"enum": ["all", "failed", "none"], "description": "which cases write trace.csv and trace.mcap: all (default), failed (failed or did not complete), none"},
+            "uncertainty": uncertainty_schema(),
             "defaults": {
                 "type": "object", "additionalProperties": false,
                 "properties": {
@@ -140,7 +170,8 @@ pub fn campaign_schema() -> Value {
                     "kind": {"enum": Manoeuvre::KINDS},
                     "with": {"type": "object"}, "sweep": {"type": "object"},
                     "cases": {"type": "array"}, "requirements": {"type": "array"},
-                    "envelope": envelope_schema()
+                    "envelope": envelope_schema(),
+                    "uncertainty": uncertainty_schema()
                 },
                 "allOf": variants
             }}
@@ -152,7 +183,8 @@ pub fn campaign_schema() -> Value {
                 "metric": {"type": "string"},
                 "limit": {"type": "string", "description": "e.g. \"<= 5 L\", \"<= clamp(5 + 0.5*L/V, 10, 20) deg\""},
                 "source": {"type": "string"},
-                "severity": {"enum": ["required", "advisory"]}
+                "severity": {"enum": ["required", "advisory"]},
+                "probability": {"type": "string", "pattern": "^\\s*>=", "description": "with an uncertainty block: the verdict passes only if the lower bound of P(pass) meets it, e.g. \">= 0.95\""}
             }
         }}
     })

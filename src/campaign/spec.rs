@@ -90,6 +90,10 @@ pub struct CampaignSpec {
     /// overrides it).
     #[serde(default)]
     pub traces: Option<TraceMode>,
+    /// The uncertain coefficients every manoeuvre samples (issue 12; a manoeuvre's own block
+    /// replaces it).
+    #[serde(default)]
+    pub uncertainty: Option<Spanned<UncertaintySpec>>,
 }
 
 /// Which cases write their traces (`traces:` in the campaign, `--traces` on `subsim run`).
@@ -233,6 +237,9 @@ pub struct ManoeuvreEntrySpec {
     /// The safe operating envelope to search, besides the cases ([`super::envelope`]).
     #[serde(default)]
     pub envelope: Option<Spanned<EnvelopeSpec>>,
+    /// The uncertain coefficients of this manoeuvre's cases, replacing the campaign's block.
+    #[serde(default)]
+    pub uncertainty: Option<Spanned<UncertaintySpec>>,
 }
 
 /// `envelope: {speeds_kn: [...], search: depth_m, range: [LO, HI], resolution: R, coarse: 8}`.
@@ -251,4 +258,45 @@ pub struct EnvelopeSpec {
     /// Evenly spaced first samples, LO and HI included (default 8).
     #[serde(default)]
     pub coarse: Option<Spanned<i64>>,
+}
+
+/// `uncertainty: {samples: N, method: lhs, seed: S, confidence: 0.95, traces: K,
+/// coefficients: {KEY_OR_PATTERN: DISTRIBUTION, ...}, correlate: [[A, B, RHO], ...]}`
+/// ([`super::uncertainty`]).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UncertaintySpec {
+    /// The number of sampled vessels N (with `method: sobol`, the base samples).
+    pub samples: Spanned<i64>,
+    /// `lhs` (default), `sobol` or `random`.
+    #[serde(default)]
+    pub method: Option<Spanned<String>>,
+    /// The seed of the design's random stream (default 1).
+    #[serde(default)]
+    pub seed: Option<Spanned<u64>>,
+    /// The confidence of the lower bound of P(pass) (default 0.95).
+    #[serde(default)]
+    pub confidence: Option<Spanned<f64>>,
+    /// The first K samples keep their traces (default 0).
+    #[serde(default)]
+    pub traces: Option<Spanned<i64>>,
+    /// Vessel-file key or glob pattern -> distribution.
+    pub coefficients: Spanned<OrderedMap<Spanned<DistributionSpec>>>,
+    /// `[keyA, keyB, rho]` triples: the correlation of the normal scores of two inputs.
+    #[serde(default)]
+    pub correlate: Vec<Spanned<Vec<serde_json::Value>>>,
+}
+
+/// The distribution of one uncertain coefficient: exactly one of the keys.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DistributionSpec {
+    /// Normal about the nominal value, sd = rel_sd |nominal|.
+    pub rel_sd: Option<f64>,
+    /// Uniform within +-rel_range |nominal| of the nominal value.
+    pub rel_range: Option<f64>,
+    /// Normal about the nominal value with this sd (in the key's unit).
+    pub sd: Option<f64>,
+    /// Uniform on [lo, hi] (absolute values in the key's unit).
+    pub range: Option<Vec<f64>>,
 }

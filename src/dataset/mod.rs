@@ -36,4 +36,6 @@ mod tree;
 mod validate;
 mod walk;
 
+pub mod keys;
+
 pub use load::{DatasetError, Diagnostic, LoadedVessel, load_vessel, parse_vessel};

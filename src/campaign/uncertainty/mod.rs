@@ -11,6 +11,7 @@
 
 pub mod design;
 pub mod normal;
+pub mod plan;
 pub mod rng;
 pub mod sensitivity;
 pub mod sobol;
