@@ -87,6 +87,10 @@ struct RunArgs {
     /// none [default: the campaign's `traces:`, else all].
     #[arg(long, value_name = "all|failed|none")]
     traces: Option<subsim::campaign::spec::TraceMode>,
+    /// Rerun sample K of the cases' uncertainty design alone, with its trace, instead of the
+    /// nominal vessel and its samples [default output folder: out/<stem>-sample-K].
+    #[arg(long, value_name = "K")]
+    sample: Option<usize>,
 }
 
 #[derive(Args)]
@@ -313,6 +317,7 @@ fn run(a: RunArgs) -> Result<u8, CommandError> {
         shard: a.shard,
         baseline: a.baseline,
         traces: a.traces,
+        sample: a.sample,
     };
     Ok(subsim::commands::run::run_campaign(&opts)?.exit_code)
 }

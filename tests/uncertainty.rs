@@ -150,3 +150,261 @@ fn uncertainty_block_is_in_the_schema() {
         "docs/campaign.schema.json is `subsim schema`"
     );
 }
+
+fn test_campaign() -> PathBuf {
+    root().join("tests/campaigns/uncertainty.yaml")
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn run_ok(args: &[&str]) {
+    let o = subsim(args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+fn results(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&read(&dir.join("results.json"))).unwrap()
+}
+
+#[test]
+fn uncertainty_results_are_bit_identical_for_any_jobs_and_shards() {
+    let dir = tempdir("uncertainty-jobs");
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    let c = test_campaign();
+    let c = c.to_str().unwrap();
+    run_ok(&["run", c, "--out", one.to_str().unwrap(), "--jobs", "1"]);
+    run_ok(&["run", c, "--out", two.to_str().unwrap(), "--jobs", "2"]);
+    assert_eq!(
+        read(&one.join("results.json")),
+        read(&two.join("results.json"))
+    );
+    let csvs: Vec<_> = std::fs::read_dir(one.join("uncertainty"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(csvs.len(), 3, "{csvs:?}");
+    for f in &csvs {
+        let a = read(&one.join("uncertainty").join(f));
+        assert_eq!(a, read(&two.join("uncertainty").join(f)), "{f:?}");
+    }
+    // shards, merged, give the single run's results
+    let shards: Vec<PathBuf> = (0..2).map(|k| dir.join(format!("shard{k}"))).collect();
+    for (k, s) in shards.iter().enumerate() {
+        let shard = format!("{k}/2");
+        run_ok(&["run", c, "--out", s.to_str().unwrap(), "--shard", &shard]);
+    }
+    let merged = dir.join("merged");
+    let mut args = vec!["merge", "--out", merged.to_str().unwrap()];
+    args.extend(shards.iter().map(|s| s.to_str().unwrap()));
+    run_ok(&args);
+    assert_eq!(
+        read(&one.join("results.json")),
+        read(&merged.join("results.json"))
+    );
+    for f in &csvs {
+        let a = read(&one.join("uncertainty").join(f));
+        assert_eq!(a, read(&merged.join("uncertainty").join(f)), "{f:?}");
+    }
+    assert!(
+        merged
+            .join("cases/turn-speed_kn=8-rudder_deg=35/samples/1/trace.csv")
+            .is_file()
+    );
+}
+
+#[test]
+fn uncertainty_cases_record_p_pass_quantiles_and_samples() {
+    let dir = tempdir("uncertainty-record");
+    run_ok(&[
+        "run",
+        test_campaign().to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let r = results(&dir);
+    let turn = &r["cases"][1];
+    let u = &turn["uncertainty"];
+    assert_eq!(u["samples"], 24);
+    assert_eq!(u["runs"], 24);
+    assert_eq!(u["method"], "lhs");
+    let td = &u["requirements"][1];
+    assert_eq!(td["id"], "REQ-TD");
+    assert_eq!(td["target"], 0.5);
+    let spread = &td["spread"];
+    let (p5, p50, p95) = (
+        spread["p5"].as_f64().unwrap(),
+        spread["p50"].as_f64().unwrap(),
+        spread["p95"].as_f64().unwrap(),
+    );
+    assert!(p5 < p50 && p50 < p95, "{spread}");
+    let nominal = turn["metrics"]["tactical_diameter_m"].as_f64().unwrap();
+    assert!(p5 < nominal && nominal < p95, "{nominal} in {spread}");
+    let p = td["p_pass"].as_f64().unwrap();
+    let lower = td["p_lower"].as_f64().unwrap();
+    assert!(lower <= p && lower > 0.0);
+    // the verdict with a target is decided by the lower bound and says so
+    let verdict = &turn["verdicts"][1];
+    assert!(
+        verdict["note"]
+            .as_str()
+            .unwrap()
+            .contains("the target >= 0.5"),
+        "{verdict}"
+    );
+    // the cross-flow drag and the yaw derivatives drive the turn
+    let ranking = &u["sensitivity"][1]["ranking"];
+    assert_eq!(
+        ranking.as_array().unwrap().len(),
+        u["coefficients"].as_array().unwrap().len()
+    );
+    // the course change has its own block (8 samples of M_q)
+    let hold = &r["cases"][2]["uncertainty"];
+    assert_eq!(hold["samples"], 8);
+    assert_eq!(hold["coefficients"][0]["key"], "hydrodynamics.M_q");
+    // the per-sample CSV: a header, one row per sample
+    let csv = read(&dir.join("uncertainty/turn-speed_kn=8-rudder_deg=35.csv"));
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 25);
+    assert!(lines[0].starts_with("sample,hydrodynamics.Y_"));
+    assert!(lines[0].ends_with("REQ-TD:tactical_diameter_m,REQ-TD:verdict,failure"));
+    assert!(
+        dir.join("cases/turn-speed_kn=8-rudder_deg=35/samples/0/trace.csv")
+            .is_file()
+    );
+    assert!(
+        !dir.join("cases/turn-speed_kn=8-rudder_deg=35/samples/2")
+            .exists()
+    );
+}
+
+#[test]
+fn uncertainty_sample_k_reruns_alone_with_its_trace() {
+    let dir = tempdir("uncertainty-sample");
+    let (all, one) = (dir.join("all"), dir.join("one"));
+    let c = test_campaign();
+    let c = c.to_str().unwrap();
+    run_ok(&["run", c, "--out", all.to_str().unwrap()]);
+    run_ok(&[
+        "run",
+        c,
+        "--out",
+        one.to_str().unwrap(),
+        "--filter",
+        "turn-*=35",
+        "--sample",
+        "5",
+    ]);
+    let csv = read(&all.join("uncertainty/turn-speed_kn=8-rudder_deg=35.csv"));
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(6).unwrap().split(',').collect();
+    assert_eq!(row[0], "5");
+    let col = header
+        .iter()
+        .position(|h| *h == "REQ-TD:tactical_diameter_m")
+        .unwrap();
+    let r = results(&one);
+    assert_eq!(r["cases"].as_array().unwrap().len(), 1);
+    let case = &r["cases"][0];
+    assert_eq!(case["uncertainty"]["sample"], 5);
+    let td = case["metrics"]["tactical_diameter_m"].as_f64().unwrap();
+    assert_eq!(
+        td.to_string(),
+        row[col],
+        "the rerun is sample 5 of the campaign run"
+    );
+    assert!(
+        one.join("cases/turn-speed_kn=8-rudder_deg=35/trace.csv")
+            .is_file()
+    );
+    assert!(!one.join("uncertainty").exists());
+    // a sample beyond the design is bad input
+    let o = subsim(&[
+        "run",
+        c,
+        "--out",
+        one.to_str().unwrap(),
+        "--filter",
+        "hold",
+        "--sample",
+        "8",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--sample 8: case hold has samples 0 to 7"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn uncertainty_untrimmable_samples_fail_every_required_criterion() {
+    let dir = tempdir("uncertainty-untrimmable");
+    let body = "defaults: {depth_m: 150, duration_s: 300, start_trim: neutral}
+uncertainty:
+  samples: 10
+  coefficients:
+    mass.weight: {range: [19000000, 23000000]}
+manoeuvres:
+  - name: turn
+    kind: turning_circle
+    with: {speed_kn: 4, rudder_deg: 35}
+    requirements:
+      - {id: REQ-ADV, metric: advance_m, limit: \"<= 4 L\"}
+";
+    let file = campaign_file(&dir, body);
+    let out = dir.join("out");
+    let o = subsim(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "the nominal verdict decides: {}",
+        stderr(&o)
+    );
+    let r = results(&out);
+    let u = &r["cases"][0]["uncertainty"];
+    let failed = u["failed_runs"].as_array().unwrap();
+    assert!(!failed.is_empty());
+    let req = &u["requirements"][0];
+    for f in failed {
+        assert!(
+            f["reason"]
+                .as_str()
+                .unwrap()
+                .contains("no neutral level flight"),
+            "{f}"
+        );
+        assert!(
+            req["failed_samples"]
+                .as_array()
+                .unwrap()
+                .contains(&f["sample"])
+        );
+    }
+    assert!(req["not_reached"].as_u64().unwrap() >= failed.len() as u64);
+}
+
+#[test]
+fn uncertainty_absent_leaves_the_record_as_it_was() {
+    let dir = tempdir("uncertainty-absent");
+    let file = campaign_file(&dir, TURN);
+    let out = dir.join("out");
+    run_ok(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let r = results(&out);
+    assert!(
+        r["cases"][0].get("uncertainty").is_none(),
+        "no uncertainty key without a block"
+    );
+    assert!(!out.join("uncertainty").exists());
+}

@@ -52,6 +52,10 @@ pub struct CaseRecord {
     /// The autopilot the case steered with (orders and the gains used), when `control` is on.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub autopilot: Option<Value>,
+    /// The samples of an uncertainty campaign (issue 12): P(pass) per requirement, quantiles,
+    /// failed samples, sensitivities; absent without an `uncertainty` block.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<Box<super::uncertainty::record::UncertaintyRecord>>,
 }
 
 /// How a case ended.

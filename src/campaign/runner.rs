@@ -32,12 +32,18 @@ use super::record::CaseRecord;
 use super::reference::{LocalisationReport, ReferencePlan, reference_samples};
 use super::requirement::{Severity, Status, Verdict, evaluate};
 use super::spec::TraceMode;
+use super::uncertainty::plan::UncertaintyPlan;
+use super::uncertainty::record::{
+    SampleResult, UncertaintyRecord, apply_targets, summarise, write_csv,
+};
 use crate::compare::{Variant, apply_to_vessel, compare, localise, metric_check};
+use crate::dataset::keys::with_values;
 use crate::metrics::Metrics;
 use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError};
 use crate::physics::integrator::Counters;
 use crate::physics::sample::Sample;
 use crate::physics::simulate::Outcome;
+use crate::physics::vessel::Vessel;
 
 /// Runs `cases` (a subset of `campaign.cases`, e.g. one shard) on `jobs` threads, writing case
 /// folders under `out/cases/`, and returns their results in the order of `cases`; `progress` is
@@ -82,11 +88,18 @@ pub fn run_cases_in_order<T: Send>(
         waiting: BTreeMap::new(),
         each,
     });
+    // With uncertainty, the samples of one case share the threads (a case's N runs outweigh
+    // its nominal one), and the cases run one after the other.
+    let sampled = campaign.sample.is_none()
+        && cases
+            .iter()
+            .any(|c| campaign.manoeuvres[c.manoeuvre].uncertainty.is_some());
+    let (outer, inner) = if sampled { (1, jobs.max(1)) } else { (jobs, 1) };
     let work = || {
         loop {
             let i = taken.fetch_add(1, Ordering::SeqCst);
             let Some(case) = cases.get(i) else { break };
-            let r = run_case(campaign, case, out);
+            let r = run_case_with(campaign, case, Some(out), inner);
             let k = done.fetch_add(1, Ordering::SeqCst) + 1;
             progress(k, total, &r);
             let item = map(r);
@@ -102,7 +115,7 @@ pub fn run_cases_in_order<T: Send>(
             }
         }
     };
-    on_threads(jobs.clamp(1, total.max(1)), &work);
+    on_threads(outer.clamp(1, total.max(1)), &work);
 }
 
 /// Runs `work` on `threads` threads (on this one when 1) until every copy returns: each takes
@@ -121,15 +134,35 @@ pub(crate) fn on_threads(threads: usize, work: &(dyn Fn() + Sync)) {
 
 /// Runs one case; never panics on numerics or I/O: failures are outcomes.
 pub fn run_case(campaign: &Campaign, case: &Case, out: &Path) -> CaseResult {
-    run_case_to(campaign, case, Some(out))
+    run_case_with(campaign, case, Some(out), 1)
 }
 
 /// Runs one case like [`run_case`]; with `out` = `None` it writes nothing (no case folder, no
-/// trace): the runs of an envelope search, judged exactly like the campaign's cases.
+/// trace, no samples): the runs of an envelope search, judged exactly like the campaign's
+/// cases.
 pub fn run_case_to(campaign: &Campaign, case: &Case, out: Option<&Path>) -> CaseResult {
+    run_case_with(campaign, case, out, 1)
+}
+
+/// Runs one case like [`run_case_to`]; with an output folder and an uncertainty block, also
+/// its sampled vessels on `sample_threads` threads ([`super::uncertainty`]); with
+/// `campaign.sample` = K, the vessel of sample K instead of the nominal one.
+pub fn run_case_with(
+    campaign: &Campaign,
+    case: &Case,
+    out: Option<&Path>,
+    sample_threads: usize,
+) -> CaseResult {
     let t0 = Instant::now();
     let plan = &campaign.manoeuvres[case.manoeuvre];
-    let vessel = &campaign.vessel.vessel;
+    let nominal = &campaign.vessel.vessel;
+    // `--sample K`: the case runs sample K's vessel, trimmed on its own, nominal autopilot.
+    let single = campaign.sample.zip(plan.uncertainty.as_ref());
+    let sampled_vessel = single.map(|(k, u)| sample_vessel(nominal, u, k));
+    let vessel = match &sampled_vessel {
+        Some(Ok(v)) => v,
+        _ => nominal,
+    };
     let mut result = CaseRecord {
         index: case.index,
         id: case.id.clone(),
@@ -147,6 +180,7 @@ pub fn run_case_to(campaign: &Campaign, case: &Case, out: Option<&Path>) -> Case
         comparison: None,
         localisation: None,
         autopilot: None,
+        uncertainty: single.map(|(k, u)| Box::new(UncertaintyRecord::of_sample(u, k))),
     };
     let mut stages = StageTimes::default();
     let done = |record: CaseRecord, stages: StageTimes| CaseResult {
@@ -154,7 +188,15 @@ pub fn run_case_to(campaign: &Campaign, case: &Case, out: Option<&Path>) -> Case
         wall_s: t0.elapsed().as_secs_f64(),
         stages,
     };
-    let prepared = match campaign.prepared(case) {
+    let prepared = match &sampled_vessel {
+        None => campaign.prepared(case),
+        Some(Ok(v)) => case.spec.prepare_designed(v, nominal, &case.run_settings()),
+        Some(Err(e)) => Err(crate::manoeuvre::ManoeuvreError::Settings {
+            kind: case.spec.kind(),
+            message: e.clone(),
+        }),
+    };
+    let prepared = match prepared {
         Ok(p) => p,
         Err(e) => {
             result.outcome = CaseOutcome::Error {
@@ -205,8 +247,20 @@ pub fn run_case_to(campaign: &Campaign, case: &Case, out: Option<&Path>) -> Case
         casualty_limits(&mut result.verdicts, &summary.outcome);
     }
     stages.metrics_s = t_metrics.elapsed().as_secs_f64();
+    let mut sample_error = None;
+    if let (Some(out), Some(u), None) = (out, &plan.uncertainty, campaign.sample) {
+        let t_samples = Instant::now();
+        let runs = run_samples(campaign, case, u, out, sample_threads);
+        let requirements = &plan.requirements;
+        let summary = summarise(u, requirements, &result.verdicts, &runs);
+        apply_targets(&mut result.verdicts, &summary);
+        sample_error = write_csv(out, &case.id, u, requirements, &runs).err();
+        result.uncertainty = Some(Box::new(summary));
+        stages.simulate_s += t_samples.elapsed().as_secs_f64();
+    }
     let t_write = Instant::now();
     let written = match &dir {
+        _ if sample_error.is_some() => Err(sample_error.take().expect("checked")),
         None => Ok(()),
         Some(dir) if keeps_trace(campaign.traces, &result) => {
             write_traces(dir, &samples, &summary.channels)
@@ -226,6 +280,119 @@ pub fn run_case_to(campaign: &Campaign, case: &Case, out: Option<&Path>) -> Case
     }
     stages.write_s = t_write.elapsed().as_secs_f64();
     done(result, stages)
+}
+
+/// The vessel of run `r` of an uncertainty plan: the nominal data set with the sampled values,
+/// derived again; the error text when those values make no valid vessel.
+fn sample_vessel(nominal: &Vessel, u: &UncertaintyPlan, r: usize) -> Result<Vessel, String> {
+    let values = u.run_point(r);
+    let changes: Vec<(&str, f64)> = u
+        .inputs
+        .iter()
+        .map(|i| i.key.as_str())
+        .zip(values.iter().copied())
+        .collect();
+    with_values(nominal, &changes).map_err(|e| format!("the sampled vessel is not valid: {e}"))
+}
+
+/// Runs every sampled vessel of `case` ([`UncertaintyPlan::runs`]) on `threads` threads and
+/// returns their results in run order; the first `u.traces` samples write their traces to
+/// `cases/<id>/samples/<i>/`.
+fn run_samples(
+    campaign: &Campaign,
+    case: &Case,
+    u: &UncertaintyPlan,
+    out: &Path,
+    threads: usize,
+) -> Vec<SampleResult> {
+    let runs = u.runs();
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<SampleResult>>> = (0..runs).map(|_| Mutex::new(None)).collect();
+    let work = || {
+        loop {
+            let r = next.fetch_add(1, Ordering::SeqCst);
+            if r >= runs {
+                break;
+            }
+            let dir = (r < u.traces).then(|| {
+                out.join("cases")
+                    .join(&case.id)
+                    .join("samples")
+                    .join(r.to_string())
+            });
+            let s = run_sample(campaign, case, u, r, dir.as_deref());
+            *slots[r].lock().unwrap_or_else(|e| e.into_inner()) = Some(s);
+        }
+    };
+    on_threads(threads.clamp(1, runs.max(1)), &work);
+    slots
+        .into_iter()
+        .map(|s| {
+            s.into_inner()
+                .unwrap_or_else(|e| e.into_inner())
+                .unwrap_or_else(|| failed_sample(campaign, case, Vec::new(), "not run".into()))
+        })
+        .collect()
+}
+
+/// A sampled run that gave no trajectory: every criterion not reached.
+fn failed_sample(campaign: &Campaign, case: &Case, values: Vec<f64>, why: String) -> SampleResult {
+    let verdicts = judge(campaign, case, &Metrics::default(), true);
+    SampleResult {
+        values,
+        metrics: verdicts.iter().map(|v| v.value).collect(),
+        statuses: verdicts.iter().map(|v| v.status).collect(),
+        failure: Some(why),
+    }
+}
+
+/// Run `r` of the uncertainty plan on `case`: its vessel trimmed on its own, the autopilot of
+/// the nominal vessel, judged like the case; metrics and verdicts only (the trajectory is
+/// dropped, or written to `trace_dir`).
+fn run_sample(
+    campaign: &Campaign,
+    case: &Case,
+    u: &UncertaintyPlan,
+    r: usize,
+    trace_dir: Option<&Path>,
+) -> SampleResult {
+    let nominal = &campaign.vessel.vessel;
+    let values = u.run_point(r);
+    let vessel = match sample_vessel(nominal, u, r) {
+        Ok(v) => v,
+        Err(e) => return failed_sample(campaign, case, values, e),
+    };
+    let prepared = match case
+        .spec
+        .prepare_designed(&vessel, nominal, &case.run_settings())
+    {
+        Ok(p) => p,
+        Err(e) => {
+            return failed_sample(campaign, case, values, format!("cannot be prepared: {e}"));
+        }
+    };
+    let mut samples: Vec<Sample> =
+        Vec::with_capacity(((case.duration_s / case.sample_s) as usize).min(1 << 16) + 2);
+    let ran = prepared.run(&vessel, &mut |s| samples.push(*s));
+    let metrics = case_metrics(vessel.length(), &ran.metric_hints, &samples, &ran.summary);
+    let outcome = &ran.summary.outcome;
+    let errored = matches!(outcome, Outcome::Diverged { .. });
+    let mut verdicts = judge(campaign, case, &metrics, errored);
+    if campaign.manoeuvres[case.manoeuvre].kind == crate::manoeuvre::Casualty::KIND {
+        casualty_limits(&mut verdicts, outcome);
+    }
+    let mut failure = errored.then(|| CaseOutcome::from(outcome.clone()).describe());
+    if let Some(dir) = trace_dir
+        && let Err(e) = write_traces(dir, &samples, &ran.summary.channels)
+    {
+        failure = Some(e.to_string());
+    }
+    SampleResult {
+        values,
+        metrics: verdicts.iter().map(|v| v.value).collect(),
+        statuses: verdicts.iter().map(|v| v.status).collect(),
+        failure,
+    }
 }
 
 /// The run settings of `case` as results.json records them.

@@ -36,6 +36,8 @@ pub struct RunOptions {
     pub baseline: Option<PathBuf>,
     /// Which cases write their traces (overrides the campaign's `traces:`).
     pub traces: Option<TraceMode>,
+    /// `--sample K`: run sample K of the uncertainty design alone, with its trace.
+    pub sample: Option<usize>,
 }
 
 /// What `subsim run` returns: the exit code and the printed summary.
@@ -110,9 +112,17 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     for w in &campaign.vessel.warnings {
         eprintln!("warning: {w}");
     }
+    campaign.sample = opts.sample;
     let cases = select(&campaign, opts.filter.as_deref(), shard);
+    if let Some(k) = opts.sample {
+        check_sample(&campaign, &cases, k)?;
+    }
     let all_searches = searches(&campaign);
-    let chosen = select_searches(&all_searches, opts.filter.as_deref(), shard);
+    let chosen = if opts.sample.is_some() {
+        Vec::new()
+    } else {
+        select_searches(&all_searches, opts.filter.as_deref(), shard)
+    };
     if cases.is_empty() && chosen.is_empty() && !(shard.is_some() && opts.filter.is_none()) {
         return Err(CommandError::Input(format!(
             "{}: no case selected{}",
@@ -132,7 +142,10 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
             .campaign
             .file_stem()
             .map_or("campaign".into(), |s| s.to_string_lossy().into_owned());
-        PathBuf::from("out").join(stem)
+        match opts.sample {
+            Some(k) => PathBuf::from("out").join(format!("{stem}-sample-{k}")),
+            None => PathBuf::from("out").join(stem),
+        }
     });
     if opts.list {
         print_list(&campaign, &cases);
@@ -249,6 +262,30 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         exit_code: totals.exit_code(),
         out,
     })
+}
+
+/// `--sample K` needs every selected case to have an uncertainty design with more than K
+/// samples.
+fn check_sample(campaign: &Campaign, cases: &[&Case], k: usize) -> Result<(), CommandError> {
+    for c in cases {
+        match &campaign.manoeuvres[c.manoeuvre].uncertainty {
+            None => {
+                return Err(CommandError::Input(format!(
+                    "--sample {k}: case {} has no uncertainty block (select cases with --filter)",
+                    c.id
+                )));
+            }
+            Some(u) if k >= u.samples => {
+                return Err(CommandError::Input(format!(
+                    "--sample {k}: case {} has samples 0 to {}",
+                    c.id,
+                    u.samples - 1
+                )));
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(())
 }
 
 fn truncate(s: &str, n: usize) -> &str {
@@ -434,6 +471,10 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
         timings.jobs += t.jobs;
         timings.cases.extend(t.cases);
         copy_cases(&dir.join("cases"), &out.join("cases"))?;
+        copy_files(
+            &dir.join(crate::campaign::uncertainty::record::FOLDER),
+            &out.join(crate::campaign::uncertainty::record::FOLDER),
+        )?;
         match &mut merged {
             None => merged = Some(r),
             Some(m) => m.cases.extend(r.cases),
@@ -492,6 +533,26 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
     Ok(m.totals.exit_code())
 }
 
+/// Copies the files of folder `from` (if it exists) into `to`.
+fn copy_files(from: &Path, to: &Path) -> Result<(), CommandError> {
+    let Ok(entries) = std::fs::read_dir(from) else {
+        return Ok(());
+    };
+    let io = |path: &Path, source| {
+        CommandError::Output(OutputError::Io {
+            path: path.to_path_buf(),
+            action: "cannot copy".into(),
+            source,
+        })
+    };
+    std::fs::create_dir_all(to).map_err(|s| io(to, s))?;
+    for e in entries {
+        let e = e.map_err(|s| io(from, s))?;
+        std::fs::copy(e.path(), to.join(e.file_name())).map_err(|s| io(&e.path(), s))?;
+    }
+    Ok(())
+}
+
 fn copy_cases(from: &Path, to: &Path) -> Result<(), CommandError> {
     let Ok(entries) = std::fs::read_dir(from) else {
         return Ok(());
@@ -509,7 +570,13 @@ fn copy_cases(from: &Path, to: &Path) -> Result<(), CommandError> {
         std::fs::create_dir_all(&target).map_err(|s| io(&target, s))?;
         for f in std::fs::read_dir(e.path()).map_err(|s| io(&e.path(), s))? {
             let f = f.map_err(|s| io(&e.path(), s))?;
-            std::fs::copy(f.path(), target.join(f.file_name())).map_err(|s| io(&f.path(), s))?;
+            if f.path().is_dir() {
+                // the kept traces of an uncertainty case's samples: samples/<i>/
+                copy_cases(&f.path(), &target.join(f.file_name()))?;
+            } else {
+                std::fs::copy(f.path(), target.join(f.file_name()))
+                    .map_err(|s| io(&f.path(), s))?;
+            }
         }
     }
     Ok(())

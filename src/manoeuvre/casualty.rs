@@ -357,7 +357,7 @@ impl Plan for Casualty {
             }
             let (law, record) = crate::autopilot::build(
                 o,
-                check.vessel,
+                check.design,
                 ctx.options,
                 ctx.start_point(),
                 Modes::ALL,

@@ -8,6 +8,9 @@ use crate::physics::vessel::Vessel;
 pub(crate) struct Checker<'v> {
     pub kind: &'static str,
     pub vessel: &'v Vessel,
+    /// The vessel the autopilots are designed on: the run's own, or the nominal one of an
+    /// uncertainty campaign's sampled run (the controller is designed on the model).
+    pub design: &'v Vessel,
 }
 
 impl Checker<'_> {

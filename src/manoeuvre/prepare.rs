@@ -162,9 +162,25 @@ impl Manoeuvre {
         vessel: &Vessel,
         run: &RunSettings,
     ) -> Result<PreparedRun, ManoeuvreError> {
+        self.prepare_designed(vessel, vessel, run)
+    }
+
+    /// Prepares the run on `vessel` like [`Manoeuvre::prepare`] (its checks, its trim), with
+    /// the `gains: auto` of every autopilot designed on `design` instead: a sampled vessel of
+    /// an uncertainty campaign steered by the controller of the nominal one (issue 12).
+    pub fn prepare_designed(
+        &self,
+        vessel: &Vessel,
+        design: &Vessel,
+        run: &RunSettings,
+    ) -> Result<PreparedRun, ManoeuvreError> {
         let kind = self.kind();
         run.check(kind)?;
-        let check = Checker { kind, vessel };
+        let check = Checker {
+            kind,
+            vessel,
+            design,
+        };
         let plan = self.plan_of();
         let (bow_deg, always_neutral) = plan.trim_bow_deg();
         let bow = check.angle("bow_deg", bow_deg)?;
@@ -191,7 +207,7 @@ impl Manoeuvre {
         let autopilot = if plan.steers_itself() {
             planned.autopilot.take()
         } else {
-            steer(self, plan, &start, vessel, run, &mut hints, &mut planned)?
+            steer(self, plan, &start, design, run, &mut hints, &mut planned)?
         };
         if let Some(n) = planned.ndot_max {
             hints.ndot_max_rpm_s = n;

@@ -397,6 +397,7 @@ mod tests {
         let check = Checker {
             kind: "test",
             vessel: v,
+            design: v,
         };
         c.resolve(&check, ModelOptions::default(), 0.0, always_neutral)
     }
