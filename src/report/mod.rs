@@ -27,7 +27,10 @@
 //!    starts a new page and no figure is split by a page break.
 //!
 //! When the output folder has an `envelope.json`, [`envelope`] adds the "Safe operating
-//! envelope" section (diagram and table) from that file alone.
+//! envelope" section (diagram and table) from that file alone. When cases carry uncertainty
+//! records, [`uncertainty`] adds the "Uncertainty" section (per requirement the metric's CDF
+//! with the limit and P(pass), a tornado chart of its drivers, a table) and the cover lists the
+//! requirements whose lower bound of P(pass) is below their target (0.95 without one).
 //!
 //! With a baseline ([`baseline`]), the report starts with the design iteration: changed inputs
 //! (campaign and vessel hashes), requirements that newly fail or newly pass, and the metric
@@ -49,6 +52,7 @@ pub mod record;
 pub mod sweep;
 pub mod template;
 pub mod track;
+pub mod uncertainty;
 pub mod zigzag;
 
 use std::path::{Path, PathBuf};
@@ -137,6 +141,7 @@ pub fn render_report(dir: &Path, opts: &ReportOptions) -> Result<Rendered, Repor
     // Each stage's input is dropped once the next is built (records, then the model, then
     // the template context), so that a large sweep holds at most two of them at a time.
     let exit_code = results.exit_code();
+    let uncertain = uncertainty::uncertainty_view(dir, &results.cases);
     drop(results);
     drop(baseline);
     let (sections, mut figures, mut notes) = (
@@ -155,6 +160,11 @@ pub fn render_report(dir: &Path, opts: &ReportOptions) -> Result<Rendered, Repor
         }
         Ok(None) => {}
         Err(note) => notes.push(note),
+    }
+    if let Some(view) = &uncertain {
+        figures += view.figures.len();
+        notes.extend(view.notes.iter().cloned());
+        ctx.insert("uncertainty", view);
     }
     Ok(Rendered {
         html: template::render_context(&ctx)?,

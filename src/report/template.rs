@@ -16,7 +16,7 @@ use super::ReportError;
 use super::model::Report;
 
 /// The templates, by name.
-pub const TEMPLATES: [(&str, &str); 11] = [
+pub const TEMPLATES: [(&str, &str); 12] = [
     ("report.html", include_str!("../../templates/report.html")),
     ("cover.html", include_str!("../../templates/cover.html")),
     (
@@ -40,6 +40,10 @@ pub const TEMPLATES: [(&str, &str); 11] = [
     (
         "envelope.html",
         include_str!("../../templates/envelope.html"),
+    ),
+    (
+        "uncertainty.html",
+        include_str!("../../templates/uncertainty.html"),
     ),
     ("report.css", include_str!("../../templates/report.css")),
     ("sort.js", include_str!("../../templates/sort.js")),
