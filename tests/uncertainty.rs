@@ -408,3 +408,23 @@ fn uncertainty_absent_leaves_the_record_as_it_was() {
     );
     assert!(!out.join("uncertainty").exists());
 }
+
+#[test]
+fn uncertainty_shipped_campaigns_are_valid() {
+    for c in [
+        "campaigns/uncertainty.yaml",
+        "campaigns/uncertainty-bench.yaml",
+    ] {
+        let o = subsim(&["run", c, "--list"]);
+        assert!(o.status.success(), "{c}: {}", stderr(&o));
+    }
+    let c = load_campaign(&root().join("campaigns/uncertainty.yaml")).unwrap();
+    let u = c.manoeuvres[0].uncertainty.as_ref().unwrap();
+    assert_eq!(u.samples, 200);
+    assert_eq!(c.cases.len(), 62);
+    assert!(c.manoeuvres.iter().all(|m| {
+        m.uncertainty
+            .as_ref()
+            .is_some_and(|x| std::sync::Arc::ptr_eq(x, u))
+    }));
+}
