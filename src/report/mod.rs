@@ -32,7 +32,10 @@
 //!    starts a new page and no figure is split by a page break.
 //!
 //! When the output folder has an `envelope.json`, [`envelope`] adds the "Safe operating
-//! envelope" section (diagram and table) from that file alone.
+//! envelope" section (diagram and table) from that file alone. When cases carry uncertainty
+//! records, [`uncertainty`] adds the "Uncertainty" section (per requirement the metric's CDF
+//! with the limit and P(pass), a tornado chart of its drivers, a table) and the cover lists the
+//! requirements whose lower bound of P(pass) is below their target (0.95 without one).
 //!
 //! With a baseline ([`baseline`]), the report starts with the design iteration: changed inputs
 //! (campaign and vessel hashes), requirements that newly fail or newly pass, and the metric
@@ -59,6 +62,7 @@ pub mod record;
 pub mod sweep;
 pub mod template;
 pub mod track;
+pub mod uncertainty;
 pub mod zigzag;
 
 use std::io::Write;
@@ -154,7 +158,25 @@ pub fn render_report(
         figures += view.diagrams.len();
         notes.extend(view.notes.iter().cloned());
     }
-    let bytes = page::write_page(out, path, &report, &cases, envelope.as_ref())?;
+    // The uncertainty section ([`uncertainty`]), from the records of the cases that ran
+    // samples (only those are held).
+    let mut sampled = Vec::new();
+    cases.for_each(&mut |c| {
+        if c.uncertainty.is_some() {
+            sampled.push(c.clone());
+        }
+    })?;
+    let uncertain = uncertainty::uncertainty_view(dir, &sampled);
+    drop(sampled);
+    if let Some(view) = &uncertain {
+        figures += view.figures.len();
+        notes.extend(view.notes.iter().cloned());
+    }
+    let sections = page::Sections {
+        envelope: envelope.as_ref(),
+        uncertainty: uncertain.as_ref(),
+    };
+    let bytes = page::write_page(out, path, &report, &cases, &sections)?;
     Ok(Rendered {
         bytes,
         sections: report.sections.len(),

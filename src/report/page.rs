@@ -15,6 +15,7 @@ use super::envelope::EnvelopeView;
 use super::error::ReportError;
 use super::model::{Report, requirement_rows};
 use super::template::engine;
+use super::uncertainty::UncertaintyView;
 use crate::output::OutputError;
 
 /// The page being written: the templates, and the output (named `path` in errors).
@@ -74,14 +75,24 @@ impl Page<'_> {
     }
 }
 
+/// The sections after the comparisons that come from other files of the output folder than
+/// the case records.
+pub struct Sections<'a> {
+    /// From envelope.json ([`super::envelope`]).
+    pub envelope: Option<&'a EnvelopeView>,
+    /// From the cases' uncertainty records ([`super::uncertainty`]); the cover lists its
+    /// requirements short of their target.
+    pub uncertainty: Option<&'a UncertaintyView>,
+}
+
 /// Writes the page of `report`, whose case records are `cases`, to `out` (named `path` in
-/// errors), with the envelope section of `envelope`; returns the bytes written.
+/// errors), with the sections of `extra`; returns the bytes written.
 pub fn write_page(
     out: &mut dyn Write,
     path: &Path,
     report: &Report,
     cases: &Cases,
-    envelope: Option<&EnvelopeView>,
+    extra: &Sections<'_>,
 ) -> Result<usize, ReportError> {
     let mut page = Page {
         tera: engine()?,
@@ -94,7 +105,10 @@ pub fn write_page(
     ctx.insert("baseline", &report.baseline);
     ctx.insert("comparisons", &!report.comparisons.is_empty());
     ctx.insert("requirements", &(report.cover.verdicts > 0));
-    ctx.insert("envelope", &envelope.is_some());
+    ctx.insert("envelope", &extra.envelope.is_some());
+    if let Some(view) = extra.uncertainty {
+        ctx.insert("uncertainty", view);
+    }
     page.piece("report.html", &ctx)?;
     page.rows_of_cases(
         cases,
@@ -107,8 +121,11 @@ pub fn write_page(
     let mut ctx = Context::new();
     ctx.insert("sections", &report.sections);
     ctx.insert("comparisons", &report.comparisons);
-    if let Some(view) = envelope {
+    if let Some(view) = extra.envelope {
         ctx.insert("envelope", view);
+    }
+    if let Some(view) = extra.uncertainty {
+        ctx.insert("uncertainty", view);
     }
     page.piece("sections.html", &ctx)?;
 
@@ -156,8 +173,17 @@ mod tests {
             super::super::model::build(Path::new("/nonexistent"), &file, None, "today", 4).unwrap();
         let render = || {
             let mut page = Vec::new();
-            let bytes =
-                write_page(&mut page, Path::new("report.html"), &report, &cases, None).unwrap();
+            let bytes = write_page(
+                &mut page,
+                Path::new("report.html"),
+                &report,
+                &cases,
+                &Sections {
+                    envelope: None,
+                    uncertainty: None,
+                },
+            )
+            .unwrap();
             assert_eq!(bytes, page.len());
             String::from_utf8(page).unwrap()
         };

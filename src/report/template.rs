@@ -5,7 +5,8 @@
 //! `baseline.html`, and `requirements.html`, the requirement table up to its rows),
 //! `requirement_rows.html` (the rows of one case, once per case), `requirements_end.html`,
 //! `sections.html` (`section.html` once per manoeuvre, with `cases.html`, then
-//! `comparison.html`, then `envelope.html` when the output folder has an envelope.json),
+//! `comparison.html`, then `envelope.html` when the output folder has an envelope.json and
+//! `uncertainty.html` when its cases ran uncertainty samples),
 //! `appendix.html` (up to the solver counter rows), `counter_rows.html` (once per case),
 //! `autopilots.html`, `autopilot_rows.html` (once per steered case) and `report_end.html`, which
 //! inlines `sort.js`; `report.html` inlines `report.css`. Each piece ends exactly where the next
@@ -20,7 +21,7 @@ use tera::Tera;
 use super::error::ReportError;
 
 /// The templates, by name.
-pub const TEMPLATES: [(&str, &str); 18] = [
+pub const TEMPLATES: [(&str, &str); 19] = [
     ("report.html", include_str!("../../templates/report.html")),
     ("cover.html", include_str!("../../templates/cover.html")),
     (
@@ -56,6 +57,10 @@ pub const TEMPLATES: [(&str, &str); 18] = [
     (
         "envelope.html",
         include_str!("../../templates/envelope.html"),
+    ),
+    (
+        "uncertainty.html",
+        include_str!("../../templates/uncertainty.html"),
     ),
     (
         "counter_rows.html",
