@@ -46,21 +46,41 @@ pub struct RunReport {
 }
 
 /// `*`/`?` glob match, or substring match when the pattern has no wildcard.
+///
+/// The glob is matched with two cursors and one backtrack point, the position just after the
+/// last `*` seen: a mismatch retries from there with the star taking one more character. Each
+/// step advances the id cursor or the backtrack point, so the work is at most
+/// (pattern length + 1) x (id length + 1) steps, whatever the number of stars.
 pub fn matches(pattern: &str, id: &str) -> bool {
     if !pattern.contains(['*', '?']) {
         return id.contains(pattern);
     }
-    fn glob(p: &[char], s: &[char]) -> bool {
-        match p.first() {
-            None => s.is_empty(),
-            Some('*') => (0..=s.len()).any(|i| glob(&p[1..], &s[i..])),
-            Some('?') => !s.is_empty() && glob(&p[1..], &s[1..]),
-            Some(c) => s.first() == Some(c) && glob(&p[1..], &s[1..]),
-        }
-    }
     let p: Vec<char> = pattern.chars().collect();
     let s: Vec<char> = id.chars().collect();
-    glob(&p, &s)
+    let (mut pi, mut si) = (0, 0);
+    // (pattern index just after the last `*`, id index that star's match ends at)
+    let mut star: Option<(usize, usize)> = None;
+    while si < s.len() {
+        match p.get(pi) {
+            Some('*') => {
+                pi += 1;
+                star = Some((pi, si));
+            }
+            Some(&c) if c == '?' || c == s[si] => {
+                pi += 1;
+                si += 1;
+            }
+            _ => match star {
+                Some((after, end)) => {
+                    pi = after;
+                    si = end + 1;
+                    star = Some((after, end + 1));
+                }
+                None => return false,
+            },
+        }
+    }
+    p[pi..].iter().all(|&c| c == '*')
 }
 
 /// Parses `K/N`.
@@ -513,4 +533,39 @@ fn copy_cases(from: &Path, to: &Path) -> Result<(), CommandError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::matches;
+
+    #[test]
+    fn glob_matches_stars_question_marks_and_substrings() {
+        assert!(matches("turn", "turning-circle-speed_kn=8"));
+        assert!(!matches("zig", "turning-circle-speed_kn=8"));
+        assert!(matches("turning-*", "turning-circle-speed_kn=8"));
+        assert!(matches("*speed_kn=8", "turning-circle-speed_kn=8"));
+        assert!(!matches("*speed_kn=1", "turning-circle-speed_kn=12"));
+        assert!(matches("*speed_kn=1?", "turning-circle-speed_kn=12"));
+        assert!(matches("t*c*e-*=8", "turning-circle-speed_kn=8"));
+        assert!(!matches("t*c*e-*=9", "turning-circle-speed_kn=8"));
+        assert!(matches("*", ""));
+        assert!(!matches("?", ""));
+        assert!(matches("a*b*c", "aXbYbZc"));
+        assert!(!matches("a*b*c", "aXbYbZ"));
+        assert!(matches("**a**", "bab"));
+    }
+
+    #[test]
+    fn many_stars_against_a_long_id_answer_without_backtracking_blowup() {
+        // 30 stars and a final letter that never matches: exponential for a recursive
+        // matcher, (31 x 10,001) steps here.
+        let pattern = format!("{}x", "*".repeat(30));
+        let id = "a".repeat(10_000);
+        assert!(!matches(&pattern, &id));
+        let id_x = format!("{id}x");
+        assert!(matches(&pattern, &id_x));
+        let alternating = format!("{}b", "*a".repeat(30));
+        assert!(!matches(&alternating, &id));
+    }
 }
