@@ -4,7 +4,37 @@
 
 mod common;
 
-use common::{stderr, subsim};
+use std::path::{Path, PathBuf};
+
+use common::{root, stderr, subsim, tempdir};
+
+/// Writes `name` in `dir` with `text`, `VESSEL` replaced by the shipped vessel file.
+fn campaign(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let vessel = root().join("coefficients/flipper_topolino.yaml");
+    let path = dir.join(name);
+    std::fs::write(&path, text.replace("VESSEL", &vessel.display().to_string())).unwrap();
+    path
+}
+
+/// A one-case campaign (a short turning circle) with one requirement on `metric`.
+fn one_requirement(metric: &str, limit: &str, severity: &str) -> String {
+    format!(
+        "vessel: VESSEL\ndefaults: {{duration_s: 20}}\nmanoeuvres:\n  - name: turn\n    kind: turning_circle\n    with: {{speed_kn: 8, rudder_deg: 20}}\n    requirements:\n      - {{id: R1, metric: {metric}, limit: \"{limit}\", severity: {severity}}}\n"
+    )
+}
+
+/// Runs `subsim run FILE --out DIR/out` with `extra` arguments.
+fn run(file: &Path, dir: &Path, extra: &[&str]) -> std::process::Output {
+    let out = dir.join("out");
+    let mut args = vec![
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    subsim(&args)
+}
 
 fn code(o: &std::process::Output) -> Option<i32> {
     o.status.code()
@@ -31,4 +61,28 @@ fn a_filter_of_many_stars_answers_at_once() {
     ]);
     assert_eq!(code(&o), Some(0), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("turning"));
+}
+
+#[test]
+fn a_long_operator_chain_in_a_limit_is_refused_at_its_position() {
+    let dir = tempdir("hostile-limit-chain");
+    for terms in [15_000, 100_000] {
+        let limit = format!("<= {} m", vec!["1"; terms].join("+"));
+        let file = campaign(
+            &dir,
+            "chain.yaml",
+            &one_requirement("tactical_diameter_m", &limit, "required"),
+        );
+        let o = run(&file, &dir, &[]);
+        let e = stderr(&o);
+        assert_eq!(code(&o), Some(2), "{}", &e[..e.len().min(2000)]);
+        assert!(
+            e.contains(
+                "chain.yaml:8:9: manoeuvres[0].requirements[0].limit: limit longer than 200 tokens"
+            ),
+            "{}",
+            &e[..e.len().min(2000)]
+        );
+        assert!(!dir.join("out/results.json").exists());
+    }
 }

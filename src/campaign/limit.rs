@@ -34,7 +34,10 @@
 //! `V` (then it is in m/s).
 //!
 //! Every [`LimitError`] carries the 1-based column, in characters, within the limit string.
-//! Parsing and evaluation never panic; nesting deeper than [`MAX_DEPTH`] is an error.
+//! Parsing and evaluation never panic; nesting deeper than [`MAX_DEPTH`] is an error, and so is
+//! a limit of more than [`MAX_TOKENS`] tokens (numbers, names, operators, parentheses): a long
+//! operator chain such as `1+1+...+1` builds a tree as deep as it is long, which every later
+//! walk of the tree (evaluation, the units check) would follow on the stack.
 
 use std::fmt;
 
@@ -50,6 +53,10 @@ use syntax::{Parser, or};
 
 /// Deepest nesting of parentheses, function calls and unary signs that a limit may have.
 pub const MAX_DEPTH: usize = 32;
+
+/// Most tokens (numbers, names, operators, parentheses, the comparison and the unit) a limit
+/// may have; the tokenizer stops at the first one past it.
+pub const MAX_TOKENS: usize = 200;
 
 /// Vessel and run quantities a limit may refer to.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

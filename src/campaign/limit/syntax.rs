@@ -1,7 +1,7 @@
 //! The limit grammar (see the parent module): tokenizer, recursive-descent parser and the
 //! expression tree it builds.
 
-use super::{Context, LimitError, MAX_DEPTH, Unit, format_number};
+use super::{Context, LimitError, MAX_DEPTH, MAX_TOKENS, Unit, format_number};
 
 /// A binary operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -190,10 +190,18 @@ fn tokenize(text: &str) -> Result<Vec<Token>, LimitError> {
         let column = i + 1;
         let next = chars.get(i + 1).copied();
         let start = i;
-        let tok = if c.is_whitespace() {
+        if c.is_whitespace() {
             i += 1;
             continue;
-        } else if c.is_ascii_digit() || (c == '.' && next.is_some_and(|n| n.is_ascii_digit())) {
+        }
+        if tokens.len() == MAX_TOKENS {
+            return Err(LimitError::at(
+                column,
+                format_args!("limit longer than {MAX_TOKENS} tokens (numbers, names, operators)"),
+                "; write a shorter expression",
+            ));
+        }
+        let tok = if c.is_ascii_digit() || (c == '.' && next.is_some_and(|n| n.is_ascii_digit())) {
             i = scan_number(&chars, i);
             let literal: String = chars[start..i].iter().collect();
             match literal.parse::<f64>() {

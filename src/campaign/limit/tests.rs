@@ -404,6 +404,17 @@ fn more_errors_with_columns() {
     assert!(e.message.contains("nested more than 32 levels"), "{e}");
     let e = error(&format!("<= {}1 m", "-".repeat(100)), "x_m");
     assert!(e.message.contains("nested more than 32 levels"), "{e}");
+    // Operator chains are not nested but build a tree as deep as they are long: capped by the
+    // token count, at the column of the first token past the cap.
+    for terms in [15_000, 100_000] {
+        let chain = format!("<= {} m", vec!["1"; terms].join("+"));
+        let e = error(&chain, "x_m");
+        assert!(e.message.contains("longer than 200 tokens"), "{e}");
+        assert_eq!(e.column, 4 + 199, "{e}"); // `<=` is the first token
+    }
+    let at_cap = format!("<= {} m", vec!["1"; 99].join("+"));
+    // 199 tokens: `<=`, 99 numbers, 98 operators, the unit.
+    assert!(Limit::parse(&at_cap, "x_m").is_ok());
 }
 
 #[test]
