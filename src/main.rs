@@ -87,6 +87,9 @@ struct RunArgs {
     /// none [default: the campaign's `traces:`, else all].
     #[arg(long, value_name = "all|failed|none")]
     traces: Option<subsim::campaign::spec::TraceMode>,
+    /// Most cases the campaign may have; above it nothing runs (exit 2) [default: 100000].
+    #[arg(long, value_name = "N")]
+    max_cases: Option<u64>,
 }
 
 #[derive(Args)]
@@ -313,6 +316,7 @@ fn run(a: RunArgs) -> Result<u8, CommandError> {
         shard: a.shard,
         baseline: a.baseline,
         traces: a.traces,
+        max_cases: a.max_cases,
     };
     Ok(subsim::commands::run::run_campaign(&opts)?.exit_code)
 }

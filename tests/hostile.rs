@@ -86,3 +86,60 @@ fn a_long_operator_chain_in_a_limit_is_refused_at_its_position() {
         assert!(!dir.join("out/results.json").exists());
     }
 }
+
+fn values(n: usize, from: f64, step: f64) -> String {
+    let v: Vec<String> = (0..n)
+        .map(|i| format!("{}", from + step * i as f64))
+        .collect();
+    format!("[{}]", v.join(", "))
+}
+
+#[test]
+fn a_billion_case_sweep_is_refused_at_once_naming_its_size() {
+    let dir = tempdir("hostile-billion");
+    let text = format!(
+        "vessel: VESSEL\nmanoeuvres:\n  - name: turn\n    kind: turning_circle\n    sweep:\n      speed_kn: {}\n      rudder_deg: {}\n      heading_deg: {}\n",
+        values(1000, 1.0, 0.01),
+        values(1000, -30.0, 0.05),
+        values(1000, 0.0, 0.3)
+    );
+    let file = campaign(&dir, "billion.yaml", &text);
+    for extra in [&["--list"][..], &[][..]] {
+        let started = std::time::Instant::now();
+        let o = run(&file, &dir, extra);
+        let e = stderr(&o);
+        assert_eq!(code(&o), Some(2), "{e}");
+        assert!(
+            e.contains("billion.yaml:6:17: manoeuvres[0].sweep: manoeuvre `turn` has 1000000000 cases (speed_kn: 1000 x rudder_deg: 1000 x heading_deg: 1000); the maximum is 100000 cases"),
+            "{e}"
+        );
+        assert!(started.elapsed().as_secs() < 60);
+    }
+    assert!(!dir.join("out").exists());
+}
+
+#[test]
+fn max_cases_counts_every_manoeuvre_and_the_flag_raises_it() {
+    let dir = tempdir("hostile-max-cases");
+    let text = "vessel: VESSEL\ndefaults: {duration_s: 5}\nmanoeuvres:\n  - name: a\n    kind: turning_circle\n    sweep: {speed_kn: [4, 8, 12], rudder_deg: [-20, 20]}\n  - name: b\n    kind: straight_line\n    cases: [{speed_kn: 4}, {speed_kn: 8}]\n";
+    let file = campaign(&dir, "eight.yaml", text);
+    let o = run(&file, &dir, &["--list", "--max-cases", "7"]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(2), "{e}");
+    assert!(
+        e.contains("eight.yaml:1:9: manoeuvres: the campaign has 8 cases (a 6, b 2); the maximum is 7 cases (`subsim run --max-cases N` raises it)"),
+        "{e}"
+    );
+    let o = run(&file, &dir, &["--list", "--max-cases", "5"]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(2), "{e}");
+    assert!(
+        e.contains("manoeuvres[0].sweep: manoeuvre `a` has 6 cases (speed_kn: 3 x rudder_deg: 2)"),
+        "{e}"
+    );
+    let o = run(&file, &dir, &["--list", "--max-cases", "8"]);
+    assert_eq!(code(&o), Some(0), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("8 of 8 cases"));
+    let o = run(&file, &dir, &["--list", "--max-cases", "0"]);
+    assert_eq!(code(&o), Some(2), "{}", stderr(&o));
+}

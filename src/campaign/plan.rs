@@ -118,8 +118,32 @@ impl Campaign {
 /// Default duration when neither the campaign nor the manoeuvre gives one [s].
 pub const DEFAULT_DURATION_S: f64 = 300.0;
 
-/// Reads, validates and plans a campaign file.
+/// Default of [`PlanLimits::max_cases`] (`subsim run --max-cases` overrides it).
+pub const DEFAULT_MAX_CASES: u64 = 100_000;
+
+/// Bounds a campaign must stay within to be planned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlanLimits {
+    /// Most cases the campaign may resolve to, counted from the sweep sizes before any case is
+    /// built.
+    pub max_cases: u64,
+}
+
+impl Default for PlanLimits {
+    fn default() -> Self {
+        PlanLimits {
+            max_cases: DEFAULT_MAX_CASES,
+        }
+    }
+}
+
+/// Reads, validates and plans a campaign file within the default [`PlanLimits`].
 pub fn load_campaign(path: &Path) -> Result<Campaign, CampaignError> {
+    load_campaign_within(path, &PlanLimits::default())
+}
+
+/// Reads, validates and plans a campaign file within `limits`.
+pub fn load_campaign_within(path: &Path, limits: &PlanLimits) -> Result<Campaign, CampaignError> {
     let file = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|source| CampaignError::Io {
         file: file.clone(),
@@ -130,7 +154,7 @@ pub fn load_campaign(path: &Path) -> Result<Campaign, CampaignError> {
     let spec: CampaignSpec =
         serde_saphyr::from_str(&text).map_err(|e| CampaignError::Syntax(describe(&file, &e)))?;
     let sha256 = hex(&Sha256::digest(&bytes));
-    plan(path, &file, spec, sha256)
+    plan(path, &file, spec, sha256, limits)
 }
 
 fn hex(bytes: &[u8]) -> String {
@@ -160,6 +184,7 @@ fn plan(
     file: &str,
     spec: CampaignSpec,
     sha256: String,
+    limits: &PlanLimits,
 ) -> Result<Campaign, CampaignError> {
     let mut p = Problems {
         file,
@@ -224,6 +249,9 @@ fn plan(
         );
     }
 
+    // The cases are counted from the sweep sizes before any is built: a campaign over the
+    // maximum builds none (its other problems are still reported).
+    let within_max_cases = check_case_count(&mut p, &spec, limits.max_cases);
     let mut manoeuvres = Vec::new();
     let mut cases: Vec<Case> = Vec::new();
     // The run of each case, prepared once here; the runner takes it (`Campaign::prepared`).
@@ -289,7 +317,12 @@ fn plan(
             reference,
         });
         let first_case = cases.len();
-        for resolved in expand(&mut p, &at, e, &defaults) {
+        let resolved_cases = if within_max_cases {
+            expand(&mut p, &at, e, &defaults)
+        } else {
+            Vec::new()
+        };
+        for resolved in resolved_cases {
             let index = cases.len();
             let Some(case) = resolve_case(
                 &mut p,
@@ -365,6 +398,91 @@ fn plan(
         }),
         _ => Err(CampaignError::Invalid(list)),
     }
+}
+
+/// The number of cases of manoeuvre `e`: the product of its sweep sizes, times the number of
+/// explicit cases (an empty sweep list, an error of its own, counts as one value). Saturates
+/// instead of overflowing.
+pub fn case_count(e: &ManoeuvreEntrySpec) -> u64 {
+    let sweep = e
+        .sweep
+        .0
+        .iter()
+        .map(|(_, list)| list.value.len().max(1) as u64)
+        .fold(1u64, u64::saturating_mul);
+    sweep.saturating_mul(e.cases.len().max(1) as u64)
+}
+
+/// Whether the campaign's cases, counted by [`case_count`], stay within `max`; when they do
+/// not, a problem at each manoeuvre whose own cases pass it (naming its sweep sizes), or at
+/// `manoeuvres` for the total.
+fn check_case_count(p: &mut Problems, spec: &CampaignSpec, max: u64) -> bool {
+    let counts: Vec<u64> = spec
+        .manoeuvres
+        .iter()
+        .map(|m| case_count(&m.value))
+        .collect();
+    let total = counts.iter().copied().fold(0u64, u64::saturating_add);
+    if total <= max {
+        return true;
+    }
+    let people = |n: u64| {
+        if n == u64::MAX {
+            format!("more than {}", u64::MAX)
+        } else {
+            n.to_string()
+        }
+    };
+    let advice = format!("the maximum is {max} cases (`subsim run --max-cases N` raises it)");
+    let mut named = false;
+    for (mi, (m, n)) in spec.manoeuvres.iter().zip(&counts).enumerate() {
+        if *n <= max {
+            continue;
+        }
+        named = true;
+        let e = &m.value;
+        let mut factors: Vec<String> = e
+            .sweep
+            .0
+            .iter()
+            .map(|(k, list)| format!("{k}: {}", list.value.len()))
+            .collect();
+        if !e.cases.is_empty() {
+            factors.push(format!("cases: {}", e.cases.len()));
+        }
+        let (loc, path) = match e.sweep.0.first() {
+            Some((_, list)) => (list.referenced, format!("manoeuvres[{mi}].sweep")),
+            None => (e.name.referenced, format!("manoeuvres[{mi}].cases")),
+        };
+        p.at(
+            &loc,
+            path,
+            format!(
+                "manoeuvre `{}` has {} cases ({}); {advice}",
+                e.name.value,
+                people(*n),
+                factors.join(" x ")
+            ),
+        );
+    }
+    if !named {
+        let sizes: Vec<String> = spec
+            .manoeuvres
+            .iter()
+            .zip(&counts)
+            .map(|(m, n)| format!("{} {n}", m.value.name.value))
+            .collect();
+        p.at(
+            &spec.vessel.referenced,
+            "manoeuvres".into(),
+            format!(
+                "the campaign has {} cases ({}); {advice}",
+                people(total),
+                sizes.join(", ")
+            ),
+        );
+    }
+    false
 }
 
 /// The envelope of entry `e` ([`super::envelope`]): its keys checked, then the case its runs

@@ -11,7 +11,7 @@ use crate::campaign::envelope;
 use crate::campaign::envelope::file::{EnvelopeFile, SpeedEnvelope};
 use crate::campaign::envelope::run::{SearchRef, run_searches, searches};
 use crate::campaign::files::{CaseFiles, RunFiles, write_all};
-use crate::campaign::plan::{Campaign, Case, load_campaign};
+use crate::campaign::plan::{Campaign, Case, DEFAULT_MAX_CASES, PlanLimits, load_campaign_within};
 use crate::campaign::record::{CaseRecord, Totals, people};
 use crate::campaign::results::{Results, Timings};
 use crate::campaign::runner::{CaseResult, run_cases_in_order};
@@ -36,6 +36,8 @@ pub struct RunOptions {
     pub baseline: Option<PathBuf>,
     /// Which cases write their traces (overrides the campaign's `traces:`).
     pub traces: Option<TraceMode>,
+    /// Most cases the campaign may have (default [`DEFAULT_MAX_CASES`]).
+    pub max_cases: Option<u64>,
 }
 
 /// What `subsim run` returns: the exit code and the printed summary.
@@ -122,8 +124,16 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     if opts.jobs == Some(0) {
         return Err(CommandError::Input("--jobs: expected at least 1".into()));
     }
-    let mut campaign =
-        load_campaign(&opts.campaign).map_err(|e| CommandError::Input(e.to_string()))?;
+    if opts.max_cases == Some(0) {
+        return Err(CommandError::Input(
+            "--max-cases: expected at least 1".into(),
+        ));
+    }
+    let limits = PlanLimits {
+        max_cases: opts.max_cases.unwrap_or(DEFAULT_MAX_CASES),
+    };
+    let mut campaign = load_campaign_within(&opts.campaign, &limits)
+        .map_err(|e| CommandError::Input(e.to_string()))?;
     if let Some(traces) = opts.traces {
         campaign.traces = traces;
     }
