@@ -1,5 +1,77 @@
 //! YAML error messages in one shape: `file:line:column: message`, with the source snippet that
-//! serde-saphyr draws and, for a misspelt key, the nearest valid name.
+//! serde-saphyr draws and, for a misspelt key, the nearest valid name; and the bounded read of
+//! the input files ([`read_input`]).
+
+use std::io::Read;
+use std::path::Path;
+
+/// Largest campaign file read [bytes] (8 MiB).
+pub const MAX_CAMPAIGN_BYTES: u64 = 8 << 20;
+/// Largest vessel data file read [bytes] (8 MiB).
+pub const MAX_VESSEL_BYTES: u64 = 8 << 20;
+/// Largest reference file read [bytes] (64 MiB).
+pub const MAX_REFERENCE_BYTES: u64 = 64 << 20;
+
+/// Reads an input file of at most `max_bytes` bytes. What is not a regular file (a directory,
+/// a device such as `/dev/zero`, a FIFO, a socket) is refused from its metadata, before it is
+/// opened (opening a FIFO would wait for a writer); a larger file is refused from its size, and
+/// a file that grows while it is read stops at `max_bytes + 1` bytes and is refused too. The
+/// errors are `std::io::Error`s of kind `InvalidInput` whose text says what is wrong.
+pub fn read_input(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(invalid(format!(
+            "not a regular file ({})",
+            file_kind(&meta.file_type())
+        )));
+    }
+    let too_large = |size: u64| {
+        invalid(format!(
+            "the file has {size} bytes, more than the {} MiB an input file may have",
+            max_bytes >> 20
+        ))
+    };
+    if meta.len() > max_bytes {
+        return Err(too_large(meta.len()));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path)?
+        .take(max_bytes + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+fn invalid(message: String) -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidInput, message)
+}
+
+/// What a file that is not a regular file is, for an error message.
+fn file_kind(t: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_fifo() {
+            return "a FIFO";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if t.is_dir() {
+        "a directory"
+    } else {
+        "not a file"
+    }
+}
 
 /// Describes a serde-saphyr error for a user: `file:line:column: message` followed by the
 /// snippet, with "did you mean" added to unknown-field errors.

@@ -143,3 +143,82 @@ fn max_cases_counts_every_manoeuvre_and_the_flag_raises_it() {
     let o = run(&file, &dir, &["--list", "--max-cases", "0"]);
     assert_eq!(code(&o), Some(2), "{}", stderr(&o));
 }
+
+/// A campaign naming `vessel` and, when given, a reference file.
+fn naming(vessel: &str, reference: Option<&str>) -> String {
+    let reference = reference
+        .map(|r| format!("    reference: {{file: {r}, channels: {{z0_m: {{band: 1}}}}}}\n"))
+        .unwrap_or_default();
+    format!(
+        "vessel: {vessel}\ndefaults: {{duration_s: 5}}\nmanoeuvres:\n  - name: turn\n    kind: turning_circle\n    with: {{speed_kn: 8, rudder_deg: 20}}\n{reference}"
+    )
+}
+
+#[test]
+fn input_files_that_are_not_regular_files_are_refused_before_reading() {
+    let dir = tempdir("hostile-dev-zero");
+    // `subsim run /dev/zero`
+    let o = run(Path::new("/dev/zero"), &dir, &[]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(2), "{e}");
+    assert!(
+        e.contains("/dev/zero: cannot read the campaign: not a regular file (a character device)"),
+        "{e}"
+    );
+    // `vessel: /dev/zero`, and a directory
+    for (vessel, what) in [("/dev/zero", "a character device"), ("/tmp", "a directory")] {
+        let file = campaign(&dir, "vessel.yaml", &naming(vessel, None));
+        let o = run(&file, &dir, &[]);
+        let e = stderr(&o);
+        assert_eq!(code(&o), Some(2), "{e}");
+        assert!(
+            e.contains(&format!("vessel.yaml:1:9: vessel: cannot read the vessel file {vessel}: not a regular file ({what})")),
+            "{e}"
+        );
+    }
+    // `reference: /dev/zero`, and a FIFO (opening it would wait for a writer)
+    let fifo = dir.join("fifo");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    let mut refs = vec![("/dev/zero".to_string(), "a character device")];
+    if made.is_ok_and(|s| s.success()) {
+        refs.push((fifo.display().to_string(), "a FIFO"));
+    }
+    for (reference, what) in refs {
+        let file = campaign(&dir, "reference.yaml", &naming("VESSEL", Some(&reference)));
+        let o = run(&file, &dir, &[]);
+        let e = stderr(&o);
+        assert_eq!(code(&o), Some(2), "{e}");
+        assert!(
+            e.contains(&format!("reference.yaml:7:23: manoeuvres[0].reference.file: {reference}: cannot read: not a regular file ({what})")),
+            "{e}"
+        );
+    }
+    assert!(!dir.join("out").exists());
+}
+
+#[test]
+fn input_files_above_the_size_limit_are_refused_before_reading() {
+    let dir = tempdir("hostile-large");
+    let big = dir.join("big.yaml");
+    // Sparse: 9 MiB of size, no data written.
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(9 << 20)
+        .unwrap();
+    let o = run(&big, &dir, &[]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(2), "{e}");
+    assert!(
+        e.contains("big.yaml: cannot read the campaign: the file has 9437184 bytes, more than the 8 MiB an input file may have"),
+        "{e}"
+    );
+    let file = campaign(&dir, "vessel.yaml", &naming(big.to_str().unwrap(), None));
+    let o = run(&file, &dir, &[]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(2), "{e}");
+    assert!(
+        e.contains("vessel.yaml:1:9: vessel: cannot read the vessel file"),
+        "{e}"
+    );
+    assert!(e.contains("more than the 8 MiB"), "{e}");
+}

@@ -22,7 +22,7 @@ use super::spec::{
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
 use crate::manoeuvre::{Manoeuvre, ManoeuvreError, PreparedRun};
 use crate::physics::solver;
-use crate::yaml::{describe, nearest};
+use crate::yaml::{MAX_CAMPAIGN_BYTES, describe, nearest, read_input};
 
 /// One problem in a campaign or the files it names.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
@@ -145,7 +145,7 @@ pub fn load_campaign(path: &Path) -> Result<Campaign, CampaignError> {
 /// Reads, validates and plans a campaign file within `limits`.
 pub fn load_campaign_within(path: &Path, limits: &PlanLimits) -> Result<Campaign, CampaignError> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| CampaignError::Io {
+    let bytes = read_input(path, MAX_CAMPAIGN_BYTES).map_err(|source| CampaignError::Io {
         file: file.clone(),
         source,
     })?;

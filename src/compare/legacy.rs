@@ -66,10 +66,7 @@ pub fn read_reference(
     units: Option<&LegacyUnits>,
 ) -> Result<ReferenceSeries, ReferenceError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| ReferenceError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read_text(path)?;
     let first = text
         .trim_start_matches('\u{feff}')
         .lines()
@@ -83,16 +80,28 @@ pub fn read_reference(
     }
 }
 
+/// The text of a reference file, read within [`crate::yaml::MAX_REFERENCE_BYTES`].
+fn read_text(path: &Path) -> Result<String, ReferenceError> {
+    let io = |source| ReferenceError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let bytes = crate::yaml::read_input(path, crate::yaml::MAX_REFERENCE_BYTES).map_err(io)?;
+    String::from_utf8(bytes).map_err(|e| {
+        io(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to() + 1),
+        ))
+    })
+}
+
 /// Read a legacy file (see the module docs).
 pub fn read_legacy(
     path: impl AsRef<Path>,
     units: Option<&LegacyUnits>,
 ) -> Result<ReferenceSeries, ReferenceError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| ReferenceError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read_text(path)?;
     parse_legacy(&text, path, units)
 }
 

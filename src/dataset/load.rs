@@ -96,9 +96,11 @@ pub struct LoadedVessel {
 /// Diagnostics name the file as `path` is written.
 pub fn load_vessel(path: &Path) -> Result<LoadedVessel, DatasetError> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| DatasetError::Io {
-        file: file.clone(),
-        source,
+    let bytes = crate::yaml::read_input(path, crate::yaml::MAX_VESSEL_BYTES).map_err(|source| {
+        DatasetError::Io {
+            file: file.clone(),
+            source,
+        }
     })?;
     let text = match std::str::from_utf8(&bytes) {
         Ok(text) => text,
