@@ -90,6 +90,10 @@ struct RunArgs {
     /// Most cases the campaign may have; above it nothing runs (exit 2) [default: 100000].
     #[arg(long, value_name = "N")]
     max_cases: Option<u64>,
+    /// Wall-clock limit of each case [s]; a case past it ends as budget exceeded, an outcome
+    /// that depends on the machine (not deterministic) [default: none].
+    #[arg(long, value_name = "S")]
+    case_timeout_s: Option<f64>,
 }
 
 #[derive(Args)]
@@ -256,7 +260,7 @@ fn simulate(a: SimulateArgs) -> Result<u8, CommandError> {
         opts.out.display()
     );
     Ok(match report.outcome {
-        Outcome::Diverged { .. } => 3,
+        Outcome::Diverged { .. } | Outcome::BudgetExceeded { .. } => 3,
         _ => 0,
     })
 }
@@ -317,6 +321,7 @@ fn run(a: RunArgs) -> Result<u8, CommandError> {
         baseline: a.baseline,
         traces: a.traces,
         max_cases: a.max_cases,
+        case_timeout_s: a.case_timeout_s,
     };
     Ok(subsim::commands::run::run_campaign(&opts)?.exit_code)
 }

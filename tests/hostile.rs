@@ -222,3 +222,164 @@ fn input_files_above_the_size_limit_are_refused_before_reading() {
     );
     assert!(e.contains("more than the 8 MiB"), "{e}");
 }
+
+/// The shipped vessel file with `from` replaced by `to`, written into `dir`.
+fn edited_vessel(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("coefficients/flipper_topolino.yaml")).unwrap();
+    assert!(text.contains(from), "{from}");
+    let path = dir.join(name);
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    path
+}
+
+/// A campaign of a 600 s turning circle and a 60 s straight line on `vessel`, with `extra`
+/// lines at the top level.
+fn two_manoeuvres(vessel: &Path, extra: &str) -> String {
+    format!(
+        "vessel: {}\n{extra}defaults: {{duration_s: 600}}\nmanoeuvres:\n  - name: turn\n    kind: turning_circle\n    with: {{speed_kn: 8, rudder_deg: 20}}\n  - name: straight\n    kind: straight_line\n    with: {{speed_kn: 8, duration_s: 60}}\n",
+        vessel.display()
+    )
+}
+
+#[test]
+fn a_billion_vortex_points_are_refused_at_their_line() {
+    let dir = tempdir("hostile-n-points");
+    for (written, message) in [
+        ("1000000000", "vortex.n_points: must be <= 10000"),
+        ("1e9", "vortex.n_points: expected an integer"),
+    ] {
+        let vessel = edited_vessel(
+            &dir,
+            "boat.yaml",
+            "  n_points: 20\n",
+            &format!("  n_points: {written}\n"),
+        );
+        let file = campaign(&dir, "c.yaml", &two_manoeuvres(&vessel, ""));
+        let o = run(&file, &dir, &[]);
+        let e = stderr(&o);
+        assert_eq!(code(&o), Some(2), "{e}");
+        assert!(e.contains(&format!("boat.yaml:310:13: {message}")), "{e}");
+    }
+}
+
+#[test]
+fn absurd_coefficients_end_as_budget_exceeded_and_the_rest_of_the_campaign_runs() {
+    let dir = tempdir("hostile-budget");
+    for (key, from, to) in [
+        ("M_vw", "  M_vw: 0.0\n", "  M_vw: -1e8\n"),
+        ("M_qabsq", "  M_qabsq: 0.0\n", "  M_qabsq: -1e8\n"),
+    ] {
+        let vessel = edited_vessel(&dir, &format!("{key}.yaml"), from, to);
+        // A small budget keeps the test short; the default ends these runs within seconds too.
+        let file = campaign(
+            &dir,
+            "c.yaml",
+            &two_manoeuvres(&vessel, "budget: {rhs_evaluations: 20000}\n"),
+        );
+        let started = std::time::Instant::now();
+        let o = run(&file, &dir, &["--traces", "none"]);
+        let e = stderr(&o);
+        assert!(started.elapsed().as_secs() < 120, "{key}: {e}");
+        let results: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("out/results.json")).unwrap())
+                .unwrap();
+        let outcomes: Vec<&str> = results["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["outcome"]["kind"].as_str().unwrap())
+            .collect();
+        assert!(
+            outcomes.contains(&"budget_exceeded"),
+            "{key}: {outcomes:?} {e}"
+        );
+        assert_eq!(outcomes.len(), 2, "{key}: the other case still runs");
+        assert_eq!(code(&o), Some(3), "{key}: {e}");
+        assert!(
+            e.contains("budget exceeded at t = ")
+                && e.contains("work budget of 20000 right-hand-side evaluations used up"),
+            "{key}: {e}"
+        );
+        // The vessel loader says why, without refusing the file.
+        assert!(
+            e.contains(&format!("warning: {}:", vessel.display()))
+                && e.contains(&format!("hydrodynamics.{key}")),
+            "{key}: {e}"
+        );
+    }
+}
+
+#[test]
+fn a_budget_is_refused_when_zero_and_the_manoeuvre_budget_replaces_the_campaign_one() {
+    let dir = tempdir("hostile-budget-keys");
+    let text = "vessel: VESSEL\nbudget: {rhs_evaluations: 0}\nmanoeuvres:\n  - name: turn\n    kind: turning_circle\n    with: {speed_kn: 8, rudder_deg: 20}\n    budget: {rhs_evaluation: 5}\n";
+    let file = campaign(&dir, "c.yaml", text);
+    let o = run(&file, &dir, &["--list"]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(2), "{e}");
+    assert!(e.contains("unknown field `rhs_evaluation`"), "{e}");
+    let text = "vessel: VESSEL\nbudget: {rhs_evaluations: 0}\nmanoeuvres:\n  - name: turn\n    kind: turning_circle\n    with: {speed_kn: 8, rudder_deg: 20, duration_s: 50}\n    budget: {rhs_evaluations: 100}\n  - name: straight\n    kind: straight_line\n    with: {speed_kn: 8, duration_s: 50}\n";
+    let file = campaign(&dir, "c.yaml", text);
+    let o = run(&file, &dir, &["--list"]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(2), "{e}");
+    assert!(
+        e.contains("c.yaml:2:9: budget.rhs_evaluations: expected a positive whole number"),
+        "{e}"
+    );
+    let file = campaign(
+        &dir,
+        "c.yaml",
+        &text.replace("budget: {rhs_evaluations: 0}\n", ""),
+    );
+    let o = run(&file, &dir, &["--traces", "none"]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(3), "{e}");
+    assert!(
+        e.contains("turn-") || e.contains("turn:") || e.contains("turn "),
+        "{e}"
+    );
+    assert!(
+        e.contains("work budget of 100 right-hand-side evaluations used up"),
+        "{e}"
+    );
+    assert!(e.contains("| cases | pass | fail | errors |"), "{e}");
+}
+
+#[test]
+fn a_case_timeout_ends_the_case_as_non_deterministic_budget_exceeded() {
+    let dir = tempdir("hostile-timeout");
+    let file = campaign(
+        &dir,
+        "c.yaml",
+        &two_manoeuvres(&root().join("coefficients/flipper_topolino.yaml"), ""),
+    );
+    let o = run(
+        &file,
+        &dir,
+        &["--traces", "none", "--case-timeout-s", "1e-9"],
+    );
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(3), "{e}");
+    assert!(
+        e.contains("wall-clock limit of 0.000000001 s reached (--case-timeout-s;"),
+        "{e}"
+    );
+    assert!(e.contains("not deterministic"), "{e}");
+    let o = run(&file, &dir, &["--list", "--case-timeout-s", "-1"]);
+    assert_eq!(code(&o), Some(2), "{}", stderr(&o));
+}
+
+#[test]
+fn ten_thousand_jobs_are_clamped_to_the_machine_with_a_warning() {
+    let dir = tempdir("hostile-jobs");
+    let file = campaign(
+        &dir,
+        "c.yaml",
+        &one_requirement("tactical_diameter_m", "<= 100 L", "advisory"),
+    );
+    let o = run(&file, &dir, &["--jobs", "10000", "--traces", "none"]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(0), "{e}");
+    assert!(e.contains("warning: --jobs 10000: more than the"), "{e}");
+}

@@ -155,6 +155,8 @@ fn fixed(h: f64) -> SolverOptions<18> {
     SolverOptions {
         method: Method::Fixed { h },
         max_steps: 10_000_000,
+        max_rhs_evals: u64::MAX,
+        wall_limit: None,
     }
 }
 

@@ -35,21 +35,32 @@ pub struct Case {
     /// The typed manoeuvre.
     #[serde(skip)]
     pub spec: Manoeuvre,
+    /// Work budget: right-hand-side evaluations (`budget.rhs_evaluations`).
+    #[serde(skip)]
+    pub rhs_budget: u64,
+    /// Wall-clock limit of the run [s] (`subsim run --case-timeout-s`), none by default.
+    #[serde(skip)]
+    pub timeout_s: Option<f64>,
 }
 
 impl Case {
     /// The run settings of this case.
     pub fn run_settings(&self) -> RunSettings {
+        let mut solver = match self.fixed_step_s {
+            Some(h) => SolverOptions {
+                method: Method::Fixed { h },
+                max_steps: solver::MAX_STEPS,
+                max_rhs_evals: solver::MAX_RHS_EVALS,
+                wall_limit: None,
+            },
+            None => solver::adaptive(self.rtol, solver::ATOL_SCALE, solver::H_MAX),
+        };
+        solver.max_rhs_evals = self.rhs_budget;
+        solver.wall_limit = self.timeout_s.map(std::time::Duration::from_secs_f64);
         RunSettings {
             duration_s: self.duration_s,
             sample_s: self.sample_s,
-            solver: match self.fixed_step_s {
-                Some(h) => SolverOptions {
-                    method: Method::Fixed { h },
-                    max_steps: solver::MAX_STEPS,
-                },
-                None => solver::adaptive(self.rtol, solver::ATOL_SCALE, solver::H_MAX),
-            },
+            solver,
             options: ModelOptions {
                 cross_flow: self.cross_flow,
                 vortex: self.vortex,

@@ -17,7 +17,7 @@ use super::evaluate::metric_names;
 use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
 use super::spec::{
-    CampaignSpec, DefaultsSpec, EnvelopeSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode,
+    BudgetSpec, CampaignSpec, DefaultsSpec, EnvelopeSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode,
 };
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
 use crate::manoeuvre::{Manoeuvre, ManoeuvreError, PreparedRun};
@@ -122,17 +122,20 @@ pub const DEFAULT_DURATION_S: f64 = 300.0;
 pub const DEFAULT_MAX_CASES: u64 = 100_000;
 
 /// Bounds a campaign must stay within to be planned.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanLimits {
     /// Most cases the campaign may resolve to, counted from the sweep sizes before any case is
     /// built.
     pub max_cases: u64,
+    /// Wall-clock limit of each case's run [s] (`--case-timeout-s`); none by default.
+    pub case_timeout_s: Option<f64>,
 }
 
 impl Default for PlanLimits {
     fn default() -> Self {
         PlanLimits {
             max_cases: DEFAULT_MAX_CASES,
+            case_timeout_s: None,
         }
     }
 }
@@ -252,6 +255,7 @@ fn plan(
     // The cases are counted from the sweep sizes before any is built: a campaign over the
     // maximum builds none (its other problems are still reported).
     let within_max_cases = check_case_count(&mut p, &spec, limits.max_cases);
+    let campaign_budget = check_budget(&mut p, spec.budget.as_ref(), "budget".into());
     let mut manoeuvres = Vec::new();
     let mut cases: Vec<Case> = Vec::new();
     // The run of each case, prepared once here; the runner takes it (`Campaign::prepared`).
@@ -316,6 +320,9 @@ fn plan(
             requirements,
             reference,
         });
+        let budget = check_budget(&mut p, e.budget.as_ref(), format!("{at}.budget"))
+            .unwrap_or(campaign_budget.unwrap_or(solver::MAX_RHS_EVALS));
+        let work = (budget, limits.case_timeout_s);
         let first_case = cases.len();
         let resolved_cases = if within_max_cases {
             expand(&mut p, &at, e, &defaults)
@@ -330,7 +337,7 @@ fn plan(
                 e,
                 kind,
                 resolved,
-                (index, manoeuvres.len() - 1),
+                (index, manoeuvres.len() - 1, work),
                 &defaults,
             ) else {
                 continue;
@@ -358,8 +365,15 @@ fn plan(
             cases.push(case);
         }
         if let Some(env) = &e.envelope
-            && let Some(plan) =
-                plan_envelope(&mut p, &at, e, env, kind, &defaults, manoeuvres.len() - 1)
+            && let Some(plan) = plan_envelope(
+                &mut p,
+                &at,
+                e,
+                env,
+                kind,
+                &defaults,
+                (manoeuvres.len() - 1, work),
+            )
         {
             envelopes.push(plan);
         }
@@ -397,6 +411,28 @@ fn plan(
             prepared,
         }),
         _ => Err(CampaignError::Invalid(list)),
+    }
+}
+
+/// The right-hand-side budget of a `budget` block, if one is given and valid (a problem at it
+/// otherwise).
+fn check_budget(
+    p: &mut Problems,
+    budget: Option<&serde_saphyr::Spanned<BudgetSpec>>,
+    path: String,
+) -> Option<u64> {
+    let b = budget?;
+    match b.value.rhs_evaluations {
+        Some(n) if n >= 1 => Some(n),
+        Some(_) => {
+            p.at(
+                &b.referenced,
+                format!("{path}.rhs_evaluations"),
+                "expected a positive whole number of right-hand-side evaluations, found 0".into(),
+            );
+            None
+        }
+        None => None,
     }
 }
 
@@ -495,7 +531,7 @@ fn plan_envelope(
     env: &serde_saphyr::Spanned<EnvelopeSpec>,
     kind: &str,
     defaults: &DefaultsSpec,
-    manoeuvre: usize,
+    (manoeuvre, work): (usize, (u64, Option<f64>)),
 ) -> Option<EnvelopePlan> {
     let checked = match check_envelope(at, e, env, kind) {
         Ok(c) => c,
@@ -531,7 +567,15 @@ fn plan_envelope(
             id_keys: Vec::new(),
             explicit_index: None,
         };
-        base = resolve_case(p, at, e, kind, resolved, (usize::MAX, manoeuvre), defaults);
+        base = resolve_case(
+            p,
+            at,
+            e,
+            kind,
+            resolved,
+            (usize::MAX, manoeuvre, work),
+            defaults,
+        );
         base.as_ref()?;
     }
     Some(EnvelopePlan::new(checked, base?, &e.name.value, kind))
@@ -723,7 +767,7 @@ fn resolve_case(
     e: &ManoeuvreEntrySpec,
     kind: &str,
     r: Resolved,
-    (index, manoeuvre): (usize, usize),
+    (index, manoeuvre, (rhs_budget, timeout_s)): (usize, usize, (u64, Option<f64>)),
     defaults: &DefaultsSpec,
 ) -> Option<Case> {
     let mut settings = defaults.clone();
@@ -787,6 +831,8 @@ fn resolve_case(
         cross_flow: settings.cross_flow.unwrap_or(true),
         vortex: settings.vortex.unwrap_or(true),
         spec,
+        rhs_budget,
+        timeout_s,
     })
 }
 

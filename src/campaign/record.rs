@@ -67,6 +67,9 @@ pub enum CaseOutcome {
     DepthLimit { t: f64 },
     /// The integration failed at `t` [s].
     Diverged { t: f64, reason: String },
+    /// The run used up its work budget or its wall-clock limit at `t` [s] (`reason` says
+    /// which).
+    BudgetExceeded { t: f64, reason: String },
     /// The case could not be run (preparation or output failure).
     Error { message: String },
 }
@@ -78,6 +81,7 @@ impl From<Outcome> for CaseOutcome {
             Outcome::Surfaced { t } => CaseOutcome::Surfaced { t },
             Outcome::DepthLimit { t } => CaseOutcome::DepthLimit { t },
             Outcome::Diverged { t, reason } => CaseOutcome::Diverged { t, reason },
+            Outcome::BudgetExceeded { t, reason } => CaseOutcome::BudgetExceeded { t, reason },
         }
     }
 }
@@ -87,7 +91,9 @@ impl CaseOutcome {
     pub fn is_error(&self) -> bool {
         matches!(
             self,
-            CaseOutcome::Error { .. } | CaseOutcome::Diverged { .. }
+            CaseOutcome::Error { .. }
+                | CaseOutcome::Diverged { .. }
+                | CaseOutcome::BudgetExceeded { .. }
         )
     }
 
@@ -100,6 +106,9 @@ impl CaseOutcome {
             CaseOutcome::DepthLimit { t } => format!("depth limit at t = {} s", people(*t)),
             CaseOutcome::Diverged { t, reason } => {
                 format!("diverged at t = {} s: {reason}", people(*t))
+            }
+            CaseOutcome::BudgetExceeded { t, reason } => {
+                format!("budget exceeded at t = {} s: {reason}", people(*t))
             }
             CaseOutcome::Error { message } => format!("error: {message}"),
         }

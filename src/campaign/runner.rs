@@ -185,7 +185,10 @@ pub fn run_case_to(campaign: &Campaign, case: &Case, out: Option<&Path>) -> Case
     let t_metrics = Instant::now();
     result.counters = summary.counters;
     result.metrics = case_metrics(vessel.length(), &ran.metric_hints, &samples, &summary);
-    let errored = matches!(summary.outcome, Outcome::Diverged { .. });
+    let errored = matches!(
+        summary.outcome,
+        Outcome::Diverged { .. } | Outcome::BudgetExceeded { .. }
+    );
     if let Some(r) = &plan.reference {
         let (comparison, localisation) = verify(
             campaign,
@@ -335,6 +338,9 @@ fn verify(
                 .map_err(|e| e.to_string())?;
             match ran.summary.outcome {
                 Outcome::Diverged { t, reason } => Err(format!("diverged at t = {t} s: {reason}")),
+                Outcome::BudgetExceeded { t, reason } => {
+                    Err(format!("budget exceeded at t = {t} s: {reason}"))
+                }
                 _ => Ok(out),
             }
         };

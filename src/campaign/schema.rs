@@ -77,6 +77,18 @@ fn sweep_schema(kind: &str) -> Value {
     json!({"type": "object", "properties": props, "additionalProperties": false})
 }
 
+/// The `budget` key of the campaign and of a manoeuvre.
+fn budget_schema() -> Value {
+    json!({
+        "type": "object", "additionalProperties": false,
+        "description": "work budget of each case; a case that uses it up ends as budget exceeded",
+        "properties": {
+            "rhs_evaluations": {"type": "integer", "minimum": 1,
+                "default": crate::physics::solver::MAX_RHS_EVALS}
+        }
+    })
+}
+
 /// The `envelope` key of a manoeuvre (crate::campaign::envelope).
 fn envelope_schema() -> Value {
     json!({
@@ -122,6 +134,7 @@ pub fn campaign_schema() -> Value {
             "description": {"type": "string"},
             "vessel": {"type": "string", "description": "vessel data file, relative to the campaign file"},
             "traces": {"enum": ["all", "failed", "none"], "description": "which cases write trace.csv and trace.mcap: all (default), failed (failed or did not complete), none"},
+            "budget": budget_schema(),
             "defaults": {
                 "type": "object", "additionalProperties": false,
                 "properties": {
@@ -140,7 +153,8 @@ pub fn campaign_schema() -> Value {
                     "kind": {"enum": Manoeuvre::KINDS},
                     "with": {"type": "object"}, "sweep": {"type": "object"},
                     "cases": {"type": "array"}, "requirements": {"type": "array"},
-                    "envelope": envelope_schema()
+                    "envelope": envelope_schema(),
+                    "budget": budget_schema()
                 },
                 "allOf": variants
             }}

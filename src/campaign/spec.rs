@@ -90,6 +90,18 @@ pub struct CampaignSpec {
     /// overrides it).
     #[serde(default)]
     pub traces: Option<TraceMode>,
+    /// The work budget of every case (a manoeuvre's own `budget` replaces it).
+    #[serde(default)]
+    pub budget: Option<Spanned<BudgetSpec>>,
+}
+
+/// `budget: {rhs_evaluations: N}`: the work a case may do before it ends as "budget exceeded".
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BudgetSpec {
+    /// Right-hand-side evaluations of the integrator (default
+    /// [`crate::physics::solver::MAX_RHS_EVALS`]).
+    pub rhs_evaluations: Option<u64>,
 }
 
 /// Which cases write their traces (`traces:` in the campaign, `--traces` on `subsim run`).
@@ -233,6 +245,9 @@ pub struct ManoeuvreEntrySpec {
     /// The safe operating envelope to search, besides the cases ([`super::envelope`]).
     #[serde(default)]
     pub envelope: Option<Spanned<EnvelopeSpec>>,
+    /// The work budget of this manoeuvre's cases (replaces the campaign's `budget`).
+    #[serde(default)]
+    pub budget: Option<Spanned<BudgetSpec>>,
 }
 
 /// `envelope: {speeds_kn: [...], search: depth_m, range: [LO, HI], resolution: R, coarse: 8}`.

@@ -38,6 +38,8 @@ pub struct RunOptions {
     pub traces: Option<TraceMode>,
     /// Most cases the campaign may have (default [`DEFAULT_MAX_CASES`]).
     pub max_cases: Option<u64>,
+    /// Wall-clock limit of each case [s] (none by default; not deterministic when it fires).
+    pub case_timeout_s: Option<f64>,
 }
 
 /// What `subsim run` returns: the exit code and the printed summary.
@@ -129,8 +131,16 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
             "--max-cases: expected at least 1".into(),
         ));
     }
+    if let Some(s) = opts.case_timeout_s
+        && !(s > 0.0 && s < 1e9)
+    {
+        return Err(CommandError::Input(format!(
+            "--case-timeout-s: expected a number of seconds > 0, found {s}"
+        )));
+    }
     let limits = PlanLimits {
         max_cases: opts.max_cases.unwrap_or(DEFAULT_MAX_CASES),
+        case_timeout_s: opts.case_timeout_s,
     };
     let mut campaign = load_campaign_within(&opts.campaign, &limits)
         .map_err(|e| CommandError::Input(e.to_string()))?;
@@ -184,9 +194,7 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
             source,
         })
     })?;
-    let jobs = opts
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = threads(opts.jobs);
     let terminal = std::io::stderr().is_terminal();
     let progress = |k: usize, n: usize, r: &CaseResult| {
         let r = &r.record;
@@ -279,6 +287,24 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         exit_code: totals.exit_code(),
         out,
     })
+}
+
+/// The worker threads of a run: `--jobs`, at most the threads the machine runs at once (its
+/// available parallelism, which counts CPU quotas); more would only share the same cores, and
+/// 10,000 threads took 250 times longer than 2. A larger `--jobs` is clamped, with a warning.
+/// Without `--jobs`, the available parallelism.
+fn threads(jobs: Option<usize>) -> usize {
+    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match jobs {
+        Some(j) if j > available => {
+            eprintln!(
+                "warning: --jobs {j}: more than the {available} thread(s) this machine runs at once; using {available}"
+            );
+            available
+        }
+        Some(j) => j,
+        None => available,
+    }
 }
 
 fn truncate(s: &str, n: usize) -> &str {

@@ -243,6 +243,8 @@ fn solver_options(opts: &SimulateOptions) -> Result<SolverOptions<N_STATES>, Com
         Some(h) if h > 0.0 && h.is_finite() => Ok(SolverOptions {
             method: Method::Fixed { h },
             max_steps: solver::MAX_STEPS,
+            max_rhs_evals: solver::MAX_RHS_EVALS,
+            wall_limit: None,
         }),
         Some(h) => Err(input(format!("--fixed-step-s: invalid value {h}"))),
         None => Ok(solver::adaptive(

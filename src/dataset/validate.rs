@@ -7,13 +7,17 @@
 use nalgebra::{Matrix3, Matrix6, SymmetricEigen};
 
 use crate::physics::ballast::{MAX_BALLAST_STATES, MAX_COMPARTMENTS, MAX_TANK_GROUPS};
-use crate::physics::coefficients::UNUSED_KEYS;
+use crate::physics::coefficients::{COEFFICIENT_KEYS, UNUSED_KEYS};
 use crate::physics::vessel::{
     SternConfiguration, inertia_matrix, polynomial, self_propulsion_constant,
 };
 
 use super::read::Read;
 use super::walk::Diagnostics;
+
+/// Most integration points `vortex.n_points` may have (rule 3): the vortex force sums over them
+/// at every right-hand-side evaluation, so the count bounds the work of each one.
+pub const MAX_VORTEX_POINTS: usize = 10_000;
 
 /// Tolerance of the geometry and copy checks (rules 4 and 7) [m, or relative].
 const TOLERANCE: f64 = 1e-6;
@@ -29,6 +33,7 @@ pub(crate) fn validate(r: &Read, errors: &mut Diagnostics, warnings: &mut Diagno
     c.ballast();
     unused_keys(r, warnings);
     weight(r, warnings);
+    magnitudes(r, warnings);
 }
 
 struct Checker<'r, 'o> {
@@ -90,6 +95,11 @@ impl Checker<'_, '_> {
             self.check(path, |v| (0.0..1.0).contains(&v), "in [0, 1)");
         }
         self.check("vortex.n_points", |v| v >= 2.0, ">= 2");
+        self.check(
+            "vortex.n_points",
+            |v| v <= MAX_VORTEX_POINTS as f64,
+            "<= 10000 (every point is evaluated at each right-hand-side evaluation)",
+        );
     }
 
     /// Rule 4 for the body origin and the start of the vortex.
@@ -483,6 +493,34 @@ fn unused_keys(r: &Read, warnings: &mut Diagnostics) {
                 at,
                 &path,
                 format!("is {v}, but the model does not use this term (docs/model.md Sec. 4.7): it is ignored"),
+            );
+        }
+    }
+}
+
+/// Largest magnitude of a dimensionless (prime) hydrodynamic derivative before warning 3 fires.
+/// The derivatives of a submarine in the prime system of docs/model.md are small numbers: the
+/// largest of Flipper Topolino is |Y_vabsv_R| = 0.063, and the usual range of every kind
+/// (velocity, acceleration, rate and cross-flow derivatives, the control-surface and propeller
+/// terms) stays below 0.1 in the published data sets. A value above 1 is an order of magnitude
+/// outside that range: usually a dimensional value, a wrong exponent or a typo, and a model that
+/// may stiffen into millions of integration steps.
+pub const MAX_HYDRODYNAMIC_MAGNITUDE: f64 = 1.0;
+
+/// Warning 3: a hydrodynamic derivative the model uses is larger in magnitude than
+/// [`MAX_HYDRODYNAMIC_MAGNITUDE`].
+fn magnitudes(r: &Read, warnings: &mut Diagnostics) {
+    for key in COEFFICIENT_KEYS.iter().filter(|k| !UNUSED_KEYS.contains(k)) {
+        let path = format!("hydrodynamics.{key}");
+        if let Some((v, at)) = r.num(&path)
+            && v.abs() > MAX_HYDRODYNAMIC_MAGNITUDE
+        {
+            warnings.push(
+                at,
+                &path,
+                format!(
+                    "is {v}, outside the usual range of a dimensionless hydrodynamic derivative (|x| <= {MAX_HYDRODYNAMIC_MAGNITUDE}; the usual ones are below 0.1): check its unit and exponent"
+                ),
             );
         }
     }

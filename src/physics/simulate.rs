@@ -146,6 +146,9 @@ pub enum Outcome {
     DepthLimit { t: f64 },
     /// The integration failed (non-finite state, step budget, step-size underflow).
     Diverged { t: f64, reason: String },
+    /// The run used up its work budget (right-hand-side evaluations) or its wall-clock limit at
+    /// `t`; `reason` says which.
+    BudgetExceeded { t: f64, reason: String },
 }
 
 impl std::fmt::Display for Outcome {
@@ -155,6 +158,9 @@ impl std::fmt::Display for Outcome {
             Outcome::Surfaced { t } => write!(f, "surfaced at t = {t:.2} s"),
             Outcome::DepthLimit { t } => write!(f, "depth limit at t = {t:.2} s"),
             Outcome::Diverged { t, reason } => write!(f, "diverged at t = {t:.2} s: {reason}"),
+            Outcome::BudgetExceeded { t, reason } => {
+                write!(f, "budget exceeded at t = {t:.2} s: {reason}")
+            }
         }
     }
 }
@@ -347,6 +353,8 @@ fn extend<const N: usize>(
     let solver = SolverOptions {
         method,
         max_steps: setup.solver.max_steps,
+        max_rhs_evals: setup.solver.max_rhs_evals,
+        wall_limit: setup.solver.wall_limit,
     };
     (solver, y)
 }
@@ -429,6 +437,23 @@ fn run<const N: usize>(
                 IntegrationError::NonFinite { t } => (t, "non-finite state".to_string()),
                 IntegrationError::StepBudget { t, steps } => {
                     (t, format!("step budget exhausted after {steps} steps"))
+                }
+                IntegrationError::WorkBudget { t, rhs_evals } => {
+                    break Outcome::BudgetExceeded {
+                        t,
+                        reason: format!(
+                            "work budget of {} right-hand-side evaluations used up ({rhs_evals} evaluations)",
+                            setup.solver.max_rhs_evals
+                        ),
+                    };
+                }
+                IntegrationError::WallClock { t, seconds } => {
+                    break Outcome::BudgetExceeded {
+                        t,
+                        reason: format!(
+                            "wall-clock limit of {seconds} s reached (--case-timeout-s; this outcome depends on the machine and its load: it is not deterministic)"
+                        ),
+                    };
                 }
                 IntegrationError::StepSizeUnderflow { t } => (t, "step size underflow".to_string()),
                 IntegrationError::InvalidRequest { t, reason } => (t, reason.to_string()),

@@ -19,6 +19,12 @@ pub const H_MAX: f64 = 2.0;
 /// Default step budget (accepted + rejected) per run.
 pub const MAX_STEPS: usize = 2_000_000;
 
+/// Default work budget of one run: right-hand-side evaluations (a campaign's `budget:` sets
+/// another). The largest run of the shipped campaigns (`campaigns/*.yaml`, the 20/20 zig-zag
+/// at 12 kn of nightly.yaml) takes 7,498; the default is over 130 times that, about 3 s of
+/// computing.
+pub const MAX_RHS_EVALS: u64 = 1_000_000;
+
 /// Absolute tolerances of docs/model.md Sec. 13.1 per state: u v w p q r 1e-6; phi theta psi 1e-7;
 /// x0 y0 z0 1e-4; planes 1e-7; n 1e-4.
 pub fn reference_atol() -> [f64; N_STATES] {
@@ -46,6 +52,8 @@ pub fn adaptive(rtol: f64, atol_scale: f64, h_max: f64) -> SolverOptions<N_STATE
             h_init: None,
         },
         max_steps: MAX_STEPS,
+        max_rhs_evals: MAX_RHS_EVALS,
+        wall_limit: None,
     }
 }
 

@@ -73,6 +73,14 @@ pub struct SolverOptions<const N: usize> {
     pub method: Method<N>,
     /// Budget of attempted (accepted + rejected) steps over the stepper's life, restarts included.
     pub max_steps: usize,
+    /// Budget of right-hand-side evaluations over the stepper's life, restarts included: the
+    /// deterministic work budget of a run (the same evaluations on every machine). `u64::MAX`
+    /// for none. Checked before each step attempt, so a run may pass it by one attempt's
+    /// evaluations.
+    pub max_rhs_evals: u64,
+    /// Wall-clock time the stepper may take from its creation; `None` for no limit. Unlike the
+    /// budgets above, where it stops depends on the machine and its load.
+    pub wall_limit: Option<std::time::Duration>,
 }
 
 impl<const N: usize> SolverOptions<N> {
@@ -89,6 +97,8 @@ impl<const N: usize> SolverOptions<N> {
                 h_init: None,
             },
             max_steps: Self::DEFAULT_MAX_STEPS,
+            max_rhs_evals: u64::MAX,
+            wall_limit: None,
         }
     }
 
@@ -97,6 +107,8 @@ impl<const N: usize> SolverOptions<N> {
         Self {
             method: Method::Fixed { h },
             max_steps: Self::DEFAULT_MAX_STEPS,
+            max_rhs_evals: u64::MAX,
+            wall_limit: None,
         }
     }
 
@@ -157,6 +169,12 @@ pub enum IntegrationError {
     /// `max_steps` attempted steps were used up.
     #[error("step budget exhausted at t = {t} s: {steps} steps attempted")]
     StepBudget { t: f64, steps: u64 },
+    /// `max_rhs_evals` right-hand-side evaluations were used up.
+    #[error("work budget exhausted at t = {t} s: {rhs_evals} right-hand-side evaluations")]
+    WorkBudget { t: f64, rhs_evals: u64 },
+    /// The wall-clock limit passed.
+    #[error("wall-clock limit of {seconds} s reached at t = {t} s")]
+    WallClock { t: f64, seconds: f64 },
     /// The error control asked for a step too small to advance t.
     #[error("step size underflow at t = {t} s")]
     StepSizeUnderflow { t: f64 },

@@ -33,6 +33,8 @@ const MAX_NONFINITE_ATTEMPTS: u32 = 10;
 #[derive(Debug, Clone)]
 pub struct Stepper<const N: usize> {
     options: SolverOptions<N>,
+    /// When the stepper was made (for [`SolverOptions::wall_limit`]).
+    created: std::time::Instant,
     invalid: Option<&'static str>,
     started: bool,
     t: f64,
@@ -58,6 +60,7 @@ impl<const N: usize> Stepper<N> {
         let zero = SVector::zeros();
         Self {
             options,
+            created: std::time::Instant::now(),
             invalid: options.check().err(),
             started: false,
             t: 0.0,
@@ -296,6 +299,22 @@ impl<const N: usize> Stepper<N> {
             return Err(IntegrationError::StepBudget {
                 t: self.t,
                 steps: attempted,
+            });
+        }
+        if self.counters.rhs_evals >= self.options.max_rhs_evals {
+            return Err(IntegrationError::WorkBudget {
+                t: self.t,
+                rhs_evals: self.counters.rhs_evals,
+            });
+        }
+        // The clock is read every 16th attempt only.
+        if let Some(limit) = self.options.wall_limit
+            && attempted.is_multiple_of(16)
+            && self.created.elapsed() > limit
+        {
+            return Err(IntegrationError::WallClock {
+                t: self.t,
+                seconds: limit.as_secs_f64(),
             });
         }
         Ok(())

@@ -254,6 +254,8 @@ fn adaptive_steps_land_on_each_stop_without_a_tiny_last_step() {
                 h_init: Some(0.05),
             },
             max_steps: 10_000,
+            max_rhs_evals: u64::MAX,
+            wall_limit: None,
         },
     ] {
         for steps in segments(options, &STOPS) {
@@ -299,6 +301,8 @@ fn h_max_and_h_init_are_honoured() {
             h_init: Some(0.01),
         },
         max_steps: 10_000,
+        max_rhs_evals: u64::MAX,
+        wall_limit: None,
     };
     let mut s = Stepper::new(options);
     s.start(&DECAY, 0.0, DECAY.exact(0.0));
@@ -490,4 +494,34 @@ fn error_messages_name_the_time() {
     );
     let e = IntegrationError::StepSizeUnderflow { t: 1.0 };
     assert_eq!(e.to_string(), "step size underflow at t = 1 s");
+}
+
+#[test]
+fn the_work_budget_counts_right_hand_side_evaluations() {
+    let options = SolverOptions {
+        max_rhs_evals: 50,
+        ..adaptive::<2>(1e-8, 1e-8)
+    };
+    let (s, e) = fail(&OSCILLATOR, options, OSCILLATOR.exact(0.0), 100.0);
+    let IntegrationError::WorkBudget { t, rhs_evals } = e else {
+        panic!("{e:?}");
+    };
+    assert_eq!(t, s.t());
+    assert_eq!(rhs_evals, s.counters().rhs_evals);
+    // Checked before each attempt: at most one attempt's evaluations past the budget.
+    assert!((50..50 + 7).contains(&rhs_evals), "{rhs_evals}");
+    // The same budget stops at the same point every time.
+    let (again, _) = fail(&OSCILLATOR, options, OSCILLATOR.exact(0.0), 100.0);
+    assert_eq!(again.counters(), s.counters());
+}
+
+#[test]
+fn the_wall_clock_limit_stops_a_long_integration() {
+    let options = SolverOptions {
+        max_steps: usize::MAX,
+        wall_limit: Some(std::time::Duration::ZERO),
+        ..adaptive::<2>(1e-8, 1e-8)
+    };
+    let (_, e) = fail(&OSCILLATOR, options, OSCILLATOR.exact(0.0), 1e9);
+    assert!(matches!(e, IntegrationError::WallClock { .. }), "{e:?}");
 }
