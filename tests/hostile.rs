@@ -383,3 +383,26 @@ fn ten_thousand_jobs_are_clamped_to_the_machine_with_a_warning() {
     assert_eq!(code(&o), Some(0), "{e}");
     assert!(e.contains("warning: --jobs 10000: more than the"), "{e}");
 }
+
+#[test]
+fn output_errors_say_cannot_once() {
+    let dir = tempdir("hostile-cannot");
+    let file = campaign(
+        &dir,
+        "c.yaml",
+        &one_requirement("tactical_diameter_m", "<= 100 L", "advisory"),
+    );
+    let blocker = dir.join("a-file");
+    std::fs::write(&blocker, "x").unwrap();
+    let out = blocker.join("out");
+    let o = subsim(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert_ne!(code(&o), Some(0), "{e}");
+    assert!(e.contains(": cannot create the output folder: "), "{e}");
+    assert!(!e.contains("cannot cannot"), "{e}");
+}

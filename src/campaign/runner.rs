@@ -264,7 +264,7 @@ fn keeps_trace(mode: TraceMode, result: &CaseRecord) -> bool {
 fn write_traces(dir: &Path, samples: &[Sample], channels: &[String]) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir).map_err(|source| OutputError::Io {
         path: dir.to_path_buf(),
-        action: "cannot create the case folder".into(),
+        action: "create the case folder".into(),
         source,
     })?;
     let mut csv = CsvTraceWriter::create_with_channels(dir.join("trace.csv"), channels)?;

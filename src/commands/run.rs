@@ -190,7 +190,7 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     std::fs::create_dir_all(&out).map_err(|source| {
         CommandError::Output(OutputError::Io {
             path: out.clone(),
-            action: "cannot create the output folder".into(),
+            action: "create the output folder".into(),
             source,
         })
     })?;
@@ -532,7 +532,7 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
     std::fs::create_dir_all(out).map_err(|source| {
         CommandError::Output(OutputError::Io {
             path: out.to_path_buf(),
-            action: "cannot create the output folder".into(),
+            action: "create the output folder".into(),
             source,
         })
     })?;
@@ -555,7 +555,7 @@ fn copy_cases(from: &Path, to: &Path) -> Result<(), CommandError> {
     let io = |path: &Path, source| {
         CommandError::Output(OutputError::Io {
             path: path.to_path_buf(),
-            action: "cannot copy".into(),
+            action: "copy".into(),
             source,
         })
     };

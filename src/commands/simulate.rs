@@ -465,7 +465,7 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
     std::fs::create_dir_all(&opts.out).map_err(|e| {
         CommandError::Output(OutputError::Io {
             path: opts.out.clone(),
-            action: "cannot create the output folder".into(),
+            action: "create the output folder".into(),
             source: e,
         })
     })?;
