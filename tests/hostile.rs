@@ -406,3 +406,34 @@ fn output_errors_say_cannot_once() {
     assert!(e.contains(": cannot create the output folder: "), "{e}");
     assert!(!e.contains("cannot cannot"), "{e}");
 }
+
+#[test]
+fn manoeuvre_names_are_valid_path_components() {
+    let dir = tempdir("hostile-names");
+    let long = "n".repeat(101);
+    for (name, message) in [
+        ("..", "`..` cannot be a manoeuvre name"),
+        (".", "`.` cannot be a manoeuvre name"),
+        ("\"a/b\"", "expected a name of letters, digits"),
+        ("\"\"", "expected a name of letters, digits"),
+        (long.as_str(), "the name has 101 bytes, more than the 100"),
+    ] {
+        let text = format!(
+            "vessel: VESSEL\nmanoeuvres:\n  - name: {name}\n    kind: straight_line\n    with: {{speed_kn: 8}}\n"
+        );
+        let file = campaign(&dir, "c.yaml", &text);
+        let o = run(&file, &dir, &["--list"]);
+        let e = stderr(&o);
+        assert_eq!(code(&o), Some(2), "{name}: {e}");
+        assert!(
+            e.contains(&format!("c.yaml:3:11: manoeuvres[0].name: {message}")),
+            "{name}: {e}"
+        );
+    }
+    let text = format!(
+        "vessel: VESSEL\nmanoeuvres:\n  - name: {}\n    kind: straight_line\n    with: {{speed_kn: 8}}\n",
+        "n".repeat(100)
+    );
+    let o = run(&campaign(&dir, "c.yaml", &text), &dir, &["--list"]);
+    assert_eq!(code(&o), Some(0), "{}", stderr(&o));
+}

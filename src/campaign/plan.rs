@@ -274,12 +274,8 @@ fn plan(
                 format!("duplicate manoeuvre name `{}`", e.name.value),
             );
         }
-        if !is_id(&e.name.value) {
-            p.at(
-                &e.name.referenced,
-                format!("{at}.name"),
-                "expected a name of letters, digits, `-`, `_` and `.`".into(),
-            );
+        if let Err(m) = check_name(&e.name.value) {
+            p.at(&e.name.referenced, format!("{at}.name"), m);
         }
         let Some(kind) = Manoeuvre::KINDS.iter().find(|k| **k == e.kind.value) else {
             let hint = nearest(&e.kind.value, Manoeuvre::KINDS)
@@ -579,6 +575,30 @@ fn plan_envelope(
         base.as_ref()?;
     }
     Some(EnvelopePlan::new(checked, base?, &e.name.value, kind))
+}
+
+/// Longest manoeuvre name [bytes]: case ids start with it and name the case folders, so it
+/// must leave room for the swept keys within a file name.
+pub const MAX_NAME_BYTES: usize = 100;
+
+/// A manoeuvre name is a path component of every case folder: letters, digits, `-`, `_` and
+/// `.` (so no `/`, `\` or NUL), not empty, not `.` or `..`, at most [`MAX_NAME_BYTES`] bytes.
+fn check_name(name: &str) -> Result<(), String> {
+    if !is_id(name) {
+        return Err("expected a name of letters, digits, `-`, `_` and `.`".into());
+    }
+    if name == "." || name == ".." {
+        return Err(format!(
+            "`{name}` cannot be a manoeuvre name: it names the case folders"
+        ));
+    }
+    if name.len() > MAX_NAME_BYTES {
+        return Err(format!(
+            "the name has {} bytes, more than the {MAX_NAME_BYTES} a manoeuvre name may have",
+            name.len()
+        ));
+    }
+    Ok(())
 }
 
 fn is_id(s: &str) -> bool {
