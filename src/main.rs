@@ -91,6 +91,13 @@ struct RunArgs {
     /// nominal vessel and its samples [default output folder: out/<stem>-sample-K].
     #[arg(long, value_name = "K")]
     sample: Option<usize>,
+    /// Most cases the campaign may have; above it nothing runs (exit 2) [default: 100000].
+    #[arg(long, value_name = "N")]
+    max_cases: Option<u64>,
+    /// Wall-clock limit of each case [s]; a case past it ends as budget exceeded, an outcome
+    /// that depends on the machine (not deterministic) [default: none].
+    #[arg(long, value_name = "S")]
+    case_timeout_s: Option<f64>,
 }
 
 #[derive(Args)]
@@ -257,7 +264,7 @@ fn simulate(a: SimulateArgs) -> Result<u8, CommandError> {
         opts.out.display()
     );
     Ok(match report.outcome {
-        Outcome::Diverged { .. } => 3,
+        Outcome::Diverged { .. } | Outcome::BudgetExceeded { .. } => 3,
         _ => 0,
     })
 }
@@ -318,6 +325,8 @@ fn run(a: RunArgs) -> Result<u8, CommandError> {
         baseline: a.baseline,
         traces: a.traces,
         sample: a.sample,
+        max_cases: a.max_cases,
+        case_timeout_s: a.case_timeout_s,
     };
     Ok(subsim::commands::run::run_campaign(&opts)?.exit_code)
 }

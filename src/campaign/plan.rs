@@ -17,14 +17,14 @@ use super::evaluate::metric_names;
 use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
 use super::spec::{
-    CampaignSpec, DefaultsSpec, EnvelopeSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode,
+    BudgetSpec, CampaignSpec, DefaultsSpec, EnvelopeSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode,
     UncertaintySpec,
 };
 use super::uncertainty::plan::{UncertaintyPlan, plan_uncertainty};
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
 use crate::manoeuvre::{Manoeuvre, ManoeuvreError, PreparedRun};
 use crate::physics::solver;
-use crate::yaml::{describe, nearest};
+use crate::yaml::{MAX_CAMPAIGN_BYTES, describe, nearest, read_input};
 
 /// One problem in a campaign or the files it names.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
@@ -118,10 +118,37 @@ impl Campaign {
 /// Default duration when neither the campaign nor the manoeuvre gives one [s].
 pub const DEFAULT_DURATION_S: f64 = 300.0;
 
-/// Reads, validates and plans a campaign file.
+/// Default of [`PlanLimits::max_cases`] (`subsim run --max-cases` overrides it).
+pub const DEFAULT_MAX_CASES: u64 = 100_000;
+
+/// Bounds a campaign must stay within to be planned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanLimits {
+    /// Most cases the campaign may resolve to, counted from the sweep sizes before any case is
+    /// built.
+    pub max_cases: u64,
+    /// Wall-clock limit of each case's run [s] (`--case-timeout-s`); none by default.
+    pub case_timeout_s: Option<f64>,
+}
+
+impl Default for PlanLimits {
+    fn default() -> Self {
+        PlanLimits {
+            max_cases: DEFAULT_MAX_CASES,
+            case_timeout_s: None,
+        }
+    }
+}
+
+/// Reads, validates and plans a campaign file within the default [`PlanLimits`].
 pub fn load_campaign(path: &Path) -> Result<Campaign, CampaignError> {
+    load_campaign_within(path, &PlanLimits::default())
+}
+
+/// Reads, validates and plans a campaign file within `limits`.
+pub fn load_campaign_within(path: &Path, limits: &PlanLimits) -> Result<Campaign, CampaignError> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| CampaignError::Io {
+    let bytes = read_input(path, MAX_CAMPAIGN_BYTES).map_err(|source| CampaignError::Io {
         file: file.clone(),
         source,
     })?;
@@ -130,7 +157,7 @@ pub fn load_campaign(path: &Path) -> Result<Campaign, CampaignError> {
     let spec: CampaignSpec =
         serde_saphyr::from_str(&text).map_err(|e| CampaignError::Syntax(describe(&file, &e)))?;
     let sha256 = hex(&Sha256::digest(&bytes));
-    plan(path, &file, spec, sha256)
+    plan(path, &file, spec, sha256, limits)
 }
 
 fn hex(bytes: &[u8]) -> String {
@@ -160,6 +187,7 @@ fn plan(
     file: &str,
     spec: CampaignSpec,
     sha256: String,
+    limits: &PlanLimits,
 ) -> Result<Campaign, CampaignError> {
     let mut p = Problems {
         file,
@@ -224,6 +252,10 @@ fn plan(
         );
     }
 
+    // The cases are counted from the sweep sizes before any is built: a campaign over the
+    // maximum builds none (its other problems are still reported).
+    let within_max_cases = check_case_count(&mut p, &spec, limits.max_cases);
+    let campaign_budget = check_budget(&mut p, spec.budget.as_ref(), "budget".into());
     let mut manoeuvres = Vec::new();
     let mut cases: Vec<Case> = Vec::new();
     let mut names = BTreeSet::new();
@@ -256,12 +288,8 @@ fn plan(
                 format!("duplicate manoeuvre name `{}`", e.name.value),
             );
         }
-        if !is_id(&e.name.value) {
-            p.at(
-                &e.name.referenced,
-                format!("{at}.name"),
-                "expected a name of letters, digits, `-`, `_` and `.`".into(),
-            );
+        if let Err(m) = check_name(&e.name.value) {
+            p.at(&e.name.referenced, format!("{at}.name"), m);
         }
         let Some(kind) = Manoeuvre::KINDS.iter().find(|k| **k == e.kind.value) else {
             let hint = nearest(&e.kind.value, Manoeuvre::KINDS)
@@ -317,8 +345,16 @@ fn plan(
             reference,
             uncertainty,
         });
+        let budget = check_budget(&mut p, e.budget.as_ref(), format!("{at}.budget"))
+            .unwrap_or(campaign_budget.unwrap_or(solver::MAX_RHS_EVALS));
+        let work = (budget, limits.case_timeout_s);
         let first_case = cases.len();
-        for resolved in expand(&mut p, &at, e, &defaults) {
+        let resolved_cases = if within_max_cases {
+            expand(&mut p, &at, e, &defaults)
+        } else {
+            Vec::new()
+        };
+        for resolved in resolved_cases {
             let index = cases.len();
             let Some(case) = resolve_case(
                 &mut p,
@@ -326,7 +362,7 @@ fn plan(
                 e,
                 kind,
                 resolved,
-                (index, manoeuvres.len() - 1),
+                (index, manoeuvres.len() - 1, work),
                 &defaults,
             ) else {
                 continue;
@@ -352,8 +388,15 @@ fn plan(
             cases.push(case);
         }
         if let Some(env) = &e.envelope
-            && let Some(plan) =
-                plan_envelope(&mut p, &at, e, env, kind, &defaults, manoeuvres.len() - 1)
+            && let Some(plan) = plan_envelope(
+                &mut p,
+                &at,
+                e,
+                env,
+                kind,
+                &defaults,
+                (manoeuvres.len() - 1, work),
+            )
         {
             envelopes.push(plan);
         }
@@ -394,6 +437,113 @@ fn plan(
     }
 }
 
+/// The right-hand-side budget of a `budget` block, if one is given and valid (a problem at it
+/// otherwise).
+fn check_budget(
+    p: &mut Problems,
+    budget: Option<&serde_saphyr::Spanned<BudgetSpec>>,
+    path: String,
+) -> Option<u64> {
+    let b = budget?;
+    match b.value.rhs_evaluations {
+        Some(n) if n >= 1 => Some(n),
+        Some(_) => {
+            p.at(
+                &b.referenced,
+                format!("{path}.rhs_evaluations"),
+                "expected a positive whole number of right-hand-side evaluations, found 0".into(),
+            );
+            None
+        }
+        None => None,
+    }
+}
+
+/// The number of cases of manoeuvre `e`: the product of its sweep sizes, times the number of
+/// explicit cases (an empty sweep list, an error of its own, counts as one value). Saturates
+/// instead of overflowing.
+pub fn case_count(e: &ManoeuvreEntrySpec) -> u64 {
+    let sweep = e
+        .sweep
+        .0
+        .iter()
+        .map(|(_, list)| list.value.len().max(1) as u64)
+        .fold(1u64, u64::saturating_mul);
+    sweep.saturating_mul(e.cases.len().max(1) as u64)
+}
+
+/// Whether the campaign's cases, counted by [`case_count`], stay within `max`; when they do
+/// not, a problem at each manoeuvre whose own cases pass it (naming its sweep sizes), or at
+/// `manoeuvres` for the total.
+fn check_case_count(p: &mut Problems, spec: &CampaignSpec, max: u64) -> bool {
+    let counts: Vec<u64> = spec
+        .manoeuvres
+        .iter()
+        .map(|m| case_count(&m.value))
+        .collect();
+    let total = counts.iter().copied().fold(0u64, u64::saturating_add);
+    if total <= max {
+        return true;
+    }
+    let people = |n: u64| {
+        if n == u64::MAX {
+            format!("more than {}", u64::MAX)
+        } else {
+            n.to_string()
+        }
+    };
+    let advice = format!("the maximum is {max} cases (`subsim run --max-cases N` raises it)");
+    let mut named = false;
+    for (mi, (m, n)) in spec.manoeuvres.iter().zip(&counts).enumerate() {
+        if *n <= max {
+            continue;
+        }
+        named = true;
+        let e = &m.value;
+        let mut factors: Vec<String> = e
+            .sweep
+            .0
+            .iter()
+            .map(|(k, list)| format!("{k}: {}", list.value.len()))
+            .collect();
+        if !e.cases.is_empty() {
+            factors.push(format!("cases: {}", e.cases.len()));
+        }
+        let (loc, path) = match e.sweep.0.first() {
+            Some((_, list)) => (list.referenced, format!("manoeuvres[{mi}].sweep")),
+            None => (e.name.referenced, format!("manoeuvres[{mi}].cases")),
+        };
+        p.at(
+            &loc,
+            path,
+            format!(
+                "manoeuvre `{}` has {} cases ({}); {advice}",
+                e.name.value,
+                people(*n),
+                factors.join(" x ")
+            ),
+        );
+    }
+    if !named {
+        let sizes: Vec<String> = spec
+            .manoeuvres
+            .iter()
+            .zip(&counts)
+            .map(|(m, n)| format!("{} {n}", m.value.name.value))
+            .collect();
+        p.at(
+            &spec.vessel.referenced,
+            "manoeuvres".into(),
+            format!(
+                "the campaign has {} cases ({}); {advice}",
+                people(total),
+                sizes.join(", ")
+            ),
+        );
+    }
+    false
+}
+
 /// The envelope of entry `e` ([`super::envelope`]): its keys checked, then the case its runs
 /// copy, resolved from `defaults` and `with` with `speed_kn` and the searched key set by the
 /// envelope (at each end of the range, so that a value the kind refuses is found now).
@@ -404,7 +554,7 @@ fn plan_envelope(
     env: &serde_saphyr::Spanned<EnvelopeSpec>,
     kind: &str,
     defaults: &DefaultsSpec,
-    manoeuvre: usize,
+    (manoeuvre, work): (usize, (u64, Option<f64>)),
 ) -> Option<EnvelopePlan> {
     let checked = match check_envelope(at, e, env, kind) {
         Ok(c) => c,
@@ -440,10 +590,42 @@ fn plan_envelope(
             id_keys: Vec::new(),
             explicit_index: None,
         };
-        base = resolve_case(p, at, e, kind, resolved, (usize::MAX, manoeuvre), defaults);
+        base = resolve_case(
+            p,
+            at,
+            e,
+            kind,
+            resolved,
+            (usize::MAX, manoeuvre, work),
+            defaults,
+        );
         base.as_ref()?;
     }
     Some(EnvelopePlan::new(checked, base?, &e.name.value, kind))
+}
+
+/// Longest manoeuvre name [bytes]: case ids start with it and name the case folders, so it
+/// must leave room for the swept keys within a file name.
+pub const MAX_NAME_BYTES: usize = 100;
+
+/// A manoeuvre name is a path component of every case folder: letters, digits, `-`, `_` and
+/// `.` (so no `/`, `\` or NUL), not empty, not `.` or `..`, at most [`MAX_NAME_BYTES`] bytes.
+fn check_name(name: &str) -> Result<(), String> {
+    if !is_id(name) {
+        return Err("expected a name of letters, digits, `-`, `_` and `.`".into());
+    }
+    if name == "." || name == ".." {
+        return Err(format!(
+            "`{name}` cannot be a manoeuvre name: it names the case folders"
+        ));
+    }
+    if name.len() > MAX_NAME_BYTES {
+        return Err(format!(
+            "the name has {} bytes, more than the {MAX_NAME_BYTES} a manoeuvre name may have",
+            name.len()
+        ));
+    }
+    Ok(())
 }
 
 fn is_id(s: &str) -> bool {
@@ -632,7 +814,7 @@ fn resolve_case(
     e: &ManoeuvreEntrySpec,
     kind: &str,
     r: Resolved,
-    (index, manoeuvre): (usize, usize),
+    (index, manoeuvre, (rhs_budget, timeout_s)): (usize, usize, (u64, Option<f64>)),
     defaults: &DefaultsSpec,
 ) -> Option<Case> {
     let mut settings = defaults.clone();
@@ -696,6 +878,8 @@ fn resolve_case(
         cross_flow: settings.cross_flow.unwrap_or(true),
         vortex: settings.vortex.unwrap_or(true),
         spec,
+        rhs_budget,
+        timeout_s,
     })
 }
 

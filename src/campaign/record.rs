@@ -71,6 +71,9 @@ pub enum CaseOutcome {
     DepthLimit { t: f64 },
     /// The integration failed at `t` [s].
     Diverged { t: f64, reason: String },
+    /// The run used up its work budget or its wall-clock limit at `t` [s] (`reason` says
+    /// which).
+    BudgetExceeded { t: f64, reason: String },
     /// The case could not be run (preparation or output failure).
     Error { message: String },
 }
@@ -82,6 +85,7 @@ impl From<Outcome> for CaseOutcome {
             Outcome::Surfaced { t } => CaseOutcome::Surfaced { t },
             Outcome::DepthLimit { t } => CaseOutcome::DepthLimit { t },
             Outcome::Diverged { t, reason } => CaseOutcome::Diverged { t, reason },
+            Outcome::BudgetExceeded { t, reason } => CaseOutcome::BudgetExceeded { t, reason },
         }
     }
 }
@@ -91,7 +95,9 @@ impl CaseOutcome {
     pub fn is_error(&self) -> bool {
         matches!(
             self,
-            CaseOutcome::Error { .. } | CaseOutcome::Diverged { .. }
+            CaseOutcome::Error { .. }
+                | CaseOutcome::Diverged { .. }
+                | CaseOutcome::BudgetExceeded { .. }
         )
     }
 
@@ -104,6 +110,9 @@ impl CaseOutcome {
             CaseOutcome::DepthLimit { t } => format!("depth limit at t = {} s", people(*t)),
             CaseOutcome::Diverged { t, reason } => {
                 format!("diverged at t = {} s: {reason}", people(*t))
+            }
+            CaseOutcome::BudgetExceeded { t, reason } => {
+                format!("budget exceeded at t = {} s: {reason}", people(*t))
             }
             CaseOutcome::Error { message } => format!("error: {message}"),
         }

@@ -227,7 +227,10 @@ pub fn run_case_with(
     let t_metrics = Instant::now();
     result.counters = summary.counters;
     result.metrics = case_metrics(vessel.length(), &ran.metric_hints, &samples, &summary);
-    let errored = matches!(summary.outcome, Outcome::Diverged { .. });
+    let errored = matches!(
+        summary.outcome,
+        Outcome::Diverged { .. } | Outcome::BudgetExceeded { .. }
+    );
     if let Some(r) = &plan.reference {
         let (comparison, localisation) = verify(
             campaign,
@@ -428,7 +431,7 @@ fn keeps_trace(mode: TraceMode, result: &CaseRecord) -> bool {
 fn write_traces(dir: &Path, samples: &[Sample], channels: &[String]) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir).map_err(|source| OutputError::Io {
         path: dir.to_path_buf(),
-        action: "cannot create the case folder".into(),
+        action: "create the case folder".into(),
         source,
     })?;
     let mut csv = CsvTraceWriter::create_with_channels(dir.join("trace.csv"), channels)?;
@@ -502,6 +505,9 @@ fn verify(
                 .map_err(|e| e.to_string())?;
             match ran.summary.outcome {
                 Outcome::Diverged { t, reason } => Err(format!("diverged at t = {t} s: {reason}")),
+                Outcome::BudgetExceeded { t, reason } => {
+                    Err(format!("budget exceeded at t = {t} s: {reason}"))
+                }
                 _ => Ok(out),
             }
         };

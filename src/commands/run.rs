@@ -11,7 +11,7 @@ use crate::campaign::envelope;
 use crate::campaign::envelope::file::{EnvelopeFile, SpeedEnvelope};
 use crate::campaign::envelope::run::{SearchRef, run_searches, searches};
 use crate::campaign::files::{CaseFiles, RunFiles, write_all};
-use crate::campaign::plan::{Campaign, Case, load_campaign};
+use crate::campaign::plan::{Campaign, Case, DEFAULT_MAX_CASES, PlanLimits, load_campaign_within};
 use crate::campaign::record::{CaseRecord, Totals, people};
 use crate::campaign::results::{Results, Timings};
 use crate::campaign::runner::{CaseResult, run_cases_in_order};
@@ -38,6 +38,10 @@ pub struct RunOptions {
     pub traces: Option<TraceMode>,
     /// `--sample K`: run sample K of the uncertainty design alone, with its trace.
     pub sample: Option<usize>,
+    /// Most cases the campaign may have (default [`DEFAULT_MAX_CASES`]).
+    pub max_cases: Option<u64>,
+    /// Wall-clock limit of each case [s] (none by default; not deterministic when it fires).
+    pub case_timeout_s: Option<f64>,
 }
 
 /// What `subsim run` returns: the exit code and the printed summary.
@@ -48,21 +52,41 @@ pub struct RunReport {
 }
 
 /// `*`/`?` glob match, or substring match when the pattern has no wildcard.
+///
+/// The glob is matched with two cursors and one backtrack point, the position just after the
+/// last `*` seen: a mismatch retries from there with the star taking one more character. Each
+/// step advances the id cursor or the backtrack point, so the work is at most
+/// (pattern length + 1) x (id length + 1) steps, whatever the number of stars.
 pub fn matches(pattern: &str, id: &str) -> bool {
     if !pattern.contains(['*', '?']) {
         return id.contains(pattern);
     }
-    fn glob(p: &[char], s: &[char]) -> bool {
-        match p.first() {
-            None => s.is_empty(),
-            Some('*') => (0..=s.len()).any(|i| glob(&p[1..], &s[i..])),
-            Some('?') => !s.is_empty() && glob(&p[1..], &s[1..]),
-            Some(c) => s.first() == Some(c) && glob(&p[1..], &s[1..]),
-        }
-    }
     let p: Vec<char> = pattern.chars().collect();
     let s: Vec<char> = id.chars().collect();
-    glob(&p, &s)
+    let (mut pi, mut si) = (0, 0);
+    // (pattern index just after the last `*`, id index that star's match ends at)
+    let mut star: Option<(usize, usize)> = None;
+    while si < s.len() {
+        match p.get(pi) {
+            Some('*') => {
+                pi += 1;
+                star = Some((pi, si));
+            }
+            Some(&c) if c == '?' || c == s[si] => {
+                pi += 1;
+                si += 1;
+            }
+            _ => match star {
+                Some((after, end)) => {
+                    pi = after;
+                    si = end + 1;
+                    star = Some((after, end + 1));
+                }
+                None => return false,
+            },
+        }
+    }
+    p[pi..].iter().all(|&c| c == '*')
 }
 
 /// Parses `K/N`.
@@ -104,8 +128,24 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     if opts.jobs == Some(0) {
         return Err(CommandError::Input("--jobs: expected at least 1".into()));
     }
-    let mut campaign =
-        load_campaign(&opts.campaign).map_err(|e| CommandError::Input(e.to_string()))?;
+    if opts.max_cases == Some(0) {
+        return Err(CommandError::Input(
+            "--max-cases: expected at least 1".into(),
+        ));
+    }
+    if let Some(s) = opts.case_timeout_s
+        && !(s > 0.0 && s < 1e9)
+    {
+        return Err(CommandError::Input(format!(
+            "--case-timeout-s: expected a number of seconds > 0, found {s}"
+        )));
+    }
+    let limits = PlanLimits {
+        max_cases: opts.max_cases.unwrap_or(DEFAULT_MAX_CASES),
+        case_timeout_s: opts.case_timeout_s,
+    };
+    let mut campaign = load_campaign_within(&opts.campaign, &limits)
+        .map_err(|e| CommandError::Input(e.to_string()))?;
     if let Some(traces) = opts.traces {
         campaign.traces = traces;
     }
@@ -163,13 +203,11 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     std::fs::create_dir_all(&out).map_err(|source| {
         CommandError::Output(OutputError::Io {
             path: out.clone(),
-            action: "cannot create the output folder".into(),
+            action: "create the output folder".into(),
             source,
         })
     })?;
-    let jobs = opts
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = threads(opts.jobs);
     let terminal = std::io::stderr().is_terminal();
     let progress = |k: usize, n: usize, r: &CaseResult| {
         let r = &r.record;
@@ -286,6 +324,24 @@ fn check_sample(campaign: &Campaign, cases: &[&Case], k: usize) -> Result<(), Co
         }
     }
     Ok(())
+}
+
+/// The worker threads of a run: `--jobs`, at most the threads the machine runs at once (its
+/// available parallelism, which counts CPU quotas); more would only share the same cores, and
+/// 10,000 threads took 250 times longer than 2. A larger `--jobs` is clamped, with a warning.
+/// Without `--jobs`, the available parallelism.
+fn threads(jobs: Option<usize>) -> usize {
+    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match jobs {
+        Some(j) if j > available => {
+            eprintln!(
+                "warning: --jobs {j}: more than the {available} thread(s) this machine runs at once; using {available}"
+            );
+            available
+        }
+        Some(j) => j,
+        None => available,
+    }
 }
 
 fn truncate(s: &str, n: usize) -> &str {
@@ -517,7 +573,7 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
     std::fs::create_dir_all(out).map_err(|source| {
         CommandError::Output(OutputError::Io {
             path: out.to_path_buf(),
-            action: "cannot create the output folder".into(),
+            action: "create the output folder".into(),
             source,
         })
     })?;
@@ -560,7 +616,7 @@ fn copy_cases(from: &Path, to: &Path) -> Result<(), CommandError> {
     let io = |path: &Path, source| {
         CommandError::Output(OutputError::Io {
             path: path.to_path_buf(),
-            action: "cannot copy".into(),
+            action: "copy".into(),
             source,
         })
     };
@@ -580,4 +636,39 @@ fn copy_cases(from: &Path, to: &Path) -> Result<(), CommandError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::matches;
+
+    #[test]
+    fn glob_matches_stars_question_marks_and_substrings() {
+        assert!(matches("turn", "turning-circle-speed_kn=8"));
+        assert!(!matches("zig", "turning-circle-speed_kn=8"));
+        assert!(matches("turning-*", "turning-circle-speed_kn=8"));
+        assert!(matches("*speed_kn=8", "turning-circle-speed_kn=8"));
+        assert!(!matches("*speed_kn=1", "turning-circle-speed_kn=12"));
+        assert!(matches("*speed_kn=1?", "turning-circle-speed_kn=12"));
+        assert!(matches("t*c*e-*=8", "turning-circle-speed_kn=8"));
+        assert!(!matches("t*c*e-*=9", "turning-circle-speed_kn=8"));
+        assert!(matches("*", ""));
+        assert!(!matches("?", ""));
+        assert!(matches("a*b*c", "aXbYbZc"));
+        assert!(!matches("a*b*c", "aXbYbZ"));
+        assert!(matches("**a**", "bab"));
+    }
+
+    #[test]
+    fn many_stars_against_a_long_id_answer_without_backtracking_blowup() {
+        // 30 stars and a final letter that never matches: exponential for a recursive
+        // matcher, (31 x 10,001) steps here.
+        let pattern = format!("{}x", "*".repeat(30));
+        let id = "a".repeat(10_000);
+        assert!(!matches(&pattern, &id));
+        let id_x = format!("{id}x");
+        assert!(matches(&pattern, &id_x));
+        let alternating = format!("{}b", "*a".repeat(30));
+        assert!(!matches(&alternating, &id));
+    }
 }

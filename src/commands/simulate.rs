@@ -243,6 +243,8 @@ fn solver_options(opts: &SimulateOptions) -> Result<SolverOptions<N_STATES>, Com
         Some(h) if h > 0.0 && h.is_finite() => Ok(SolverOptions {
             method: Method::Fixed { h },
             max_steps: solver::MAX_STEPS,
+            max_rhs_evals: solver::MAX_RHS_EVALS,
+            wall_limit: None,
         }),
         Some(h) => Err(input(format!("--fixed-step-s: invalid value {h}"))),
         None => Ok(solver::adaptive(
@@ -463,7 +465,7 @@ pub fn run_simulate(opts: &SimulateOptions) -> Result<SimulateReport, CommandErr
     std::fs::create_dir_all(&opts.out).map_err(|e| {
         CommandError::Output(OutputError::Io {
             path: opts.out.clone(),
-            action: "cannot create the output folder".into(),
+            action: "create the output folder".into(),
             source: e,
         })
     })?;
