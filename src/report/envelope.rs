@@ -325,6 +325,20 @@ mod tests {
     use crate::campaign::envelope::file::LimitMark;
     use crate::campaign::envelope::search::Boundary;
 
+    /// A casualty's start-depth envelope over 10-310 m with the searches `speeds`.
+    fn depth_envelope(name: &str, speeds: Vec<SpeedEnvelope>) -> ManoeuvreEnvelope {
+        ManoeuvreEnvelope {
+            name: name.into(),
+            kind: "casualty".into(),
+            search: "depth_m".into(),
+            unit: "m".into(),
+            range: [10.0, 310.0],
+            resolution: 2.0,
+            coarse: 8,
+            speeds,
+        }
+    }
+
     fn speed(search: usize, speed_kn: f64, from: f64, to: f64) -> SpeedEnvelope {
         SpeedEnvelope {
             search,
@@ -350,18 +364,14 @@ mod tests {
 
     #[test]
     fn two_casualties_overlay_on_one_depth_diagram_with_the_limit() {
-        let m = |name: &str, first: usize| ManoeuvreEnvelope {
-            name: name.into(),
-            kind: "casualty".into(),
-            search: "depth_m".into(),
-            unit: "m".into(),
-            range: [10.0, 310.0],
-            resolution: 2.0,
-            coarse: 8,
-            speeds: vec![
-                speed(first, 4.0, 30.0, 290.0),
-                speed(first + 1, 8.0, 30.0, 250.0),
-            ],
+        let m = |name: &str, first: usize| {
+            depth_envelope(
+                name,
+                vec![
+                    speed(first, 4.0, 30.0, 290.0),
+                    speed(first + 1, 8.0, 30.0, 250.0),
+                ],
+            )
         };
         let file = EnvelopeFile {
             subsim_version: "0".into(),
@@ -392,18 +402,14 @@ mod tests {
 
     #[test]
     fn the_combined_envelope_is_where_every_casualty_is_safe() {
-        let m = |name: &str, bands: [(f64, f64); 2]| ManoeuvreEnvelope {
-            name: name.into(),
-            kind: "casualty".into(),
-            search: "depth_m".into(),
-            unit: "m".into(),
-            range: [10.0, 310.0],
-            resolution: 2.0,
-            coarse: 8,
-            speeds: vec![
-                speed(0, 8.0, bands[1].0, bands[1].1),
-                speed(1, 4.0, bands[0].0, bands[0].1),
-            ],
+        let m = |name: &str, bands: [(f64, f64); 2]| {
+            depth_envelope(
+                name,
+                vec![
+                    speed(0, 8.0, bands[1].0, bands[1].1),
+                    speed(1, 4.0, bands[0].0, bands[0].1),
+                ],
+            )
         };
         let dive = m("dive", [(20.0, 290.0), (20.0, 230.0)]);
         let rise = m("rise", [(20.0, 300.0), (90.0, 300.0)]);
