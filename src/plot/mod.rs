@@ -133,6 +133,9 @@ pub struct LineChart {
     pub y_range: Option<(f64, f64)>,
     /// Legend placement.
     pub legend: LegendPosition,
+    /// Named positions on the y axis (a bar chart's categories): when given, they replace the
+    /// numeric tick labels and the horizontal grid, each label written at its own y.
+    pub y_categories: Vec<(f64, String)>,
 }
 
 impl LineChart {

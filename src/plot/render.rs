@@ -78,6 +78,15 @@ fn text_size(text: &str, px: f64) -> Result<(i32, i32), PlotError> {
     Ok((w as i32, h as i32))
 }
 
+/// Widest category label [px].
+fn category_width(categories: &[(f64, String)]) -> Result<i32, PlotError> {
+    let mut w = 0;
+    for (_, label) in categories {
+        w = w.max(text_size(label, TICK_PX)?.0);
+    }
+    Ok(w)
+}
+
 /// An axis: its range (in drawing order), tick positions and tick-label decimals.
 #[derive(Debug, Clone)]
 struct Axis {
@@ -301,7 +310,11 @@ fn layout(
     // The tick labels depend on the ranges and, with equal axes, the ranges on the space the
     // labels leave: iterate to a fixed point (two or three rounds).
     for _ in 0..4 {
-        let (yw, _) = y.label_extent()?;
+        let yw = if chart.y_categories.is_empty() {
+            y.label_extent()?.0
+        } else {
+            category_width(&chart.y_categories)?
+        };
         let (xw, xh) = x.label_extent()?;
         let new_y_area = yw + desc_h + 22;
         let x_area = xh + desc_h + 22;
@@ -496,11 +509,12 @@ fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotErro
 
         let x_fmt = |v: &f64| lay.x.label(*v);
         let y_fmt = |v: &f64| lay.y.label(*v);
+        let categorical = !chart.y_categories.is_empty();
         ctx.configure_mesh()
             .x_desc(chart.x_label.as_str())
             .y_desc(chart.y_label.as_str())
             .x_labels(N_TICKS)
-            .y_labels(N_TICKS)
+            .y_labels(if categorical { 0 } else { N_TICKS })
             .x_label_formatter(&x_fmt)
             .y_label_formatter(&y_fmt)
             .label_style((FONT, TICK_PX))
@@ -510,6 +524,21 @@ fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotErro
             .max_light_lines(4)
             .draw()
             .map_err(drawing)?;
+
+        // Category labels left of the plotting area, each centred on its own y.
+        let tick_font = (FONT, TICK_PX).into_font().color(&BLACK);
+        for (y, label) in &chart.y_categories {
+            if !(y.is_finite() && *y >= lay.y.lo.min(lay.y.hi) && *y <= lay.y.lo.max(lay.y.hi)) {
+                continue;
+            }
+            let (px, py) = ctx.backend_coord(&(lay.x.lo, *y));
+            root.draw(&Text::new(
+                label.as_str(),
+                (px - 6, py),
+                tick_font.clone().pos(Pos::new(HPos::Right, VPos::Center)),
+            ))
+            .map_err(drawing)?;
+        }
 
         let plot = ctx.plotting_area().dim_in_pixel();
         let (plot_w, plot_h) = (plot.0 as i32, plot.1 as i32);

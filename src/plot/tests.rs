@@ -341,3 +341,60 @@ fn extreme_values_neither_panic_nor_hang() {
         assert_well_formed(&c.to_svg(400, 300).expect("renders"));
     }
 }
+
+/// The (x, y) attributes of the `<text>` element whose content is `label`.
+fn text_at(svg: &str, label: &str) -> Option<(f64, f64)> {
+    let attr = |tag: &str, name: &str| -> Option<f64> {
+        let start = tag.find(&format!(" {name}=\""))? + name.len() + 3;
+        tag[start..].split('"').next()?.parse().ok()
+    };
+    let mut rest = svg;
+    while let Some(i) = rest.find("<text") {
+        let end = rest[i..].find("</text>")? + i;
+        let element = &rest[i..end];
+        let (tag, body) = element.split_once('>')?;
+        if body.trim() == label {
+            return Some((attr(tag, "x")?, attr(tag, "y")?));
+        }
+        rest = &rest[end..];
+    }
+    None
+}
+
+#[test]
+fn y_categories_name_their_rows_left_of_the_frame_in_order() {
+    let mut c = LineChart::new("What drives TD", "rho [-]", "coefficient");
+    for (i, (name, x)) in [("M_q", 0.8), ("Z_w", -0.4), ("N_r", 0.1)]
+        .iter()
+        .enumerate()
+    {
+        let y = 3.0 - i as f64;
+        c.areas.push(Area {
+            points: vec![
+                (0.0, y - 0.35),
+                (*x, y - 0.35),
+                (*x, y + 0.35),
+                (0.0, y + 0.35),
+            ],
+            colour: 0,
+        });
+        c.y_categories.push((y, name.to_string()));
+    }
+    c.x_range = Some((-1.0, 1.0));
+    c.y_range = Some((0.4, 3.6));
+    let svg = c.to_svg(640, 300).expect("renders");
+    assert_well_formed(&svg);
+    let at: Vec<(f64, f64)> = ["M_q", "Z_w", "N_r"]
+        .iter()
+        .map(|l| text_at(&svg, l).unwrap_or_else(|| panic!("no label {l}")))
+        .collect();
+    // Strongest on top (smaller pixel y), all in one column left of the x axis's first tick.
+    assert!(at[0].1 < at[1].1 && at[1].1 < at[2].1, "{at:?}");
+    assert!(at.iter().all(|p| p.0 == at[0].0));
+    let first_tick = text_at(&svg, "-1.0").expect("x tick -1.0");
+    assert!(at[0].0 < first_tick.0, "{at:?} vs {first_tick:?}");
+    // No numeric y ticks beside the names.
+    for tick in ["1.5", "2.0", "2.5", "3.0", "3.5"] {
+        assert!(text_at(&svg, tick).is_none(), "numeric y tick {tick}");
+    }
+}

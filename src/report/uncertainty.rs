@@ -223,7 +223,7 @@ fn cdf_figure(
 }
 
 /// The tornado chart of the rank correlations of requirement `p`'s metric: one bar per
-/// coefficient, the strongest on top; the caption names them in order.
+/// coefficient, named on the y axis, the strongest on top; the caption gives the values.
 fn tornado(u: &UncertaintyRecord, p: &RequirementProbability) -> Option<Figure> {
     let s = u.sensitivity.iter().find(|s| s.metric == p.metric)?;
     let bars: Vec<_> = s.ranking.iter().take(TORNADO_BARS).collect();
@@ -233,7 +233,7 @@ fn tornado(u: &UncertaintyRecord, p: &RequirementProbability) -> Option<Figure> 
     let mut chart = LineChart::new(
         format!("{}: what drives {}", p.id, p.metric),
         "Spearman's rank correlation [-]",
-        "rank (1 = strongest, top)",
+        "coefficient (strongest on top)",
     );
     let k = bars.len() as f64;
     for (i, b) in bars.iter().enumerate() {
@@ -248,6 +248,9 @@ fn tornado(u: &UncertaintyRecord, p: &RequirementProbability) -> Option<Figure> 
             ],
             colour: if x >= 0.0 { 0 } else { 1 },
         });
+        chart
+            .y_categories
+            .push((y, short_key(&b.coefficient).to_string()));
     }
     chart.x_range = Some((-1.0, 1.0));
     chart.y_range = Some((0.4, k + 0.6));
