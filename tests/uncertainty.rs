@@ -428,3 +428,87 @@ fn uncertainty_shipped_campaigns_are_valid() {
             .is_some_and(|x| std::sync::Arc::ptr_eq(x, u))
     }));
 }
+
+#[test]
+fn uncertainty_sobol_method_runs_saltelli_designs_and_ranks_by_total_index() {
+    // k = 3 inputs, N = 64 base samples: N (k + 2) = 320 runs. The yaw damping N_r and the
+    // rudder's N_dr drive the tactical diameter; the heave derivative Z_w hardly does.
+    let dir = tempdir("uncertainty-sobol");
+    let body = "uncertainty:
+  samples: 64
+  method: sobol
+  seed: 11
+  coefficients:
+    N_r: {rel_sd: 0.2}
+    N_dr: {rel_sd: 0.2}
+    Z_w: {rel_sd: 0.1}
+manoeuvres:
+  - name: turn
+    kind: turning_circle
+    with: {speed_kn: 8, rudder_deg: 35, duration_s: 120}
+    requirements:
+      - {id: REQ-TD, metric: tactical_diameter_m, limit: \"<= 4 L\"}
+";
+    let campaign = campaign_file(&dir, body);
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    for (out, jobs) in [(&one, "1"), (&two, "2")] {
+        let c = campaign.to_str().unwrap();
+        run_ok(&["run", c, "--out", out.to_str().unwrap(), "--jobs", jobs]);
+    }
+    assert_eq!(
+        read(&one.join("results.json")),
+        read(&two.join("results.json"))
+    );
+    let r = results(&one);
+    let u = &r["cases"][0]["uncertainty"];
+    assert_eq!(u["method"], "sobol");
+    assert_eq!(u["samples"], 64);
+    assert_eq!(u["runs"], 320);
+    let td = u["sensitivity"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["metric"] == "tactical_diameter_m")
+        .expect("sensitivity of the tactical diameter");
+    let sobol = td["sobol"].as_array().expect("sobol indices");
+    let names: Vec<&str> = sobol
+        .iter()
+        .map(|x| x["coefficient"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "hydrodynamics.N_r",
+            "hydrodynamics.N_dr",
+            "hydrodynamics.Z_w"
+        ]
+    );
+    let get = |x: &serde_json::Value, which: &str, part: &str| x[which][part].as_f64().unwrap();
+    for x in sobol {
+        for which in ["first", "total"] {
+            let (lo, v, hi) = (
+                get(x, which, "lo"),
+                get(x, which, "value"),
+                get(x, which, "hi"),
+            );
+            assert!(lo <= v && v <= hi, "{which} of {x}");
+        }
+    }
+    // a nearly additive response: S1 close to ST; the two yaw derivatives explain it all
+    let (n_r, n_dr, z_w) = (&sobol[0], &sobol[1], &sobol[2]);
+    assert!(
+        get(n_r, "first", "lo") > 0.3 && get(n_dr, "first", "lo") > 0.15,
+        "{td}"
+    );
+    assert!(get(z_w, "total", "hi") < 0.02 && get(z_w, "first", "value").abs() < 0.05);
+    let sum_total = get(n_r, "total", "value") + get(n_dr, "total", "value");
+    assert!((0.85..1.2).contains(&sum_total), "{sum_total}");
+    // Spearman's ranking agrees on the order of the two drivers
+    assert_eq!(td["ranking"][0]["coefficient"], "hydrodynamics.N_r");
+    // the per-sample CSV holds the N rows of A
+    let csv = read(&one.join("uncertainty/turn.csv"));
+    assert_eq!(csv.lines().count(), 65);
+    // the report names the indices
+    let html = read(&one.join("report.html"));
+    assert!(html.contains("N_r (S1 "), "no Sobol indices in the report");
+}

@@ -12,7 +12,10 @@ use serde::Serialize;
 
 use super::figures::{Figure, SWEEP_H, render};
 use crate::campaign::record::{CaseRecord, people};
-use crate::campaign::uncertainty::record::{RequirementProbability, UncertaintyRecord, csv_path};
+use crate::campaign::uncertainty::record::{
+    MetricSensitivity, RequirementProbability, UncertaintyRecord, csv_path,
+};
+use crate::campaign::uncertainty::sensitivity::Interval;
 use crate::plot::{Area, LegendPosition, LimitLine, LineChart, Series};
 
 /// The target the cover uses when a requirement gives none.
@@ -80,14 +83,7 @@ pub fn uncertainty_view(dir: &Path, cases: &[CaseRecord]) -> Option<UncertaintyV
                 .sensitivity
                 .iter()
                 .find(|s| s.metric == p.metric)
-                .map(|s| {
-                    s.ranking
-                        .iter()
-                        .take(3)
-                        .map(|r| format!("{} ({:+.2})", short_key(&r.coefficient), r.spearman))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                })
+                .map(drivers)
                 .unwrap_or_default();
             let unit = unit_of(&p.metric);
             rows.push(UncertaintyRow {
@@ -149,6 +145,34 @@ pub fn uncertainty_view(dir: &Path, cases: &[CaseRecord]) -> Option<UncertaintyV
         below,
         notes,
     })
+}
+
+/// The three strongest drivers of a metric: Spearman's rank correlation, and with `method:
+/// sobol` the first-order and total indices with their bootstrap intervals, ranked by total.
+fn drivers(s: &MetricSensitivity) -> String {
+    if s.sobol.is_empty() {
+        return s
+            .ranking
+            .iter()
+            .take(3)
+            .map(|r| format!("{} ({:+.2})", short_key(&r.coefficient), r.spearman))
+            .collect::<Vec<_>>()
+            .join(", ");
+    }
+    let interval = |i: &Interval| format!("{:.2} [{:.2}, {:.2}]", i.value, i.lo, i.hi);
+    s.sobol
+        .iter()
+        .take(3)
+        .map(|x| {
+            format!(
+                "{} (S1 {}, ST {})",
+                short_key(&x.coefficient),
+                interval(&x.first),
+                interval(&x.total)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// `hydrodynamics.N_r` -> `N_r`; other sections keep their name.

@@ -7,7 +7,10 @@
 //!   al., "Variance based sensitivity analysis of model output", Comput. Phys. Commun. 181
 //!   (2010) 259-270, Table 2 (b): V_j = mean(f(B) (f(AB_j) - f(A))); the total of M. J. W.
 //!   Jansen (1999), Table 2 (f): E_j = mean((f(A) - f(AB_j))^2) / 2; both divided by the
-//!   variance of f over A and B together. Bootstrap intervals (B. Efron, 1979) by resampling
+//!   variance of f over A and B together. f(B) enters V_j centred on the mean of f over A and B
+//!   (an unbiased change: f(AB_j) - f(A) has mean zero), without which the estimator's variance
+//!   grows with the square of the output's mean (a tactical diameter of 200 m with a spread of
+//!   10 m gave first-order intervals of +-0.9 from 256 rows). Bootstrap intervals (B. Efron, 1979) by resampling
 //!   the N rows with the counter-based stream, percentile method.
 
 use super::rng;
@@ -66,7 +69,8 @@ pub struct SobolIndices {
     pub total: Interval,
 }
 
-/// The point estimates (S_j, S_Tj) of every input over the rows `rows`.
+/// The point estimates (S_j, S_Tj) of every input over the rows `rows` (f(B) centred on the
+/// rows' mean).
 fn estimate(f_a: &[f64], f_b: &[f64], f_ab: &[Vec<f64>], rows: &[usize]) -> Vec<(f64, f64)> {
     let all: Vec<f64> = rows
         .iter()
@@ -80,7 +84,7 @@ fn estimate(f_a: &[f64], f_b: &[f64], f_ab: &[Vec<f64>], rows: &[usize]) -> Vec<
         .map(|ab| {
             let (mut first, mut total) = (0.0, 0.0);
             for &i in rows {
-                first += f_b[i] * (ab[i] - f_a[i]);
+                first += (f_b[i] - m) * (ab[i] - f_a[i]);
                 total += (f_a[i] - ab[i]) * (f_a[i] - ab[i]);
             }
             if var > 0.0 {
@@ -190,6 +194,41 @@ mod tests {
             );
             assert!(i.first.lo <= i.first.value && i.first.value <= i.first.hi);
             assert!(i.total.hi - i.total.lo < 0.1);
+        }
+    }
+
+    #[test]
+    fn uncertainty_saltelli_first_order_does_not_depend_on_the_output_mean() {
+        // Ishigami plus a large constant (a tactical diameter is 200 m give or take 10): the
+        // indices are those of Ishigami, and the first-order intervals stay as narrow.
+        let n = 1 << 10;
+        let marginals = vec![Marginal::Uniform { lo: -PI, hi: PI }; 3];
+        let d = Design::new(Method::Sobol, 0, n, marginals, &[]).unwrap();
+        let run = |offset: f64| {
+            let a: Vec<Vec<f64>> = (0..n).map(|i| d.point(0, i)).collect();
+            let b: Vec<Vec<f64>> = (0..n).map(|i| d.point(1, i)).collect();
+            let f = |x: &[f64]| ishigami(x) + offset;
+            let f_a: Vec<f64> = a.iter().map(|x| f(x)).collect();
+            let f_b: Vec<f64> = b.iter().map(|x| f(x)).collect();
+            let f_ab: Vec<Vec<f64>> = (0..3)
+                .map(|j| {
+                    (0..n)
+                        .map(|i| {
+                            let mut x = a[i].clone();
+                            x[j] = b[i][j];
+                            f(&x)
+                        })
+                        .collect()
+                })
+                .collect();
+            let names: Vec<String> = ["x1", "x2", "x3"].map(String::from).to_vec();
+            saltelli(&names, &f_a, &f_b, &f_ab, 200, 0.95, 7)
+        };
+        let (plain, shifted) = (run(0.0), run(1000.0));
+        for (p, s) in plain.iter().zip(&shifted) {
+            assert!((p.first.value - s.first.value).abs() < 1e-6, "{p:?} {s:?}");
+            assert!((p.total.value - s.total.value).abs() < 1e-9, "{p:?} {s:?}");
+            assert!(s.first.hi - s.first.lo < 0.3, "{s:?}");
         }
     }
 
