@@ -512,3 +512,62 @@ manoeuvres:
     let html = read(&one.join("report.html"));
     assert!(html.contains("N_r (S1 "), "no Sobol indices in the report");
 }
+
+#[test]
+fn uncertainty_report_section_and_cover_follow_the_records() {
+    let dir = tempdir("uncertainty-report");
+    run_ok(&[
+        "run",
+        test_campaign().to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let r = results(&dir);
+    let html = read(&dir.join("report.html"));
+    assert!(html.contains("<section class=\"uncertainty\" id=\"uncertainty\">"));
+    // the cover lists exactly the requirements whose lower bound is below its target
+    // (0.95 without one), case by case
+    let mut expected = Vec::new();
+    let mut rows = 0;
+    let mut ids = Vec::new();
+    for c in r["cases"].as_array().unwrap() {
+        for p in c["uncertainty"]["requirements"].as_array().unwrap() {
+            rows += 1;
+            let target = p["target"].as_f64().unwrap_or(0.95);
+            if p["p_lower"].as_f64().unwrap() < target {
+                expected.push(format!(
+                    "{} on {}:",
+                    p["id"].as_str().unwrap(),
+                    c["id"].as_str().unwrap()
+                ));
+            }
+            if !ids.contains(&p["id"]) {
+                ids.push(p["id"].clone());
+            }
+        }
+    }
+    let cover = html
+        .split("<ul class=\"below\">")
+        .nth(1)
+        .and_then(|s| s.split("</ul>").next())
+        .expect("the cover's list of requirements below target");
+    let items: Vec<&str> = cover.split("<li>").skip(1).collect();
+    assert_eq!(items.len(), expected.len(), "{cover}");
+    for (item, want) in items.iter().zip(&expected) {
+        assert!(item.starts_with(want.as_str()), "{item} vs {want}");
+    }
+    assert!(!expected.is_empty(), "the 8-sample hold cannot reach 0.95");
+    // one table row per case and requirement, a CDF and a tornado per requirement id
+    let section = html.split("id=\"uncertainty\"").nth(1).unwrap();
+    let section = section.split("</section>").next().unwrap();
+    let body = section.split("<tbody>").nth(1).unwrap();
+    assert_eq!(body.matches("<tr").count(), rows);
+    for id in &ids {
+        let id = id.as_str().unwrap();
+        assert!(section.contains(&format!("{id} on ")), "no CDF for {id}");
+        assert!(
+            section.contains(&format!("{id}: what drives")),
+            "no tornado for {id}"
+        );
+    }
+}
