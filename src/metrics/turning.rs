@@ -63,8 +63,17 @@ impl Default for TurningCircleParams {
 /// not reached.
 pub fn turning_circle(samples: &[Sample], p: &TurningCircleParams) -> Metrics {
     let psi = heading(samples);
-    let x = Series::with_rate(samples, |s| s.x0, |s| earth_velocity(s)[0]);
-    let y = Series::with_rate(samples, |s| s.y0, |s| earth_velocity(s)[1]);
+    // The earth-frame velocity once per sample (it is the rate of x0 and y0 and gives V_h).
+    let velocity: Vec<[f64; 3]> = samples.iter().map(earth_velocity).collect();
+    let rate = |k: usize| Some(velocity.iter().map(|v| v[k]).collect());
+    let x = Series {
+        dy: rate(0),
+        ..Series::of(samples, |s| s.x0)
+    };
+    let y = Series {
+        dy: rate(1),
+        ..Series::of(samples, |s| s.y0)
+    };
     let ip = p.interpolation;
     let t0 = p.t_order;
     let t_end = psi.t_end().unwrap_or(f64::NAN);
@@ -109,10 +118,11 @@ pub fn turning_circle(samples: &[Sample], p: &TurningCircleParams) -> Metrics {
         let r = (psi.at(b, lin)? - psi.at(a, lin)?) / (b - a);
         (r != 0.0).then_some(r.abs())
     });
-    let v_h = Series::of(samples, |s| {
-        let [xd, yd, _] = earth_velocity(s);
-        xd.hypot(yd)
-    });
+    let v_h = Series {
+        t: x.t.clone(),
+        y: velocity.iter().map(|v| v[0].hypot(v[1])).collect(),
+        dy: None,
+    };
     let diameter = window
         .zip(steady_rate)
         .and_then(|((a, b), r)| Some(2.0 * v_h.mean(a, b)? / r));

@@ -19,6 +19,7 @@ pub mod contribution;
 pub mod dynamics;
 pub mod forces;
 pub mod integrator;
+pub mod neutral;
 pub mod roots;
 pub mod sample;
 pub mod simulate;

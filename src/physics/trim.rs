@@ -32,61 +32,7 @@ use super::state::State;
 use super::units::KNOT;
 use super::vessel::Vessel;
 
-/// No neutral level flight at this speed and bow-plane angle.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("no neutral level flight at {speed_kn} kn with the bow planes at {bow_deg} deg: {reason}")]
-pub struct TrimError {
-    pub speed_kn: f64,
-    pub bow_deg: f64,
-    pub reason: TrimFailure,
-}
-
-/// Why [`neutral_level_flight`] found no trim.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-pub enum TrimFailure {
-    /// The speed is not positive: at rest no hydrodynamic force can balance anything.
-    #[error("a trim needs a forward speed")]
-    NoSpeed,
-    /// Newton's method did not reach the tolerance.
-    #[error(
-        "Newton's method did not converge ({iterations} iterations, largest scaled residual {residual:.3e})"
-    )]
-    NotConverged { iterations: u32, residual: f64 },
-    /// The solution needs the stern planes beyond their limit.
-    #[error(
-        "the stern planes would have to stand at {ds_deg:.2} deg, beyond the limit of {limit_deg:.2} deg"
-    )]
-    PlaneLimit { ds_deg: f64, limit_deg: f64 },
-    /// The solution needs a shaft speed beyond the vessel's largest.
-    #[error("the shaft would have to turn at {rpm:.1} rpm, beyond n_max_rpm {limit_rpm:.1}")]
-    RpmLimit { rpm: f64, limit_rpm: f64 },
-    /// The solution lies at a pitch where the model does not apply.
-    #[error("the solution lies at a pitch of {theta_deg:.1} deg, beyond +-45 deg")]
-    PitchLimit { theta_deg: f64 },
-}
-
-/// A neutral level flight.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct NeutralTrim {
-    /// Surge speed u [m/s].
-    pub speed_mps: f64,
-    /// Bow-plane angle delta_b [rad] (given).
-    pub bow_rad: f64,
-    /// Mixed stern-plane angle delta_s [rad] (delta_r = 0).
-    pub ds_rad: f64,
-    /// Pitch theta [rad].
-    pub theta_rad: f64,
-    /// Heave velocity w [m/s] (= u tan theta).
-    pub w_mps: f64,
-    /// Shaft speed n [rpm].
-    pub rpm: f64,
-    /// Heel phi [rad] that balances the roll moment (the propeller torque).
-    pub phi_rad: f64,
-    /// Largest scaled residual of the four equations (see the module docs) [-].
-    pub residual: f64,
-    /// Newton iterations taken.
-    pub iterations: u32,
-}
+pub use super::neutral::{NeutralTrim, TrimError, TrimFailure};
 
 /// Newton stops when the largest scaled residual is below this.
 const TOL: f64 = 1e-13;
@@ -98,7 +44,39 @@ const MAX_ITERATIONS: u32 = 50;
 /// module docs). Fails with a [`TrimError`] when Newton's method does not converge or
 /// the solution needs the stern planes beyond delta_max, the shaft beyond n_max or a pitch beyond
 /// 45 deg.
+///
+/// A vessel remembers the trims it solved ([`super::neutral::TrimCache`]): the same vessel,
+/// speed, bow-plane angle and options give the remembered result, bit for bit the one a new
+/// solve would give.
 pub fn neutral_level_flight(
+    vessel: &Vessel,
+    speed_mps: f64,
+    bow_rad: f64,
+    options: ModelOptions,
+) -> Result<NeutralTrim, TrimError> {
+    let key = [speed_mps.to_bits(), bow_rad.to_bits(), options_key(options)];
+    vessel
+        .trims
+        .get_or_solve(key, || solve(vessel, speed_mps, bow_rad, options))
+}
+
+/// The model options as one number for [`super::neutral::TrimKey`] (every field: a new option
+/// is a compile error here until it is part of the key).
+fn options_key(options: ModelOptions) -> u64 {
+    let ModelOptions {
+        cross_flow,
+        vortex,
+        vortex_heave_sign,
+        torque_limiter,
+    } = options;
+    u64::from(cross_flow)
+        | u64::from(vortex) << 1
+        | (vortex_heave_sign as u64) << 2
+        | (torque_limiter as u64) << 10
+}
+
+/// [`neutral_level_flight`] without the memo.
+fn solve(
     vessel: &Vessel,
     speed_mps: f64,
     bow_rad: f64,
@@ -244,5 +222,45 @@ impl Equations<'_> {
             jac.set_column(j, &column);
         }
         jac
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::testing::flipper;
+
+    #[test]
+    fn a_remembered_trim_is_the_solved_one_and_keyed_by_every_argument() {
+        let v = flipper();
+        let options = ModelOptions::default();
+        let u = 8.0 * KNOT;
+        assert!(v.trims.is_empty());
+        let first = neutral_level_flight(&v, u, 0.0, options).expect("trims at 8 kn");
+        assert_eq!(v.trims.len(), 1);
+        assert_eq!(first, solve(&v, u, 0.0, options).unwrap());
+        // remembered: bit for bit the same, no new entry
+        let again = neutral_level_flight(&v, u, 0.0, options).unwrap();
+        assert_eq!(again.ds_rad.to_bits(), first.ds_rad.to_bits());
+        assert_eq!(again.rpm.to_bits(), first.rpm.to_bits());
+        assert_eq!(v.trims.len(), 1);
+        // every argument is part of the key
+        let other_speed = neutral_level_flight(&v, 10.0 * KNOT, 0.0, options).unwrap();
+        assert_ne!(other_speed.rpm, first.rpm);
+        let bow = neutral_level_flight(&v, u, 5f64.to_radians(), options).unwrap();
+        assert_ne!(bow.ds_rad, first.ds_rad);
+        let linear = ModelOptions {
+            cross_flow: false,
+            ..options
+        };
+        let off = neutral_level_flight(&v, u, 0.0, linear).unwrap();
+        assert_eq!(off, solve(&v, u, 0.0, linear).unwrap());
+        assert_eq!(v.trims.len(), 4);
+        // failures are remembered as failures
+        assert!(neutral_level_flight(&v, 0.0, 0.0, options).is_err());
+        assert!(neutral_level_flight(&v, 0.0, 0.0, options).is_err());
+        assert_eq!(v.trims.len(), 5);
+        // a clone (the start of a changed vessel) remembers nothing
+        assert!(v.clone().trims.is_empty());
     }
 }

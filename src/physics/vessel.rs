@@ -253,6 +253,8 @@ pub struct Vessel {
     /// the loader puts the ballast of a `ballast` section here
     /// ([`crate::physics::ballast::attach`]).
     pub contributions: Vec<std::sync::Arc<dyn crate::physics::contribution::Contribution>>,
+    /// The neutral level flights solved for this vessel ([`crate::physics::trim`]).
+    pub trims: super::neutral::TrimCache,
 }
 
 impl Vessel {
@@ -299,6 +301,7 @@ impl Vessel {
             a,
             a_inv,
             contributions: Vec::new(),
+            trims: Default::default(),
         })
     }
 
