@@ -34,3 +34,16 @@
     table.setAttribute("data-sortable", "ready");
   });
 })();
+// "failures only": hides the rows of the per-case requirement table that passed (screen only;
+// print shows every row, those not met first).
+(function () {
+  "use strict";
+  var box = document.getElementById("failures-only");
+  var table = document.getElementById("requirement-table");
+  if (!box || !table || !table.tBodies.length) { return; }
+  box.addEventListener("change", function () {
+    Array.prototype.forEach.call(table.tBodies[0].rows, function (r) {
+      r.hidden = box.checked && r.classList.contains("pass");
+    });
+  });
+})();

@@ -59,6 +59,7 @@ pub mod figures;
 pub mod model;
 pub mod page;
 pub mod record;
+pub mod rollup;
 pub mod sweep;
 pub mod template;
 pub mod track;

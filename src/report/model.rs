@@ -20,6 +20,7 @@ pub use super::digest::{CaseRow, MAX_CASE_ROWS};
 use super::digest::{Digest, ManoeuvreDigest};
 use super::figures::{Figure, Shown, trace_figures};
 use super::record::{CaseRecord, CaseView, VerdictView};
+use super::rollup::{Rollup, RollupRow};
 use super::sweep::{case_label, fixed_params, representatives, sweep_figures};
 use super::track::Hull;
 use crate::campaign::limit::Unit;
@@ -36,6 +37,8 @@ pub struct Report {
     /// Reference comparisons: one per case whose record has a `comparison` field (written by
     /// the comparison stage); the section is rendered only when there is one.
     pub comparisons: Vec<ComparisonView>,
+    /// Per requirement id, failures first ([`super::rollup`]).
+    pub rollup: Vec<RollupRow>,
     pub appendix: Appendix,
     /// Cases with an autopilot (rows of the appendix's gain table).
     pub autopilots: usize,
@@ -158,31 +161,20 @@ impl Report {
     }
 }
 
-/// An HTML id for a manoeuvre name.
-pub fn anchor(name: &str) -> String {
-    let s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '-'
-            }
-        })
-        .collect();
-    format!("m-{s}")
-}
+pub use super::record::anchor;
 
 /// The first pass over the records: the digest and the comparisons.
 #[derive(Default)]
 struct Gathered {
     digest: Digest,
     comparisons: Vec<ComparisonView>,
+    rollup: Rollup,
 }
 
 impl Gathered {
     fn add(&mut self, dir: &Path, c: &CaseRecord) {
         self.digest.add(c);
+        self.rollup.add(c);
         self.comparisons.extend(comparison::view(dir, c));
     }
 }
@@ -208,6 +200,7 @@ pub fn build(
     let Gathered {
         mut digest,
         comparisons,
+        rollup,
     } = first;
     digest.in_campaign_order(&head.manoeuvres);
     let picked: Vec<Vec<usize>> = digest
@@ -239,6 +232,7 @@ pub fn build(
         baseline: baseline.map(|(d, old, new)| compare(&d.display().to_string(), old, new)),
         sections,
         comparisons,
+        rollup: rollup.rows(),
         appendix,
         autopilots: digest.autopilots,
         notes: Vec::new(),

@@ -109,13 +109,16 @@ pub fn write_page(
     if let Some(view) = extra.uncertainty {
         ctx.insert("uncertainty", view);
     }
+    ctx.insert("rollup", &report.rollup);
     page.piece("report.html", &ctx)?;
-    page.rows_of_cases(
-        cases,
-        "requirement_rows.html",
-        "requirements",
-        requirement_rows,
-    )?;
+    // The rows not met first, then those met, each in case order.
+    for met in [false, true] {
+        page.rows_of_cases(cases, "requirement_rows.html", "requirements", |c| {
+            let mut rows = requirement_rows(c);
+            rows.retain(|r| (r.class == "pass") == met);
+            rows
+        })?;
+    }
     page.piece("requirements_end.html", &ctx)?;
 
     let mut ctx = Context::new();

@@ -231,3 +231,18 @@ mod tests {
         assert!(serde_json::from_value::<CaseRecord>(serde_json::json!([1, 2])).is_err());
     }
 }
+
+/// An HTML id for a manoeuvre name.
+pub fn anchor(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
+        .collect();
+    format!("m-{s}")
+}
