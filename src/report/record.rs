@@ -184,6 +184,21 @@ pub fn axis_label(key: &str) -> String {
     }
 }
 
+/// An HTML id for a manoeuvre name.
+pub fn anchor(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
+        .collect();
+    format!("m-{s}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -230,19 +245,4 @@ mod tests {
         assert_eq!(c.verdicts[0].with_unit(Some(2.5)), "2.5 m");
         assert!(serde_json::from_value::<CaseRecord>(serde_json::json!([1, 2])).is_err());
     }
-}
-
-/// An HTML id for a manoeuvre name.
-pub fn anchor(name: &str) -> String {
-    let s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '-'
-            }
-        })
-        .collect();
-    format!("m-{s}")
 }
