@@ -14,6 +14,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use serde::Serialize;
 
 use super::OutputError;
+use super::checksum::{FileSum, Xxh64};
 
 static NEXT_SEQ: AtomicU64 = AtomicU64::new(0);
 
@@ -28,6 +29,9 @@ pub struct AtomicFile {
     /// `None` once committed.
     file: Option<BufWriter<File>>,
     sync: bool,
+    /// The checksum of the bytes written, fed as they are written; `None` once a seek made the
+    /// bytes differ from the stream (the file is then summed from disk on commit).
+    hasher: Option<Xxh64>,
 }
 
 impl AtomicFile {
@@ -58,6 +62,7 @@ impl AtomicFile {
             tmp_path,
             file: Some(BufWriter::new(file)),
             sync: false,
+            hasher: Some(Xxh64::new()),
         })
     }
 
@@ -80,9 +85,15 @@ impl AtomicFile {
 
     /// Flush, optionally fsync, and rename the temporary file to the final name (replacing any
     /// existing file). On error the temporary file is removed.
-    pub fn commit(mut self) -> Result<(), OutputError> {
+    pub fn commit(self) -> Result<(), OutputError> {
+        self.commit_summed().map(|_| ())
+    }
+
+    /// Commits like [`commit`](Self::commit) and returns the size and checksum of the file,
+    /// computed from the bytes as they were written (the file is not read back).
+    pub fn commit_summed(mut self) -> Result<FileSum, OutputError> {
         let Some(buffered) = self.file.take() else {
-            return Ok(());
+            return Err(self.error("commit", io::Error::other("file already committed")));
         };
         let result = self.finish_file(buffered);
         if result.is_err() {
@@ -91,7 +102,7 @@ impl AtomicFile {
         result
     }
 
-    fn finish_file(&self, buffered: BufWriter<File>) -> Result<(), OutputError> {
+    fn finish_file(&self, buffered: BufWriter<File>) -> Result<FileSum, OutputError> {
         let file = buffered
             .into_inner()
             .map_err(|e| self.error("write", e.into_error()))?;
@@ -99,6 +110,11 @@ impl AtomicFile {
             file.sync_all().map_err(|e| self.error("sync", e))?;
         }
         drop(file);
+        let sum = match &self.hasher {
+            Some(h) => h.sum(),
+            None => super::checksum::sum_file(&self.tmp_path)
+                .map_err(|e| self.error("read back to checksum", e))?,
+        };
         std::fs::rename(&self.tmp_path, &self.final_path).map_err(|e| {
             self.error(
                 format!("rename `{}` into place", self.tmp_path.display()),
@@ -108,7 +124,7 @@ impl AtomicFile {
         if self.sync {
             sync_parent_dir(&self.final_path).map_err(|e| self.error("sync its directory", e))?;
         }
-        Ok(())
+        Ok(sum)
     }
 
     fn error(&self, action: impl Into<String>, e: io::Error) -> OutputError {
@@ -138,10 +154,18 @@ fn sync_parent_dir(_path: &Path) -> io::Result<()> {
 
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.inner()?.write(buf)
+        let n = self.inner()?.write(buf)?;
+        if let Some(h) = &mut self.hasher {
+            h.update(&buf[..n]);
+        }
+        Ok(n)
     }
     fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
-        self.inner()?.write_all(buf)
+        self.inner()?.write_all(buf)?;
+        if let Some(h) = &mut self.hasher {
+            h.update(buf);
+        }
+        Ok(())
     }
     fn flush(&mut self) -> io::Result<()> {
         self.inner()?.flush()
@@ -150,6 +174,8 @@ impl Write for AtomicFile {
 
 impl Seek for AtomicFile {
     fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
+        // Bytes may be overwritten: the stream no longer is the file.
+        self.hasher = None;
         self.inner()?.seek(pos)
     }
 }
@@ -285,8 +311,23 @@ pub(crate) mod tests {
         f.write_all(b"XY").expect("write");
         f.seek(SeekFrom::End(0)).expect("seek");
         f.write_all(b"!").expect("write");
-        f.commit().expect("commit");
+        let sum = f.commit_summed().expect("commit");
         assert_eq!(std::fs::read(&path).expect("read"), b"aXYdef!");
+        assert_eq!(sum, super::super::checksum::sum_of(b"aXYdef!"));
+    }
+
+    #[test]
+    fn the_sum_of_a_commit_is_that_of_the_bytes_on_disk() {
+        let dir = scratch_dir("atomic_sum");
+        let path = dir.join("t.csv");
+        let mut f = AtomicFile::create(&path).expect("create");
+        for i in 0..1000 {
+            writeln!(f, "{i},{}", i * i).expect("write");
+        }
+        let sum = f.commit_summed().expect("commit");
+        let on_disk = super::super::checksum::sum_file(&path).expect("read");
+        assert_eq!(sum, on_disk);
+        assert_eq!(sum.bytes, std::fs::metadata(&path).expect("meta").len());
     }
 
     #[test]

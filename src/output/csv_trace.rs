@@ -12,6 +12,7 @@ use std::path::Path;
 use super::atomic::AtomicFile;
 use super::buffers;
 use super::channels::{CHANNELS, CSV_HEADER, Num, NumBuffer};
+use super::checksum::FileSum;
 use super::{OutputError, TraceSink, check_extra_channels};
 use crate::physics::sample::{N_EXTRA_CHANNELS, Sample};
 
@@ -140,13 +141,19 @@ impl CsvTraceWriter {
 
     /// Write the text, flush and move the file into place.
     pub fn commit(self) -> Result<(), OutputError> {
+        self.commit_summed().map(|_| ())
+    }
+
+    /// Commits like [`commit`](Self::commit) and returns the file's size and checksum,
+    /// computed from the text in memory.
+    pub fn commit_summed(self) -> Result<FileSum, OutputError> {
         let CsvTraceWriter { mut file, text, .. } = self;
         let written = file
             .write_all(&text)
             .map_err(|e| OutputError::io(file.path(), "write", e));
         buffers::give(text);
         written?;
-        file.commit()
+        file.commit_summed()
     }
 }
 

@@ -23,6 +23,7 @@ use std::path::{Path, PathBuf};
 use super::atomic::AtomicFile;
 use super::buffers;
 use super::channels::CHANNELS;
+use super::checksum::FileSum;
 use super::mcap_file::McapFile;
 use super::protobuf::{
     self, Field, FieldType, MessageType, file_descriptor_set, put_double, put_message,
@@ -256,6 +257,12 @@ impl McapTraceWriter {
 
     /// Write the summary section and move the file into place.
     pub fn commit(self) -> Result<(), OutputError> {
+        self.commit_summed().map(|_| ())
+    }
+
+    /// Commits like [`commit`](Self::commit) and returns the file's size and checksum,
+    /// computed from the bytes in memory.
+    pub fn commit_summed(self) -> Result<FileSum, OutputError> {
         let McapTraceWriter { mut file, mcap, .. } = self;
         let bytes = mcap
             .finish()
@@ -265,7 +272,7 @@ impl McapTraceWriter {
             .map_err(|e| OutputError::io(file.path(), "write", e));
         buffers::give(bytes);
         written?;
-        file.commit()
+        file.commit_summed()
     }
 }
 

@@ -21,8 +21,10 @@
 
 mod atomic;
 mod buffers;
+pub mod checksum;
 mod csv_trace;
 pub mod junit;
+pub mod manifest;
 mod mcap_file;
 mod mcap_trace;
 mod protobuf;
@@ -33,6 +35,7 @@ use std::path::{Path, PathBuf};
 
 pub use crate::physics::channels::{self, CHANNELS, CSV_HEADER, Channel};
 pub use atomic::{AtomicFile, write_atomic, write_json_atomic};
+pub use checksum::FileSum;
 pub use csv_trace::{CsvTraceWriter, parse_trace_csv, read_trace_channels, read_trace_csv};
 pub use mcap_trace::{
     FRAME_TRANSFORM, McapTraceWriter, SAMPLE_SCHEMA, SAMPLE_TOPIC, TF_TOPIC, sample_type,
