@@ -34,7 +34,8 @@ enum Command {
     /// Combine the output folders of `subsim run --shard K/N` into the outputs of a single run.
     Merge(MergeArgs),
     /// Render DIR/report.html again from DIR/results.json and the case traces; exits with the
-    /// campaign's code (0 pass, 1 a required criterion failed, 3 a case errored).
+    /// campaign's code (0 pass, 1 a required criterion failed, 3 a case errored; 4 the report
+    /// could not be written).
     Report(ReportArgs),
     /// Print the JSON Schema of the campaign format.
     Schema,
@@ -77,8 +78,9 @@ struct RunArgs {
     /// Print the resolved cases and exit.
     #[arg(long)]
     list: bool,
-    /// Run the cases whose index i has i mod N = K (K from 0 to N-1).
-    #[arg(long, value_name = "K/N")]
+    /// Run the cases whose index i has i mod N = K (K from 0 to N-1); `auto` takes K and N
+    /// from a Slurm job array or GitLab `parallel:`, `auto/N` K from a Kubernetes Indexed Job.
+    #[arg(long, value_name = "K/N|auto|auto/N")]
     shard: Option<String>,
     /// A previous run's output folder: the report compares every metric with it.
     #[arg(long, value_name = "OLD_DIR")]
@@ -98,6 +100,10 @@ struct RunArgs {
     /// that depends on the machine (not deterministic) [default: none].
     #[arg(long, value_name = "S")]
     case_timeout_s: Option<f64>,
+    /// Continue an interrupted run in --out (same campaign, inputs and options): run only the
+    /// cases without a complete case manifest; a missing or empty folder starts afresh.
+    #[arg(long)]
+    resume: bool,
 }
 
 #[derive(Args)]
@@ -327,6 +333,7 @@ fn run(a: RunArgs) -> Result<u8, CommandError> {
         sample: a.sample,
         max_cases: a.max_cases,
         case_timeout_s: a.case_timeout_s,
+        resume: a.resume,
     };
     Ok(subsim::commands::run::run_campaign(&opts)?.exit_code)
 }

@@ -2,6 +2,7 @@
 //! (which makes it) and the results (which collect it).
 
 use super::record::CaseRecord;
+use crate::output::FileSum;
 
 /// What a case produced: its record (results.json) and its wall time (timings.json).
 #[derive(Debug, Clone)]
@@ -11,6 +12,12 @@ pub struct CaseResult {
     pub wall_s: f64,
     /// Stage times [s] (timings.json).
     pub stages: StageTimes,
+    /// The files the case wrote, relative to the output folder (`/`-separated), with their
+    /// sizes and checksums (for its manifest).
+    pub files: Vec<(String, FileSum)>,
+    /// A file of the case that could not be written (the path and the system's error): the run's
+    /// outputs are incomplete.
+    pub output_failure: Option<String>,
 }
 
 /// The stage times of one case, kept with its result until timings.json is written.

@@ -121,6 +121,16 @@ impl SpilledArray {
     /// Writes `head` (whose last field is the empty array `cases`) as pretty JSON to `path`
     /// atomically, with the spilled elements as that array.
     fn write(&mut self, path: &Path, head: &impl Serialize) -> Result<(), OutputError> {
+        self.write_pending(path, head)?.commit()
+    }
+
+    /// Writes the file like [`write`](Self::write) under its temporary name only (flushed, so
+    /// complete on disk there); it takes its name on [`AtomicFile::commit`].
+    fn write_pending(
+        &mut self,
+        path: &Path,
+        head: &impl Serialize,
+    ) -> Result<AtomicFile, OutputError> {
         let json = |source| OutputError::Json {
             path: path.to_path_buf(),
             source,
@@ -141,7 +151,8 @@ impl SpilledArray {
             self.spill.copy_all(&mut file)?;
             file.write_all(b"\n  ]\n}\n").map_err(io)?;
         }
-        file.commit()
+        file.flush().map_err(io)?;
+        Ok(file)
     }
 }
 
@@ -203,13 +214,18 @@ impl RunFiles {
         self.totals
     }
 
-    /// Writes results.json (`head`, see [`Results::head`], with the cases added) and junit.xml.
-    pub fn write_results(&mut self, head: &Results) -> Result<(), OutputError> {
-        self.results.write(&self.out.join("results.json"), head)?;
+    /// Writes junit.xml and results.json (`head`, see [`Results::head`], with the cases added);
+    /// results.json is complete under its temporary name ([`PendingResults::path`]) and takes
+    /// its name when the caller commits it, after every other output of the run: its presence
+    /// marks a complete output folder.
+    pub fn write_results(&mut self, head: &Results) -> Result<PendingResults, OutputError> {
         if let Some(junit) = self.junit.take() {
             junit.commit(self.out.join("junit.xml"))?;
         }
-        Ok(())
+        let file = self
+            .results
+            .write_pending(&self.out.join("results.json"), head)?;
+        Ok(PendingResults { file })
     }
 
     /// Writes timings.json (`head` with the timings added); may be called again.
@@ -223,7 +239,26 @@ impl RunFiles {
     }
 }
 
-/// Writes results.json, timings.json and junit.xml of `results` and `timings` into `out`.
+/// results.json written in full under its temporary name, waiting for the rest of the run.
+#[derive(Debug)]
+pub struct PendingResults {
+    file: AtomicFile,
+}
+
+impl PendingResults {
+    /// Where the complete results.json can be read before it is committed.
+    pub fn path(&self) -> &Path {
+        self.file.tmp_path()
+    }
+
+    /// Renames results.json into place.
+    pub fn commit(self) -> Result<(), OutputError> {
+        self.file.commit()
+    }
+}
+
+/// Writes junit.xml, timings.json and results.json (last) of `results` and `timings` into
+/// `out`.
 pub fn write_all(out: &Path, results: &Results, timings: &Timings) -> Result<(), OutputError> {
     let mut files = RunFiles::new(out, &results.campaign, &results.manoeuvres)?;
     for c in &results.cases {
@@ -232,11 +267,12 @@ pub fn write_all(out: &Path, results: &Results, timings: &Timings) -> Result<(),
     for t in &timings.cases {
         files.push_timing(t)?;
     }
-    files.write_results(&results.clone_head())?;
+    let pending = files.write_results(&results.clone_head())?;
     files.write_timings(&Timings {
         cases: Vec::new(),
         ..timings.clone()
-    })
+    })?;
+    pending.commit()
 }
 
 #[cfg(test)]

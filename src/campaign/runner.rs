@@ -39,7 +39,7 @@ use super::uncertainty::record::{
 use crate::compare::{Variant, apply_to_vessel, compare, localise, metric_check};
 use crate::dataset::keys::with_values;
 use crate::metrics::Metrics;
-use crate::output::{CsvTraceWriter, McapTraceWriter, OutputError};
+use crate::output::{CsvTraceWriter, FileSum, McapTraceWriter, OutputError};
 use crate::physics::integrator::Counters;
 use crate::physics::sample::Sample;
 use crate::physics::simulate::Outcome;
@@ -187,6 +187,8 @@ pub fn run_case_with(
         record,
         wall_s: t0.elapsed().as_secs_f64(),
         stages,
+        files: Vec::new(),
+        output_failure: None,
     };
     let prepared = match &sampled_vessel {
         None => campaign.prepared(case),
@@ -251,13 +253,21 @@ pub fn run_case_with(
     }
     stages.metrics_s = t_metrics.elapsed().as_secs_f64();
     let mut sample_error = None;
+    let mut files = Vec::new();
     if let (Some(out), Some(u), None) = (out, &plan.uncertainty, campaign.sample) {
         let t_samples = Instant::now();
-        let runs = run_samples(campaign, case, u, out, sample_threads);
+        let (runs, sample_files) = run_samples(campaign, case, u, out, sample_threads);
+        files = sample_files;
         let requirements = &plan.requirements;
         let summary = summarise(u, requirements, &result.verdicts, &runs);
         apply_targets(&mut result.verdicts, &summary);
-        sample_error = write_csv(out, &case.id, u, requirements, &runs).err();
+        match write_csv(out, &case.id, u, requirements, &runs) {
+            Ok(sum) => files.push((
+                format!("{}/{}.csv", super::uncertainty::record::FOLDER, case.id),
+                sum,
+            )),
+            Err(e) => sample_error = Some(e),
+        }
         result.uncertainty = Some(Box::new(summary));
         stages.simulate_s += t_samples.elapsed().as_secs_f64();
     }
@@ -266,11 +276,16 @@ pub fn run_case_with(
         _ if sample_error.is_some() => Err(sample_error.take().expect("checked")),
         None => Ok(()),
         Some(dir) if keeps_trace(campaign.traces, &result) => {
-            write_traces(dir, &samples, &summary.channels)
+            write_traces(dir, &samples, &summary.channels).map(|sums| {
+                let base = format!("cases/{}", case.id);
+                files.extend(names_of(&base, sums));
+            })
         }
         Some(dir) => remove_stale_traces(dir),
     };
+    let mut output_failure = None;
     if let Err(e) = written {
+        output_failure = Some(e.to_string());
         // A case whose trace cannot be written is an error, judged as one.
         result.outcome = CaseOutcome::Error {
             message: e.to_string(),
@@ -282,7 +297,20 @@ pub fn run_case_with(
         result.verdicts = judge(campaign, case, &result.metrics, true);
     }
     stages.write_s = t_write.elapsed().as_secs_f64();
-    done(result, stages)
+    CaseResult {
+        files,
+        output_failure,
+        ..done(result, stages)
+    }
+}
+
+/// The trace files of a folder `base` (relative to the output folder) with their sums.
+fn names_of(base: &str, sums: [FileSum; 2]) -> Vec<(String, FileSum)> {
+    let [csv, mcap] = sums;
+    vec![
+        (format!("{base}/trace.csv"), csv),
+        (format!("{base}/trace.mcap"), mcap),
+    ]
 }
 
 /// The vessel of run `r` of an uncertainty plan: the nominal data set with the sampled values,
@@ -300,17 +328,18 @@ fn sample_vessel(nominal: &Vessel, u: &UncertaintyPlan, r: usize) -> Result<Vess
 
 /// Runs every sampled vessel of `case` ([`UncertaintyPlan::runs`]) on `threads` threads and
 /// returns their results in run order; the first `u.traces` samples write their traces to
-/// `cases/<id>/samples/<i>/`.
+/// `cases/<id>/samples/<i>/` (the files written, with their sums, come second).
 fn run_samples(
     campaign: &Campaign,
     case: &Case,
     u: &UncertaintyPlan,
     out: &Path,
     threads: usize,
-) -> Vec<SampleResult> {
+) -> (Vec<SampleResult>, Vec<(String, FileSum)>) {
     let runs = u.runs();
     let next = AtomicUsize::new(0);
-    let slots: Vec<Mutex<Option<SampleResult>>> = (0..runs).map(|_| Mutex::new(None)).collect();
+    type Slot = Mutex<Option<(SampleResult, Option<[FileSum; 2]>)>>;
+    let slots: Vec<Slot> = (0..runs).map(|_| Mutex::new(None)).collect();
     let work = || {
         loop {
             let r = next.fetch_add(1, Ordering::SeqCst);
@@ -328,14 +357,25 @@ fn run_samples(
         }
     };
     on_threads(threads.clamp(1, runs.max(1)), &work);
-    slots
+    let mut files = Vec::new();
+    let results = slots
         .into_iter()
-        .map(|s| {
-            s.into_inner()
+        .enumerate()
+        .map(|(r, s)| {
+            let (result, sums) = s
+                .into_inner()
                 .unwrap_or_else(|e| e.into_inner())
-                .unwrap_or_else(|| failed_sample(campaign, case, Vec::new(), "not run".into()))
+                .unwrap_or_else(|| {
+                    let failed = failed_sample(campaign, case, Vec::new(), "not run".into());
+                    (failed, None)
+                });
+            if let Some(sums) = sums {
+                files.extend(names_of(&format!("cases/{}/samples/{r}", case.id), sums));
+            }
+            result
         })
-        .collect()
+        .collect();
+    (results, files)
 }
 
 /// A sampled run that gave no trajectory: every criterion not reached.
@@ -351,19 +391,19 @@ fn failed_sample(campaign: &Campaign, case: &Case, values: Vec<f64>, why: String
 
 /// Run `r` of the uncertainty plan on `case`: its vessel trimmed on its own, the autopilot of
 /// the nominal vessel, judged like the case; metrics and verdicts only (the trajectory is
-/// dropped, or written to `trace_dir`).
+/// dropped, or written to `trace_dir`, whose files' sums come second).
 fn run_sample(
     campaign: &Campaign,
     case: &Case,
     u: &UncertaintyPlan,
     r: usize,
     trace_dir: Option<&Path>,
-) -> SampleResult {
+) -> (SampleResult, Option<[FileSum; 2]>) {
     let nominal = &campaign.vessel.vessel;
     let values = u.run_point(r);
     let vessel = match sample_vessel(nominal, u, r) {
         Ok(v) => v,
-        Err(e) => return failed_sample(campaign, case, values, e),
+        Err(e) => return (failed_sample(campaign, case, values, e), None),
     };
     let prepared = match case
         .spec
@@ -371,7 +411,8 @@ fn run_sample(
     {
         Ok(p) => p,
         Err(e) => {
-            return failed_sample(campaign, case, values, format!("cannot be prepared: {e}"));
+            let why = format!("cannot be prepared: {e}");
+            return (failed_sample(campaign, case, values, why), None);
         }
     };
     let mut samples: Vec<Sample> =
@@ -385,17 +426,20 @@ fn run_sample(
         casualty_limits(&mut verdicts, outcome);
     }
     let mut failure = errored.then(|| CaseOutcome::from(outcome.clone()).describe());
-    if let Some(dir) = trace_dir
-        && let Err(e) = write_traces(dir, &samples, &ran.summary.channels)
-    {
-        failure = Some(e.to_string());
+    let mut sums = None;
+    if let Some(dir) = trace_dir {
+        match write_traces(dir, &samples, &ran.summary.channels) {
+            Ok(s) => sums = Some(s),
+            Err(e) => failure = Some(e.to_string()),
+        }
     }
-    SampleResult {
+    let result = SampleResult {
         values,
         metrics: verdicts.iter().map(|v| v.value).collect(),
         statuses: verdicts.iter().map(|v| v.status).collect(),
         failure,
-    }
+    };
+    (result, sums)
 }
 
 /// The run settings of `case` as results.json records them.
@@ -427,8 +471,12 @@ fn keeps_trace(mode: TraceMode, result: &CaseRecord) -> bool {
 }
 
 /// Writes `trace.csv` and `trace.mcap` of `samples`, whose extra channels are named `channels`,
-/// into the case folder `dir`.
-fn write_traces(dir: &Path, samples: &[Sample], channels: &[String]) -> Result<(), OutputError> {
+/// into the case folder `dir`; their sizes and checksums, computed from the bytes in memory.
+fn write_traces(
+    dir: &Path,
+    samples: &[Sample],
+    channels: &[String],
+) -> Result<[FileSum; 2], OutputError> {
     std::fs::create_dir_all(dir).map_err(|source| OutputError::Io {
         path: dir.to_path_buf(),
         action: "create the case folder".into(),
@@ -440,8 +488,7 @@ fn write_traces(dir: &Path, samples: &[Sample], channels: &[String]) -> Result<(
         csv.write_sample(s)?;
         mcap.write_sample(s)?;
     }
-    csv.commit()?;
-    mcap.commit()
+    Ok([csv.commit_summed()?, mcap.commit_summed()?])
 }
 
 /// Removes the traces an earlier run left in the case folder `dir`, so that a case without a

@@ -2,21 +2,28 @@
 //! parallel, judge the requirements, write results.json, timings.json, junit.xml and the case
 //! folders, and print a summary.
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::CommandError;
+use sha2::{Digest, Sha256};
+
+use super::{CommandError, outdir};
 use crate::campaign::envelope;
 use crate::campaign::envelope::file::{EnvelopeFile, SpeedEnvelope};
 use crate::campaign::envelope::run::{SearchRef, run_searches, searches};
-use crate::campaign::files::{CaseFiles, RunFiles, write_all};
+use crate::campaign::files::{CaseFiles, RunFiles};
 use crate::campaign::plan::{Campaign, Case, DEFAULT_MAX_CASES, PlanLimits, load_campaign_within};
 use crate::campaign::record::{CaseRecord, Totals, people};
-use crate::campaign::results::{Results, Timings};
+use crate::campaign::results::{CaseTiming, Results, Timings};
 use crate::campaign::runner::{CaseResult, run_cases_in_order};
 use crate::campaign::spec::TraceMode;
-use crate::output::OutputError;
+use crate::output::manifest::{
+    CASE_FORMAT, CaseManifest, InputFile, MANIFEST, ManifestFile, RUN_FORMAT, RunManifest,
+    Selection, case_manifest_path,
+};
+use crate::output::{OutputError, write_json_atomic};
 
 /// Options of `subsim run`.
 #[derive(Debug, Clone)]
@@ -42,6 +49,9 @@ pub struct RunOptions {
     pub max_cases: Option<u64>,
     /// Wall-clock limit of each case [s] (none by default; not deterministic when it fires).
     pub case_timeout_s: Option<f64>,
+    /// Continue the run in `out` (same campaign, inputs and selection): run only the cases
+    /// without a complete case manifest.
+    pub resume: bool,
 }
 
 /// What `subsim run` returns: the exit code and the printed summary.
@@ -89,23 +99,8 @@ pub fn matches(pattern: &str, id: &str) -> bool {
     p[pi..].iter().all(|&c| c == '*')
 }
 
-/// Parses `K/N`.
-pub fn parse_shard(s: &str) -> Result<(usize, usize), CommandError> {
-    let bad = || {
-        CommandError::Input(format!(
-            "--shard {s}: expected K/N with 0 <= K < N, e.g. 0/4"
-        ))
-    };
-    let (k, n) = s.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (
-        k.trim().parse().map_err(|_| bad())?,
-        n.trim().parse().map_err(|_| bad())?,
-    );
-    if n == 0 || k >= n {
-        return Err(bad());
-    }
-    Ok((k, n))
-}
+pub use super::merge::merge;
+pub use super::shard::parse_shard;
 
 /// The cases selected by filter and shard, in campaign order.
 pub fn select<'c>(
@@ -200,13 +195,29 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         }
         return Ok(RunReport { exit_code: 0, out });
     }
-    std::fs::create_dir_all(&out).map_err(|source| {
-        CommandError::Output(OutputError::Io {
-            path: out.clone(),
-            action: "create the output folder".into(),
-            source,
-        })
-    })?;
+    let shard_text = shard.map(|(k, n)| format!("{k}/{n}"));
+    let manifest = run_manifest(
+        &campaign,
+        opts.filter.clone(),
+        shard_text.clone(),
+        cases.len(),
+    );
+    let resuming = outdir::take(&out, &manifest, opts.resume, "run")?;
+    // With --resume, the complete cases are taken from their manifests; the others run.
+    let (mut reused, todo) = if resuming {
+        resumable(&out, &cases)?
+    } else {
+        (BTreeMap::new(), cases.clone())
+    };
+    if resuming {
+        eprintln!(
+            "resume: {} of {} case(s) complete in {}; running {}",
+            reused.len(),
+            cases.len(),
+            out.display(),
+            todo.len()
+        );
+    }
     let jobs = threads(opts.jobs);
     let terminal = std::io::stderr().is_terminal();
     let progress = |k: usize, n: usize, r: &CaseResult| {
@@ -230,26 +241,37 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     // The cases' records, test cases and timings stream to spill files in the output folder
     // as the cases finish (in case order); only the totals stay in memory.
     let mut files = RunFiles::new(&out, &campaign.name, &manoeuvre_names(&campaign))?;
-    let mut failed: Option<OutputError> = None;
+    let mut failed: Option<CommandError> = None;
+    let finish_case = |r: CaseResult| -> Result<(usize, CaseFiles), CommandError> {
+        if let Some(why) = &r.output_failure {
+            return Err(CommandError::OutputFailed(why.clone()));
+        }
+        let parts = CaseFiles::of(&r)?;
+        write_case_manifest(&out, &r)?;
+        Ok((r.record.index, parts))
+    };
     run_cases_in_order(
         &campaign,
-        &cases,
+        &todo,
         &out,
         jobs,
         &progress,
-        &|r| CaseFiles::of(&r),
+        &finish_case,
         &mut |c| {
             if failed.is_none()
-                && let Err(e) = c.and_then(|c| files.push(&c))
+                && let Err(e) = c.and_then(|(index, parts)| {
+                    push_reused(&mut files, &mut reused, Some(index))?;
+                    Ok(files.push(&parts)?)
+                })
             {
                 failed = Some(e);
             }
         },
     );
     if let Some(e) = failed {
-        return Err(e.into());
+        return Err(e);
     }
-    let shard_text = shard.map(|(k, n)| format!("{k}/{n}"));
+    push_reused(&mut files, &mut reused, None)?;
     // The envelope searches, after the cases, on the same threads.
     let envelope = if campaign.envelopes.is_empty() {
         remove_stale_envelope(&out)?;
@@ -264,7 +286,9 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         Some(file)
     };
     let totals = files.totals();
-    files.write_results(&Results::head(&campaign, shard_text, totals))?;
+    // results.json is complete under its temporary name; it takes its name last, once every
+    // other output of the run is written.
+    let results = files.write_results(&Results::head(&campaign, shard_text, totals))?;
     let mut timings = Timings {
         wall_s: t0.elapsed().as_secs_f64(),
         jobs,
@@ -278,12 +302,14 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     }
     // The report needs the output folder only: the plan is not kept beside it.
     drop(cases);
+    drop(todo);
     drop(chosen);
     drop(all_searches);
     drop(campaign);
     // Report (src/report): rendered from the files just written, not from `results`.
     let report_opts = crate::report::ReportOptions {
         baseline: opts.baseline.clone(),
+        results_file: Some(results.path().to_path_buf()),
         ..Default::default()
     };
     let t_report = Instant::now();
@@ -292,6 +318,8 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     timings.report_s = t_report.elapsed().as_secs_f64();
     timings.wall_s = t0.elapsed().as_secs_f64();
     files.write_timings(&timings)?;
+    drop(files);
+    results.commit()?;
     for n in &rendered.notes {
         eprintln!("note: {n}");
     }
@@ -300,6 +328,164 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         exit_code: totals.exit_code(),
         out,
     })
+}
+
+/// A case taken from its manifest by `--resume`: its parts of the run's files and its timing.
+type Reused = (CaseFiles, Option<CaseTiming>);
+
+/// With `--resume`: the complete cases of `cases` in `out` (by index) and the cases to run
+/// again, whose folders are removed; case folders of no selected case go too.
+fn resumable<'c>(
+    out: &Path,
+    cases: &[&'c Case],
+) -> Result<(BTreeMap<usize, Reused>, Vec<&'c Case>), CommandError> {
+    let ids: BTreeSet<&str> = cases.iter().map(|c| c.id.as_str()).collect();
+    if let Ok(list) = std::fs::read_dir(out.join("cases")) {
+        for e in list.flatten() {
+            if !ids.contains(e.file_name().to_string_lossy().as_ref()) {
+                outdir::remove(&e.path())?;
+            }
+        }
+    }
+    let mut reused = BTreeMap::new();
+    let mut todo = Vec::new();
+    for c in cases {
+        let taken = outdir::complete_case(out, c.index, &c.id).and_then(|m| {
+            let record: CaseRecord = serde_json::from_value(m.record)
+                .map_err(|e| format!("the record in its manifest: {e}"))?;
+            let timing = m.timing.and_then(|t| serde_json::from_value(t).ok());
+            let parts = CaseFiles::of_record(&record).map_err(|e| e.to_string())?;
+            Ok((parts, timing))
+        });
+        match taken {
+            Ok(r) => {
+                reused.insert(c.index, r);
+            }
+            Err(why) => {
+                if out.join("cases").join(&c.id).exists() {
+                    eprintln!("resume: case {} runs again: {why}", c.id);
+                }
+                outdir::remove(&out.join("cases").join(&c.id))?;
+                todo.push(*c);
+            }
+        }
+    }
+    Ok((reused, todo))
+}
+
+/// Adds the reused cases before case index `before` (all with `None`) to the run's files.
+fn push_reused(
+    files: &mut RunFiles,
+    reused: &mut BTreeMap<usize, Reused>,
+    before: Option<usize>,
+) -> Result<(), CommandError> {
+    while let Some(entry) = reused.first_entry() {
+        if before.is_some_and(|b| *entry.key() >= b) {
+            break;
+        }
+        let (parts, timing) = entry.remove();
+        files.push(&parts)?;
+        if let Some(t) = &timing {
+            files.push_timing(t)?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes `cases/<id>/manifest.json` of a finished case: the files it wrote with their sizes
+/// and checksums (computed as they were written), its record and its timing.
+fn write_case_manifest(out: &Path, r: &CaseResult) -> Result<(), CommandError> {
+    let json = |e| {
+        CommandError::Output(OutputError::Json {
+            path: PathBuf::from(MANIFEST),
+            source: e,
+        })
+    };
+    let timing = CaseTiming {
+        id: r.record.id.clone(),
+        wall_s: r.wall_s,
+        simulate_s: r.stages.simulate_s,
+        metrics_s: r.stages.metrics_s,
+        write_s: r.stages.write_s,
+    };
+    let m = CaseManifest {
+        format: CASE_FORMAT.into(),
+        index: r.record.index,
+        id: r.record.id.clone(),
+        files: r
+            .files
+            .iter()
+            .map(|(path, sum)| ManifestFile::new(path, *sum))
+            .collect(),
+        record: serde_json::to_value(&r.record).map_err(json)?,
+        timing: Some(serde_json::to_value(&timing).map_err(json)?),
+    };
+    let path = case_manifest_path(out, &r.record.id);
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| OutputError::io(dir, "create the case folder", e))?;
+    }
+    write_json_atomic(&path, &m)?;
+    Ok(())
+}
+
+/// The run manifest of a run of `cases` cases of `campaign` (its input files hashed).
+fn run_manifest(
+    campaign: &Campaign,
+    filter: Option<String>,
+    shard: Option<String>,
+    cases: usize,
+) -> RunManifest {
+    let mut inputs = vec![
+        InputFile {
+            role: "campaign".into(),
+            file: campaign.file.display().to_string(),
+            sha256: campaign.sha256.clone(),
+        },
+        InputFile {
+            role: "vessel".into(),
+            file: campaign.vessel_file.display().to_string(),
+            sha256: campaign.vessel.sha256.clone(),
+        },
+    ];
+    let references: BTreeSet<&str> = campaign
+        .manoeuvres
+        .iter()
+        .filter_map(|m| m.reference.as_ref().map(|r| r.file.as_str()))
+        .collect();
+    for file in references {
+        let sha256 = std::fs::read(file)
+            .map(|bytes| hex(&Sha256::digest(&bytes)))
+            .unwrap_or_else(|e| format!("unreadable: {e}"));
+        inputs.push(InputFile {
+            role: "reference".into(),
+            file: file.to_string(),
+            sha256,
+        });
+    }
+    RunManifest {
+        format: RUN_FORMAT.into(),
+        subsim_version: env!("CARGO_PKG_VERSION").into(),
+        campaign: campaign.name.clone(),
+        campaign_file: campaign.file.display().to_string(),
+        inputs,
+        selection: Selection {
+            filter,
+            shard,
+            traces: match campaign.traces {
+                TraceMode::All => "all",
+                TraceMode::Failed => "failed",
+                TraceMode::None => "none",
+            }
+            .into(),
+            sample: campaign.sample,
+        },
+        cases,
+    }
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// `--sample K` needs every selected case to have an uncertainty design with more than K
@@ -392,7 +578,7 @@ pub fn select_searches<'c>(
 
 /// Removes an envelope.json an earlier run left, so that the report never shows an envelope
 /// the campaign no longer has.
-fn remove_stale_envelope(out: &Path) -> Result<(), OutputError> {
+pub(super) fn remove_stale_envelope(out: &Path) -> Result<(), OutputError> {
     let path = out.join(envelope::file::FILE);
     match std::fs::remove_file(&path) {
         Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(OutputError::io(
@@ -436,32 +622,6 @@ fn print_envelope(file: &EnvelopeFile, out: &Path) {
     );
 }
 
-/// Merges the shards' envelope.json into `out` (nothing when no shard has one).
-fn merge_envelopes(out: &Path, shards: &[PathBuf]) -> Result<(), CommandError> {
-    let mut parts = Vec::new();
-    for dir in shards {
-        match EnvelopeFile::read(dir) {
-            Ok(Some(f)) => parts.push(f),
-            Ok(None) => {}
-            Err(e) => return Err(CommandError::Input(e.to_string())),
-        }
-    }
-    if parts.is_empty() {
-        return remove_stale_envelope(out).map_err(CommandError::Output);
-    }
-    if parts.len() != shards.len() {
-        return Err(CommandError::Input(format!(
-            "merge: {} of {} shard folders have no {}",
-            shards.len() - parts.len(),
-            shards.len(),
-            envelope::file::FILE
-        )));
-    }
-    let merged = envelope::file::merge(parts).map_err(|e| CommandError::Input(e.to_string()))?;
-    merged.write(out)?;
-    Ok(())
-}
-
 /// The manoeuvre names in campaign order (the suites of junit.xml).
 fn manoeuvre_names(campaign: &Campaign) -> Vec<String> {
     campaign.manoeuvres.iter().map(|m| m.name.clone()).collect()
@@ -487,154 +647,6 @@ fn print_summary(
     );
     eprintln!("+-------+------+------+--------+-----------+");
     eprintln!("results: {}", out.join("results.json").display());
-    Ok(())
-}
-
-/// Runs `subsim merge --out DIR SHARD_DIR...`.
-pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
-    if shards.is_empty() {
-        return Err(CommandError::Input(
-            "merge: give at least one shard folder".into(),
-        ));
-    }
-    let mut merged: Option<Results> = None;
-    let mut timings = Timings::default();
-    let out_abs = std::fs::canonicalize(out).ok();
-    for dir in shards {
-        if out_abs.is_some() && std::fs::canonicalize(dir).ok() == out_abs {
-            return Err(CommandError::Input(format!(
-                "merge: --out {} is one of the shard folders",
-                out.display()
-            )));
-        }
-        let r = Results::read(&dir.join("results.json"))
-            .map_err(|e| CommandError::Input(e.to_string()))?;
-        if let Some(m) = &merged
-            && (m.campaign_sha256 != r.campaign_sha256
-                || m.vessel_sha256 != r.vessel_sha256
-                || m.subsim_version != r.subsim_version)
-        {
-            return Err(CommandError::Input(format!(
-                "{}: this shard ran another campaign, vessel or subsim version",
-                dir.display()
-            )));
-        }
-        let t: Timings = std::fs::read_to_string(dir.join("timings.json"))
-            .ok()
-            .and_then(|s| serde_json::from_str(&s).ok())
-            .unwrap_or_default();
-        timings.wall_s = timings.wall_s.max(t.wall_s);
-        timings.jobs += t.jobs;
-        timings.cases.extend(t.cases);
-        copy_cases(&dir.join("cases"), &out.join("cases"))?;
-        copy_files(
-            &dir.join(crate::campaign::uncertainty::record::FOLDER),
-            &out.join(crate::campaign::uncertainty::record::FOLDER),
-        )?;
-        match &mut merged {
-            None => merged = Some(r),
-            Some(m) => m.cases.extend(r.cases),
-        }
-    }
-    let Some(mut m) = merged else {
-        return Err(CommandError::Input(
-            "merge: give at least one shard folder".into(),
-        ));
-    };
-    m.cases.sort_by_key(|c: &CaseRecord| c.index);
-    // Exactly the cases 0..total_cases, each once: a missing or doubled shard is an error, not a
-    // silently smaller campaign.
-    let indices: Vec<usize> = m.cases.iter().map(|c| c.index).collect();
-    let expected: Vec<usize> = (0..m.total_cases).collect();
-    if indices != expected {
-        let missing: Vec<usize> = expected
-            .iter()
-            .filter(|i| !indices.contains(i))
-            .copied()
-            .collect();
-        return Err(CommandError::Input(format!(
-            "merge: the shards hold {} case(s) for a campaign of {}{}{}",
-            indices.len(),
-            m.total_cases,
-            if missing.is_empty() {
-                String::new()
-            } else {
-                format!("; missing case indices {missing:?}")
-            },
-            if indices.windows(2).any(|w| w[0] == w[1]) {
-                "; some cases appear twice"
-            } else {
-                ""
-            }
-        )));
-    }
-    m.shard = None;
-    m.retotal();
-    std::fs::create_dir_all(out).map_err(|source| {
-        CommandError::Output(OutputError::Io {
-            path: out.to_path_buf(),
-            action: "create the output folder".into(),
-            source,
-        })
-    })?;
-    write_all(out, &m, &timings)?;
-    merge_envelopes(out, shards)?;
-    eprintln!(
-        "merged {} shard(s): {} of {} cases -> {}",
-        shards.len(),
-        m.cases.len(),
-        m.total_cases,
-        out.display()
-    );
-    Ok(m.totals.exit_code())
-}
-
-/// Copies the files of folder `from` (if it exists) into `to`.
-fn copy_files(from: &Path, to: &Path) -> Result<(), CommandError> {
-    let Ok(entries) = std::fs::read_dir(from) else {
-        return Ok(());
-    };
-    let io = |path: &Path, source| {
-        CommandError::Output(OutputError::Io {
-            path: path.to_path_buf(),
-            action: "cannot copy".into(),
-            source,
-        })
-    };
-    std::fs::create_dir_all(to).map_err(|s| io(to, s))?;
-    for e in entries {
-        let e = e.map_err(|s| io(from, s))?;
-        std::fs::copy(e.path(), to.join(e.file_name())).map_err(|s| io(&e.path(), s))?;
-    }
-    Ok(())
-}
-
-fn copy_cases(from: &Path, to: &Path) -> Result<(), CommandError> {
-    let Ok(entries) = std::fs::read_dir(from) else {
-        return Ok(());
-    };
-    let io = |path: &Path, source| {
-        CommandError::Output(OutputError::Io {
-            path: path.to_path_buf(),
-            action: "copy".into(),
-            source,
-        })
-    };
-    for e in entries {
-        let e = e.map_err(|s| io(from, s))?;
-        let target = to.join(e.file_name());
-        std::fs::create_dir_all(&target).map_err(|s| io(&target, s))?;
-        for f in std::fs::read_dir(e.path()).map_err(|s| io(&e.path(), s))? {
-            let f = f.map_err(|s| io(&e.path(), s))?;
-            if f.path().is_dir() {
-                // the kept traces of an uncertainty case's samples: samples/<i>/
-                copy_cases(&f.path(), &target.join(f.file_name()))?;
-            } else {
-                std::fs::copy(f.path(), target.join(f.file_name()))
-                    .map_err(|s| io(&f.path(), s))?;
-            }
-        }
-    }
     Ok(())
 }
 

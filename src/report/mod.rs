@@ -83,6 +83,9 @@ pub struct ReportOptions {
     pub date: Option<String>,
     /// Representative cases whose traces are overlaid per manoeuvre.
     pub max_traces: usize,
+    /// The results file to render, when not `DIR/results.json` (a run renders its report from
+    /// results.json before giving it its name).
+    pub results_file: Option<PathBuf>,
 }
 
 impl Default for ReportOptions {
@@ -91,6 +94,7 @@ impl Default for ReportOptions {
             baseline: None,
             date: None,
             max_traces: 4,
+            results_file: None,
         }
     }
 }
@@ -131,15 +135,19 @@ pub fn render_report(
     out: &mut dyn Write,
     path: &Path,
 ) -> Result<Rendered, ReportError> {
+    let results = opts
+        .results_file
+        .clone()
+        .unwrap_or_else(|| results_file(dir));
     // The design iteration compares whole records: with a baseline, both runs are read.
     let baseline = match &opts.baseline {
-        Some(old) => Some((old.as_path(), read_results(old)?, read_results(dir)?)),
+        Some(old) => Some((old.as_path(), read_results(old)?, read_results(&results)?)),
         None => None,
     };
     let date = opts.date.clone().unwrap_or_else(report_date);
     let (report, cases) = model::build(
         dir,
-        &results_file(dir),
+        &results,
         baseline.as_ref().map(|(p, old, new)| (*p, old, new)),
         &date,
         opts.max_traces,

@@ -320,7 +320,7 @@ pub fn write_csv(
     plan: &UncertaintyPlan,
     requirements: &[Requirement],
     runs: &[SampleResult],
-) -> Result<(), OutputError> {
+) -> Result<crate::output::FileSum, OutputError> {
     let dir = out.join(FOLDER);
     std::fs::create_dir_all(&dir)
         .map_err(|e| OutputError::io(&dir, "create the uncertainty folder", e))?;
@@ -349,7 +349,7 @@ pub fn write_csv(
         );
         writeln!(f, "{}", row.join(",")).map_err(io)?;
     }
-    f.commit()
+    f.commit_summed()
 }
 
 #[cfg(test)]
