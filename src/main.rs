@@ -215,7 +215,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench(a),
         Command::Linearise(a) => linearise(a),
         Command::Run(a) => run(a),
-        Command::Merge(a) => subsim::commands::run::merge(&a.out, &a.shards),
+        Command::Merge(a) => subsim::commands::merge::merge(&a.out, &a.shards),
         Command::Report(a) => report(a),
         Command::Schema => {
             println!("{:#}", subsim::campaign::schema::campaign_schema());

@@ -216,6 +216,12 @@ fn a_rerun_clears_stale_case_folders_and_debris_and_refuses_a_foreign_folder() {
             "timings.json"
         ]
     );
+    // The folder cannot be its own baseline: the run empties it first.
+    let o = run(&c, &out, &["--baseline", out.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("the run's own output folder"), "{e}");
+    assert!(out.join("results.json").exists(), "nothing is touched");
     // What a killed process leaves, and a file of the user's.
     std::fs::write(out.join("junit.xml.tmp-999999-0"), b"half").unwrap();
     std::fs::write(out.join(".results.json.spill-999999-1"), b"half").unwrap();

@@ -201,7 +201,9 @@ pub struct Totals {
 
 impl Totals {
     /// The campaign's exit code: 3 if a case errored, else 1 if a required criterion failed,
-    /// else 0 (2, bad input, is decided before any case runs).
+    /// else 0. The two codes that outrank these are decided by the command: 2, bad input,
+    /// before any case runs, and 4, an output that could not be written (precedence
+    /// 2 > 4 > 3 > 1 > 0).
     pub fn exit_code(&self) -> u8 {
         if self.errors > 0 {
             3

@@ -10,7 +10,6 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use super::run::remove_stale_envelope;
 use super::{CommandError, outdir};
 use crate::campaign::envelope;
 use crate::campaign::envelope::file::EnvelopeFile;
@@ -263,7 +262,7 @@ fn merge_envelopes(out: &Path, shards: &[PathBuf]) -> Result<(), CommandError> {
         }
     }
     if parts.is_empty() {
-        return remove_stale_envelope(out).map_err(CommandError::Output);
+        return outdir::remove_stale_envelope(out).map_err(CommandError::Output);
     }
     if parts.len() != shards.len() {
         return Err(CommandError::Input(format!(

@@ -146,6 +146,20 @@ pub fn take(
     Ok(resuming)
 }
 
+/// Removes an envelope.json an earlier run left, so that the report never shows an envelope
+/// the campaign no longer has.
+pub fn remove_stale_envelope(out: &Path) -> Result<(), OutputError> {
+    let path = out.join(crate::campaign::envelope::file::FILE);
+    match std::fs::remove_file(&path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(OutputError::io(
+            &path,
+            "remove the previous run's envelope",
+            e,
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// What differs between two run manifests, in words.
 fn difference(old: &RunManifest, new: &RunManifest) -> String {
     if old.subsim_version != new.subsim_version {

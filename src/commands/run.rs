@@ -1,6 +1,8 @@
-//! `subsim run CAMPAIGN.yaml` and `subsim merge`: validate the whole campaign, run its cases in
-//! parallel, judge the requirements, write results.json, timings.json, junit.xml and the case
-//! folders, and print a summary.
+//! `subsim run CAMPAIGN.yaml`: validate the whole campaign, take the output folder
+//! ([`super::outdir`]), run its cases in parallel (with `--resume`, only those not complete),
+//! judge the requirements, write the case folders with their manifests, junit.xml,
+//! timings.json, report.html and, last, results.json, and print a summary. `subsim merge` is
+//! in [`super::merge`].
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::{IsTerminal, Write};
@@ -99,7 +101,6 @@ pub fn matches(pattern: &str, id: &str) -> bool {
     p[pi..].iter().all(|&c| c == '*')
 }
 
-pub use super::merge::merge;
 pub use super::shard::parse_shard;
 
 /// The cases selected by filter and shard, in campaign order.
@@ -202,6 +203,15 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         shard_text.clone(),
         cases.len(),
     );
+    if let Some(old) = &opts.baseline
+        && std::fs::canonicalize(old).ok() == std::fs::canonicalize(&out).ok()
+    {
+        return Err(CommandError::Input(format!(
+            "--baseline {}: the run's own output folder, which the run empties first; copy it \
+             elsewhere and give that",
+            old.display()
+        )));
+    }
     let resuming = outdir::take(&out, &manifest, opts.resume, "run")?;
     // With --resume, the complete cases are taken from their manifests; the others run.
     let (mut reused, todo) = if resuming {
@@ -274,7 +284,7 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     push_reused(&mut files, &mut reused, None)?;
     // The envelope searches, after the cases, on the same threads.
     let envelope = if campaign.envelopes.is_empty() {
-        remove_stale_envelope(&out)?;
+        outdir::remove_stale_envelope(&out)?;
         None
     } else {
         let progress = |k: usize, n: usize, s: &SearchRef, e: &SpeedEnvelope| {
@@ -574,20 +584,6 @@ pub fn select_searches<'c>(
         .filter(|s| shard.is_none_or(|(k, n)| s.index % n == k))
         .copied()
         .collect()
-}
-
-/// Removes an envelope.json an earlier run left, so that the report never shows an envelope
-/// the campaign no longer has.
-pub(super) fn remove_stale_envelope(out: &Path) -> Result<(), OutputError> {
-    let path = out.join(envelope::file::FILE);
-    match std::fs::remove_file(&path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(OutputError::io(
-            &path,
-            "remove the previous run's envelope",
-            e,
-        )),
-        _ => Ok(()),
-    }
 }
 
 /// One line per speed: the safe bands, the boundaries, and the runs against the grid.
