@@ -519,3 +519,69 @@ fn resume_after_a_kill_gives_the_results_of_an_uninterrupted_run() {
             .any(|f| f.contains(".tmp-") || f.contains(".spill-"))
     );
 }
+
+const SAMPLED: &str = r#"uncertainty:
+  samples: 3
+  traces: 2
+  coefficients:
+    cross_flow.Cd: {rel_sd: 0.2}
+manoeuvres:
+  - name: turn
+    kind: turning_circle
+    with: {speed_kn: 6, rudder_deg: -20, duration_s: 60}
+    requirements:
+      - {id: REQ-1, metric: advance_m, limit: "<= 2000 m"}
+"#;
+
+#[test]
+fn an_uncertainty_case_lists_its_sample_files_and_resumes_from_them() {
+    let dir = tempdir("outputs-sampled");
+    let c = campaign(&dir, SAMPLED);
+    let out = dir.join("out");
+    let o = run(&c, &out, &["--traces", "none"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let results = read(&out.join("results.json"));
+    let id = json(&out.join("results.json"))["cases"][0]["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let cm = json(&out.join("cases").join(&id).join("manifest.json"));
+    let paths: Vec<&str> = cm["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["path"].as_str().unwrap())
+        .collect();
+    let csv = format!("uncertainty/{id}.csv");
+    let sample1 = format!("cases/{id}/samples/1/trace.mcap");
+    assert!(
+        paths.contains(&csv.as_str()) && paths.contains(&sample1.as_str()),
+        "{paths:?}"
+    );
+    // A damaged sample trace makes the case run again, with the same results.
+    std::fs::write(out.join(&sample1), b"damaged").unwrap();
+    let o = run(&c, &out, &["--traces", "none", "--resume"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{e}");
+    assert!(e.contains("resume: 0 of 1 case(s) complete"), "{e}");
+    assert_eq!(read(&out.join("results.json")), results);
+}
+
+#[cfg(unix)]
+#[test]
+fn a_sample_trace_that_cannot_be_written_exits_4() {
+    let dir = tempdir("outputs-sampled-full");
+    let c = campaign(&dir, SAMPLED);
+    let whole = dir.join("whole");
+    assert_eq!(
+        run(&c, &whole, &["--traces", "none"]).status.code(),
+        Some(0)
+    );
+    let results = std::fs::metadata(whole.join("results.json")).unwrap().len();
+    let out = dir.join("out");
+    let o = run_with_file_limit(results / 1024 + 2, &c, &out, &["--traces", "none"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(4), "{e}");
+    assert!(e.contains("samples") && e.contains("File too large"), "{e}");
+    assert!(!out.join("results.json").exists());
+}

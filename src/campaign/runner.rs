@@ -253,11 +253,14 @@ pub fn run_case_with(
     }
     stages.metrics_s = t_metrics.elapsed().as_secs_f64();
     let mut sample_error = None;
+    let mut sample_trace_failure = None;
     let mut files = Vec::new();
     if let (Some(out), Some(u), None) = (out, &plan.uncertainty, campaign.sample) {
         let t_samples = Instant::now();
-        let (runs, sample_files) = run_samples(campaign, case, u, out, sample_threads);
+        let (runs, sample_files, trace_failure) =
+            run_samples(campaign, case, u, out, sample_threads);
         files = sample_files;
+        sample_trace_failure = trace_failure;
         let requirements = &plan.requirements;
         let summary = summarise(u, requirements, &result.verdicts, &runs);
         apply_targets(&mut result.verdicts, &summary);
@@ -283,7 +286,7 @@ pub fn run_case_with(
         }
         Some(dir) => remove_stale_traces(dir),
     };
-    let mut output_failure = None;
+    let mut output_failure = sample_trace_failure;
     if let Err(e) = written {
         output_failure = Some(e.to_string());
         // A case whose trace cannot be written is an error, judged as one.
@@ -328,17 +331,18 @@ fn sample_vessel(nominal: &Vessel, u: &UncertaintyPlan, r: usize) -> Result<Vess
 
 /// Runs every sampled vessel of `case` ([`UncertaintyPlan::runs`]) on `threads` threads and
 /// returns their results in run order; the first `u.traces` samples write their traces to
-/// `cases/<id>/samples/<i>/` (the files written, with their sums, come second).
+/// `cases/<id>/samples/<i>/` (the files written, with their sums, come second; the first trace
+/// that could not be written, third).
 fn run_samples(
     campaign: &Campaign,
     case: &Case,
     u: &UncertaintyPlan,
     out: &Path,
     threads: usize,
-) -> (Vec<SampleResult>, Vec<(String, FileSum)>) {
+) -> (Vec<SampleResult>, Vec<(String, FileSum)>, Option<String>) {
     let runs = u.runs();
     let next = AtomicUsize::new(0);
-    type Slot = Mutex<Option<(SampleResult, Option<[FileSum; 2]>)>>;
+    type Slot = Mutex<Option<(SampleResult, Option<Result<[FileSum; 2], String>>)>>;
     let slots: Vec<Slot> = (0..runs).map(|_| Mutex::new(None)).collect();
     let work = || {
         loop {
@@ -358,6 +362,7 @@ fn run_samples(
     };
     on_threads(threads.clamp(1, runs.max(1)), &work);
     let mut files = Vec::new();
+    let mut trace_failure = None;
     let results = slots
         .into_iter()
         .enumerate()
@@ -369,13 +374,19 @@ fn run_samples(
                     let failed = failed_sample(campaign, case, Vec::new(), "not run".into());
                     (failed, None)
                 });
-            if let Some(sums) = sums {
-                files.extend(names_of(&format!("cases/{}/samples/{r}", case.id), sums));
+            match sums {
+                Some(Ok(sums)) => {
+                    files.extend(names_of(&format!("cases/{}/samples/{r}", case.id), sums));
+                }
+                Some(Err(e)) => {
+                    trace_failure.get_or_insert(e);
+                }
+                None => {}
             }
             result
         })
         .collect();
-    (results, files)
+    (results, files, trace_failure)
 }
 
 /// A sampled run that gave no trajectory: every criterion not reached.
@@ -398,7 +409,7 @@ fn run_sample(
     u: &UncertaintyPlan,
     r: usize,
     trace_dir: Option<&Path>,
-) -> (SampleResult, Option<[FileSum; 2]>) {
+) -> (SampleResult, Option<Result<[FileSum; 2], String>>) {
     let nominal = &campaign.vessel.vessel;
     let values = u.run_point(r);
     let vessel = match sample_vessel(nominal, u, r) {
@@ -429,8 +440,11 @@ fn run_sample(
     let mut sums = None;
     if let Some(dir) = trace_dir {
         match write_traces(dir, &samples, &ran.summary.channels) {
-            Ok(s) => sums = Some(s),
-            Err(e) => failure = Some(e.to_string()),
+            Ok(s) => sums = Some(Ok(s)),
+            Err(e) => {
+                failure = Some(e.to_string());
+                sums = Some(Err(e.to_string()));
+            }
         }
     }
     let result = SampleResult {
