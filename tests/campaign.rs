@@ -482,9 +482,9 @@ fn a_legacy_comparison_fails_the_campaign_and_localisation_finds_a_planted_facto
 }
 
 #[test]
-fn an_invalid_limit_fails_the_campaign_also_after_a_merge() {
-    // L/V with V = 0 (acceleration from rest) cannot be evaluated: exit 1, in a single run and
-    // in a merged one alike.
+fn an_unevaluable_limit_is_refused_before_running_and_a_merge_matches_a_single_run() {
+    // L/V with V = 0 (acceleration from rest) cannot be evaluated: an input error found at plan
+    // time, at the limit, although the criterion is advisory (exit 2, nothing written).
     let dir = tempdir("invalid-limit");
     let body = r#"manoeuvres:
   - name: acc
@@ -504,9 +504,24 @@ fn an_invalid_limit_fails_the_campaign_also_after_a_merge() {
         "--out",
         single.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    let r = json(&single.join("results.json"));
-    assert_eq!(r["cases"][0]["verdicts"][0]["status"], "invalid_limit");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(
+            "v0.yaml:7:9: manoeuvres[0].requirements[0].limit: limit `<= 2*L/V s` cannot be evaluated for L = 62 m, V = 0 m/s: the bound is inf, not a finite number (case `acc`)"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!single.exists());
+    let c = campaign(&dir, "v0.yaml", &body.replace("2*L/V s", "2*L/(V+1) s"));
+    let o = subsim(&[
+        "run",
+        c.to_str().unwrap(),
+        "--out",
+        single.to_str().unwrap(),
+    ]);
+    assert_ne!(o.status.code(), Some(2), "{}", stderr(&o));
+    let single_code = o.status.code();
     let (s0, s1) = (dir.join("s0"), dir.join("s1"));
     for (k, d) in [("0/2", &s0), ("1/2", &s1)] {
         subsim(&[
@@ -526,7 +541,7 @@ fn an_invalid_limit_fails_the_campaign_also_after_a_merge() {
         s0.to_str().unwrap(),
         s1.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(o.status.code(), single_code, "{}", stderr(&o));
     assert_eq!(
         read(&single.join("results.json")),
         read(&merged.join("results.json"))

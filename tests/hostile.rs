@@ -437,3 +437,58 @@ fn manoeuvre_names_are_valid_path_components() {
     let o = run(&campaign(&dir, "c.yaml", &text), &dir, &["--list"]);
     assert_eq!(code(&o), Some(0), "{}", stderr(&o));
 }
+
+#[test]
+fn limits_that_cannot_be_evaluated_are_refused_before_running_whatever_the_severity() {
+    let dir = tempdir("hostile-unevaluable");
+    for limit in ["<= 1/0 L", "<= 1/(V-V) m", "<= L/(L-62)"] {
+        for severity in ["advisory", "required"] {
+            let file = campaign(
+                &dir,
+                "c.yaml",
+                &one_requirement("tactical_diameter_m", limit, severity),
+            );
+            let o = run(&file, &dir, &[]);
+            let e = stderr(&o);
+            assert_eq!(code(&o), Some(2), "{limit} {severity}: {e}");
+            assert!(
+                e.contains(&format!(
+                    "c.yaml:8:9: manoeuvres[0].requirements[0].limit: limit `{limit}` cannot be evaluated for L = 62 m, V = 4.116 m/s: the bound is inf, not a finite number (case `turn`)"
+                )),
+                "{limit} {severity}: {e}"
+            );
+            assert!(!dir.join("out").exists(), "nothing runs");
+        }
+    }
+}
+
+#[test]
+fn a_metric_the_case_never_computes_is_refused_before_running() {
+    let dir = tempdir("hostile-impossible-metric");
+    let text = "vessel: VESSEL\ndefaults: {duration_s: 20}\nmanoeuvres:\n  - name: zz\n    kind: zigzag\n    with: {plane: horizontal, deflection_deg: 10, switch_deg: 10}\n    sweep: {speed_kn: [4, 8]}\n    requirements:\n      - {id: R1, metric: first_depth_overshoot_m, limit: \"<= 3 m\", severity: advisory}\n";
+    let file = campaign(&dir, "c.yaml", text);
+    let o = run(&file, &dir, &["--list"]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(2), "{e}");
+    assert!(
+        e.contains("c.yaml:9:9: manoeuvres[0].requirements[0].metric: metric `first_depth_overshoot_m` is never computed for this manoeuvre's cases (2 of 2 cases, the first `zz-speed_kn=4`), so the requirement could never be judged"),
+        "{e}"
+    );
+    // The same metric on a vertical zig-zag is computed.
+    let file = campaign(&dir, "c.yaml", &text.replace("horizontal", "vertical"));
+    let o = run(&file, &dir, &["--list"]);
+    assert_eq!(code(&o), Some(0), "{}", stderr(&o));
+    // A closed-loop metric needs the autopilot.
+    let file = campaign(
+        &dir,
+        "c.yaml",
+        &one_requirement("max_depth_error_m", "<= 5 m", "required"),
+    );
+    let o = run(&file, &dir, &["--list"]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(2), "{e}");
+    assert!(
+        e.contains("metric `max_depth_error_m` is never computed"),
+        "{e}"
+    );
+}

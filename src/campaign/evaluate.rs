@@ -31,6 +31,25 @@ pub fn case_metrics(
     family_metrics(length_m, hints, samples, &summary.switches, saturated, None)
 }
 
+/// The names of the metrics a case of the manoeuvre described by `hints` computes (most of
+/// them "not reached" on a short run, none missing): what [`case_metrics`] returns on an empty
+/// run, every family returning all its names when there is no data. A requirement on a metric
+/// outside it could never be judged ([`super::requirement_checks`]).
+pub fn case_metric_names(hints: &MetricHints) -> Vec<String> {
+    let summary = RunSummary {
+        outcome: crate::physics::simulate::Outcome::Completed,
+        counters: Default::default(),
+        switches: Vec::new(),
+        t_end: 0.0,
+        channels: Vec::new(),
+        events: Vec::new(),
+    };
+    case_metrics(1.0, hints, &[], &summary)
+        .names()
+        .map(str::to_string)
+        .collect()
+}
+
 /// The depth rate at which a boat at rest in depth has started to move off it after a failure
 /// [m/s] (the arrest of a casualty is the first sign change of dz0/dt after it): above the
 /// small opposite motion a stern-plane jam starts with (the planes' lift before the pitch

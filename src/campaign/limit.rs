@@ -91,7 +91,9 @@ impl LimitError {
 /// A limit that cannot be evaluated for one case (e.g. `L/V` with V = 0).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "limit `{limit}` cannot be evaluated for L = {length_m} m, V = {approach_speed_mps} m/s: {reason}"
+    "limit `{limit}` cannot be evaluated for L = {} m, V = {} m/s: {reason}",
+    format_number(*length_m),
+    format_number(*approach_speed_mps)
 )]
 pub struct EvalError {
     pub limit: String,

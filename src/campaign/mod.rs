@@ -12,6 +12,8 @@
 //!   `"<= clamp(5 + 0.5*L/V, 10, 20) deg"`): grammar, parser, units, evaluation per case.
 //! - [`requirement`]: a requirement as written ([`requirement::RequirementSpec`]), validated
 //!   ([`requirement::Requirement`]), and its [`requirement::Verdict`] on one case's metric value.
+//! - [`requirement_checks`]: every requirement checked against every case at plan time (its
+//!   limit evaluates, the case computes its metric).
 //! - [`evaluate`]: which metrics a case of each manoeuvre kind gets.
 //! - [`schema`]: the JSON Schema of the format (`subsim schema`).
 
@@ -26,6 +28,7 @@ pub mod plan;
 pub mod record;
 pub mod reference;
 pub mod requirement;
+pub mod requirement_checks;
 pub mod results;
 pub mod runner;
 pub mod schema;

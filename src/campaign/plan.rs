@@ -13,9 +13,10 @@ use sha2::{Digest, Sha256};
 
 pub use super::case::Case;
 use super::envelope::plan::{EnvelopePlan, check_envelope};
-use super::evaluate::metric_names;
+use super::evaluate::{case_metric_names, metric_names};
 use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
+use super::requirement_checks::{RequirementChecks, Written, case_context};
 use super::spec::{
     BudgetSpec, CampaignSpec, DefaultsSpec, EnvelopeSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode,
     UncertaintySpec,
@@ -306,7 +307,9 @@ fn plan(
             );
             continue;
         };
-        let requirements = check_requirements(&mut p, &at, e, kind, &mut requirement_ids);
+        let checked = check_requirements(&mut p, &at, e, kind, &mut requirement_ids);
+        let requirements: Vec<Requirement> = checked.iter().map(|(_, r)| r.clone()).collect();
+        let mut checks = RequirementChecks::new(&checked);
         let reference = e.reference.as_ref().and_then(|r| {
             let known = metric_names(kind);
             match plan_reference(
@@ -367,16 +370,21 @@ fn plan(
             ) else {
                 continue;
             };
-            // Prepared to check it, and dropped: the run prepares it again
-            // (`Campaign::prepared`).
-            if let Some(v) = &vessel
-                && let Err(err) = case.spec.prepare(&v.vessel, &case.run_settings())
-            {
-                p.at(
-                    &entry.referenced,
-                    format!("{at} case `{}`", case.id),
-                    err.to_string(),
-                );
+            // Prepared to check it and its requirements, and dropped: the run prepares it
+            // again (`Campaign::prepared`).
+            if let Some(v) = &vessel {
+                match case.spec.prepare(&v.vessel, &case.run_settings()) {
+                    Ok(run) => checks.case(
+                        &case.id,
+                        &case_context(v.vessel.length(), &case.params),
+                        Some(&case_metric_names(&run.metric_hints)),
+                    ),
+                    Err(err) => p.at(
+                        &entry.referenced,
+                        format!("{at} case `{}`", case.id),
+                        err.to_string(),
+                    ),
+                }
             }
             if !case_ids.insert(case.id.clone()) {
                 p.at(
@@ -398,7 +406,20 @@ fn plan(
                 (manoeuvres.len() - 1, work),
             )
         {
+            if let Some(v) = &vessel {
+                for &speed in &plan.speeds_kn {
+                    let params = Map::from_iter([("speed_kn".to_string(), Value::from(speed))]);
+                    checks.case(
+                        &format!("{} envelope at {speed} kn", e.name.value),
+                        &case_context(v.vessel.length(), &params),
+                        None,
+                    );
+                }
+            }
             envelopes.push(plan);
+        }
+        for (loc, path, message) in checks.problems() {
+            p.at(&loc, path, message);
         }
         if let Some(r) = &e.reference
             && cases.len() - first_case > 1
@@ -640,7 +661,7 @@ fn check_requirements(
     e: &ManoeuvreEntrySpec,
     kind: &str,
     ids: &mut BTreeSet<String>,
-) -> Vec<Requirement> {
+) -> Vec<(Written, Requirement)> {
     let known_owned = metric_names(kind);
     let known: Vec<&str> = known_owned.iter().map(String::as_str).collect();
     let mut out = Vec::new();
@@ -669,7 +690,14 @@ fn check_requirements(
             continue;
         }
         match Requirement::from_spec(&r.value) {
-            Ok(req) => out.push(req),
+            Ok(req) => out.push((
+                Written {
+                    path: rat.clone(),
+                    limit: r.referenced,
+                    metric: r.referenced,
+                },
+                req,
+            )),
             Err(errors) => {
                 for RequirementError {
                     field,

@@ -25,7 +25,6 @@ use serde_json::{Map, Value};
 
 pub use super::case_result::{CaseResult, StageTimes};
 use super::evaluate::case_metrics;
-use super::limit::Context;
 use super::plan::{Campaign, Case};
 pub use super::record::CaseOutcome;
 use super::record::CaseRecord;
@@ -585,16 +584,8 @@ pub fn casualty_limits(verdicts: &mut [Verdict], outcome: &Outcome) {
 }
 
 fn judge(campaign: &Campaign, case: &Case, metrics: &Metrics, errored: bool) -> Vec<Verdict> {
-    let approach = case
-        .params
-        .get("speed_kn")
-        .and_then(Value::as_f64)
-        .unwrap_or(0.0)
-        * crate::manoeuvre::start::KNOT;
-    let ctx = Context {
-        length_m: campaign.vessel.vessel.length(),
-        approach_speed_mps: approach,
-    };
+    let ctx =
+        super::requirement_checks::case_context(campaign.vessel.vessel.length(), &case.params);
     campaign.manoeuvres[case.manoeuvre]
         .requirements
         .iter()
