@@ -73,6 +73,15 @@ fn file_kind(t: &std::fs::FileType) -> &'static str {
     }
 }
 
+/// The options every input YAML file is read with: only `true` and `false` are booleans (the
+/// YAML 1.1 words `yes`, `no`, `on`, `off`, `y`, `n` are strings, so `control: off` is the word
+/// `off`, and `cross_flow: yes` is an error rather than `true`), in campaigns as in vessel files.
+pub fn options() -> serde_saphyr::Options {
+    let mut options = serde_saphyr::Options::default();
+    options.strict_booleans = true;
+    options
+}
+
 /// Describes a serde-saphyr error for a user: `file:line:column: message` followed by the
 /// snippet, with "did you mean" added to unknown-field errors.
 pub fn describe(file: &str, e: &serde_saphyr::Error) -> String {
@@ -85,7 +94,7 @@ pub fn describe(file: &str, e: &serde_saphyr::Error) -> String {
         .split_once(": ")
         .filter(|(head, _)| head.starts_with("line "))
         .map_or(first, |(_, m)| m);
-    let message = with_suggestion(message);
+    let message = with_suggestion(&product_words(message));
     let position = e
         .location()
         .map(|l| format!("{}:{}", l.line(), l.column()))
@@ -96,6 +105,55 @@ pub fn describe(file: &str, e: &serde_saphyr::Error) -> String {
     } else {
         format!("{file}:{position} {message}\n{}", snippet.join("\n"))
     }
+}
+
+/// A YAML reader's message in the product's words: the reader's advice to its own programmer
+/// ("set DuplicateKeyPolicy in Options", "use from_str_multiple", "use Option<String>",
+/// "rejected by the configured policy") replaced by what is wrong with the file.
+pub fn product_words(message: &str) -> String {
+    if message.contains("multiple YAML documents") || message.contains("multiple found") {
+        return "the file holds one YAML document, found another one (`---`)".to_string();
+    }
+    if let Some(rest) = message.strip_prefix("duplicate mapping key") {
+        let key = rest
+            .split_once(", set DuplicateKeyPolicy")
+            .map_or("", |(k, _)| k)
+            .trim_start_matches(':')
+            .trim();
+        return if key.is_empty() || key == "''" {
+            "duplicate key: a key may appear once in a mapping".to_string()
+        } else {
+            format!("duplicate key `{key}`: a key may appear once in a mapping")
+        };
+    }
+    if message.contains("cannot deserialize null into string") {
+        return "expected text, found nothing (an empty value)".to_string();
+    }
+    if message.contains("cannot deserialize null; use Option<char>") {
+        return "expected a character, found nothing (an empty value)".to_string();
+    }
+    if let Some(rest) = message.strip_prefix("non-finite float ")
+        && let Some(value) = rest.strip_suffix(" rejected by the configured policy")
+    {
+        return format!("{value} is not a finite number");
+    }
+    if message.contains("merge keys are not allowed by configured policy") {
+        return "YAML merge keys (`<<`) are not allowed".to_string();
+    }
+    message
+        .replace(" by configured policy", "")
+        .replace(" by the configured policy", "")
+}
+
+/// The 1-based line and column (in characters) of the first byte of `bytes` that is not
+/// UTF-8, if there is one.
+pub fn first_invalid_utf8(bytes: &[u8]) -> Option<(usize, usize)> {
+    let e = std::str::from_utf8(bytes).err()?;
+    let valid = &bytes[..e.valid_up_to()];
+    let line = 1 + valid.iter().filter(|&&b| b == b'\n').count();
+    let start = valid.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let column = 1 + std::str::from_utf8(&valid[start..]).map_or(0, |t| t.chars().count());
+    Some((line, column))
 }
 
 /// Adds "did you mean `x`?" to serde's "unknown field `a`, expected one of `b`, `c`" messages.
@@ -184,6 +242,37 @@ mod tests {
             d.contains("unknown field `t_z`") && d.contains("did you mean `t_s`?"),
             "{d}"
         );
+    }
+
+    #[test]
+    fn messages_speak_of_the_file_not_of_the_library() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct S {
+            a: String,
+        }
+        for (text, want) in [
+            (
+                "a: x\na: y\n",
+                "duplicate key `a`: a key may appear once in a mapping",
+            ),
+            ("a: x\n---\na: y\n", "the file holds one YAML document"),
+            ("a: ~\n", "expected text, found nothing"),
+        ] {
+            let e = serde_saphyr::from_str_with_options::<S>(text, options()).unwrap_err();
+            let d = describe("s.yaml", &e);
+            assert!(d.contains(want), "{text:?}: {d}");
+            for library in [
+                "DuplicateKeyPolicy",
+                "from_str_multiple",
+                "Option<",
+                "policy",
+            ] {
+                assert!(!d.contains(library), "{text:?}: {d}");
+            }
+        }
+        assert_eq!(first_invalid_utf8(b"ab\ncd\xffe"), Some((2, 3)));
+        assert_eq!(first_invalid_utf8(b"\xc3\xa9\xff"), Some((1, 2)));
     }
 
     #[test]

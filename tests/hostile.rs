@@ -492,3 +492,121 @@ fn a_metric_the_case_never_computes_is_refused_before_running() {
         "{e}"
     );
 }
+
+/// A trace-CSV reference with the rows `times` (every other value 0).
+fn trace_reference(dir: &Path, times: &[&str]) -> PathBuf {
+    let header = subsim::output::CSV_HEADER;
+    let width = header.split(',').count();
+    let mut text = format!("{header}\n");
+    for t in times {
+        let mut row = vec!["0"; width];
+        row[0] = t;
+        text += &row.join(",");
+        text += "\n";
+    }
+    let path = dir.join("ref.trace.csv");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_broken_trace_csv_reference_is_refused_before_running_at_its_line() {
+    let dir = tempdir("hostile-trace-reference");
+    for (times, at) in [
+        (
+            &["0", "1", "1"][..],
+            "ref.trace.csv:4: column 1 `t_s`: t = 1 s does not come after the previous row's t = 1 s",
+        ),
+        (
+            &["0", "2", "1"][..],
+            "ref.trace.csv:4: column 1 `t_s`: t = 1 s does not come after the previous row's t = 2 s",
+        ),
+        (
+            &["0", "NaN"][..],
+            "ref.trace.csv:3: column 1 `t_s`: `NaN` is not a finite number",
+        ),
+        (
+            &["0", "inf"][..],
+            "ref.trace.csv:3: column 1 `t_s`: `inf` is not a finite number",
+        ),
+        (
+            &[][..],
+            "ref.trace.csv: no data rows: the file has only its header line",
+        ),
+    ] {
+        let reference = trace_reference(&dir, times);
+        let file = campaign(
+            &dir,
+            "c.yaml",
+            &naming("VESSEL", Some(reference.to_str().unwrap())),
+        );
+        let o = run(&file, &dir, &[]);
+        let e = stderr(&o);
+        assert_eq!(code(&o), Some(2), "{times:?}: {e}");
+        assert!(
+            e.contains("c.yaml:7:23: manoeuvres[0].reference.file: ") && e.contains(at),
+            "{times:?}: {e}"
+        );
+        assert!(!dir.join("out").exists(), "nothing runs");
+    }
+    // A NaN in another channel too.
+    let reference = trace_reference(&dir, &["0", "1"]);
+    let text = std::fs::read_to_string(&reference).unwrap();
+    std::fs::write(&reference, text.replacen(",0,", ",nan,", 1)).unwrap();
+    let file = campaign(
+        &dir,
+        "c.yaml",
+        &naming("VESSEL", Some(reference.to_str().unwrap())),
+    );
+    let o = run(&file, &dir, &["--list"]);
+    let e = stderr(&o);
+    assert_eq!(code(&o), Some(2), "{e}");
+    assert!(
+        e.contains("ref.trace.csv:2: column 2 `x0_m`: `nan` is not a finite number"),
+        "{e}"
+    );
+}
+
+#[test]
+fn only_true_and_false_are_booleans_in_campaigns_as_in_vessel_files() {
+    let dir = tempdir("hostile-booleans");
+    for word in ["yes", "no", "on", "off", "y", "n"] {
+        let text = format!(
+            "vessel: VESSEL\nmanoeuvres:\n  - name: turn\n    kind: turning_circle\n    with: {{speed_kn: 8, rudder_deg: 20, cross_flow: {word}}}\n"
+        );
+        let o = run(&campaign(&dir, "c.yaml", &text), &dir, &["--list"]);
+        let e = stderr(&o);
+        assert_eq!(code(&o), Some(2), "{word}: {e}");
+        assert!(
+            e.contains(&format!(
+                "c.yaml:5:53: manoeuvres[0].with.cross_flow: expected true or false, found \"{word}\""
+            )),
+            "{word}: {e}"
+        );
+        let text = format!(
+            "vessel: VESSEL\ndefaults: {{vortex: {word}}}\nmanoeuvres:\n  - name: turn\n    kind: turning_circle\n    with: {{speed_kn: 8, rudder_deg: 20}}\n"
+        );
+        let o = run(&campaign(&dir, "c.yaml", &text), &dir, &["--list"]);
+        assert_eq!(code(&o), Some(2), "{word}: {}", stderr(&o));
+        assert!(stderr(&o).contains("c.yaml:2:"), "{word}: {}", stderr(&o));
+        // The vessel file refuses them too.
+        let vessel = edited_vessel(
+            &dir,
+            "boat.yaml",
+            "  stern_coefficients_per_plane: true\n",
+            &format!("  stern_coefficients_per_plane: {word}\n"),
+        );
+        let o = run(
+            &campaign(&dir, "c.yaml", &naming(vessel.to_str().unwrap(), None)),
+            &dir,
+            &["--list"],
+        );
+        assert_eq!(code(&o), Some(2), "{word}: {}", stderr(&o));
+    }
+    // `control: off` is the word `off`, read as the autopilot off.
+    let text = "vessel: VESSEL\nmanoeuvres:\n  - name: turn\n    kind: turning_circle\n    with: {speed_kn: 8, rudder_deg: 20, control: off, cross_flow: true}\n";
+    let o = run(&campaign(&dir, "c.yaml", text), &dir, &["--list"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(code(&o), Some(0), "{}", stderr(&o));
+    assert!(out.contains(r#""control":"off""#), "{out}");
+}

@@ -153,10 +153,14 @@ pub fn load_campaign_within(path: &Path, limits: &PlanLimits) -> Result<Campaign
         file: file.clone(),
         source,
     })?;
-    let text = String::from_utf8(bytes.clone())
-        .map_err(|e| CampaignError::Syntax(format!("{file}: not UTF-8 text: {e}")))?;
-    let spec: CampaignSpec =
-        serde_saphyr::from_str(&text).map_err(|e| CampaignError::Syntax(describe(&file, &e)))?;
+    let text = String::from_utf8(bytes.clone()).map_err(|_| {
+        let (line, column) = crate::yaml::first_invalid_utf8(&bytes).unwrap_or((1, 1));
+        CampaignError::Syntax(format!(
+            "{file}:{line}:{column}: not UTF-8 text: this byte is not UTF-8 (save the file as UTF-8)"
+        ))
+    })?;
+    let spec: CampaignSpec = serde_saphyr::from_str_with_options(&text, crate::yaml::options())
+        .map_err(|e| CampaignError::Syntax(describe(&file, &e)))?;
     let sha256 = hex(&Sha256::digest(&bytes));
     plan(path, &file, spec, sha256, limits)
 }

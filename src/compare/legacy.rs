@@ -16,11 +16,15 @@
 //!   are accepted.
 //! - Times must be finite and strictly increasing; every value must be a finite number.
 //!
+//! A trace CSV follows the same rules (at least one data row, finite values, strictly increasing
+//! times; [`check_trace_rows`]), its errors naming the file, the line and the column's header.
+//!
 //! Every error names the file, the 1-based line and the column (1-based index and legacy name).
 
 use std::path::{Path, PathBuf};
 
 use super::series::ReferenceSeries;
+use super::trace_rows::check_trace_rows;
 use super::units::{LEGACY_COLUMNS, LegacyUnits, Unit};
 use crate::output::{OutputError, parse_trace_csv};
 
@@ -43,9 +47,20 @@ pub enum ReferenceError {
         name: Option<String>,
         message: String,
     },
-    /// A problem with a legacy file as a whole (no data, no units).
+    /// A problem with a reference file as a whole (no data, no units).
     #[error("{}: {message}", path.display())]
     LegacyFile { path: PathBuf, message: String },
+    /// A value of a trace-CSV reference that breaks the rules of a legacy file's rows (a
+    /// non-finite number, a time not after the one before). `column` is 1-based; `name` is the
+    /// header's name of the column.
+    #[error("{}:{line}: column {column} `{name}`: {message}", path.display())]
+    TraceRow {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+        name: &'static str,
+        message: String,
+    },
     /// A malformed trace CSV (the message names file, line and column).
     #[error(transparent)]
     Trace(#[from] OutputError),
@@ -74,6 +89,19 @@ pub fn read_reference(
         .unwrap_or_default();
     if first.trim_start().starts_with("t_s") {
         let samples = parse_trace_csv(text.as_bytes(), path)?;
+        check_trace_rows(&text).map_err(|d| match d.line {
+            Some(line) => ReferenceError::TraceRow {
+                path: path.to_path_buf(),
+                line,
+                column: d.column,
+                name: d.name,
+                message: d.message,
+            },
+            None => ReferenceError::LegacyFile {
+                path: path.to_path_buf(),
+                message: d.message,
+            },
+        })?;
         Ok(ReferenceSeries::from_samples(&samples))
     } else {
         parse_legacy(&text, path, units)

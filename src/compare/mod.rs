@@ -26,6 +26,7 @@ mod agreement;
 mod legacy;
 mod localise;
 mod series;
+mod trace_rows;
 mod units;
 mod verdict;
 

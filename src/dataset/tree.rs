@@ -7,7 +7,7 @@
 use std::fmt;
 
 use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
-use serde_saphyr::{DuplicateKeyPolicy, NonFiniteFloatPolicy, Options, Spanned};
+use serde_saphyr::{DuplicateKeyPolicy, NonFiniteFloatPolicy, Spanned};
 
 /// A 1-based line and column in the file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default)]
@@ -81,10 +81,9 @@ pub(crate) struct SyntaxError {
 /// them together with everything else); non-finite floats reach the tree so that the loader can
 /// name the key that holds them; only `true`/`false` are booleans (YAML 1.2).
 pub(crate) fn parse(text: &str) -> Result<SpannedNode, SyntaxError> {
-    let mut options = Options::default();
+    let mut options = crate::yaml::options();
     options.duplicate_keys = DuplicateKeyPolicy::PassThrough;
     options.non_finite_float_policy = NonFiniteFloatPolicy::PassThrough;
-    options.strict_booleans = true;
     options.with_snippet = false;
     serde_saphyr::from_str_with_options::<SpannedNode>(text, options).map_err(|e| {
         let location = e.location();
@@ -107,8 +106,8 @@ fn plain_message(text: &str) -> String {
         return "a data file holds one YAML document, found another one (`---`)".to_string();
     }
     match first.rfind(" at line ") {
-        Some(i) => first[..i].to_string(),
-        None => first.to_string(),
+        Some(i) => crate::yaml::product_words(&first[..i]),
+        None => crate::yaml::product_words(first),
     }
 }
 
