@@ -94,12 +94,17 @@ pub fn describe(file: &str, e: &serde_saphyr::Error) -> String {
         .split_once(": ")
         .filter(|(head, _)| head.starts_with("line "))
         .map_or(first, |(_, m)| m);
-    let message = with_suggestion(&product_words(message));
+    let words = product_words(message);
+    let raw = message;
+    let message = with_suggestion(&words);
     let position = e
         .location()
         .map(|l| format!("{}:{}", l.line(), l.column()))
         .map_or_else(String::new, |p| format!("{p}:"));
-    let snippet: Vec<String> = lines.map(|l| l.replace("<input>", file)).collect();
+    // The snippet repeats the reader's message under the caret: in the product's words too.
+    let snippet: Vec<String> = lines
+        .map(|l| l.replace("<input>", file).replace(raw, &words))
+        .collect();
     if snippet.is_empty() {
         format!("{file}:{position} {message}")
     } else {
