@@ -419,3 +419,56 @@ fn simulate_depth_hold_steers_and_traces_the_autopilot() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--manoeuvre"), "{}", stderr(&o));
 }
+
+#[test]
+fn the_run_summary_names_the_requirement_of_each_failed_verdict_in_case_order() {
+    let dir = tempdir("summary-ids");
+    let vessel = root().join("coefficients/flipper_topolino.yaml");
+    let campaign = dir.join("c.yaml");
+    std::fs::write(
+        &campaign,
+        format!(
+            "vessel: {}
+manoeuvres:
+  - name: turn
+    kind: turning_circle
+    sweep: {{speed_kn: [8], rudder_deg: [35, -35, 20]}}
+    with: {{duration_s: 120}}
+    requirements:
+      - {{id: REQ-ADV-SHORT, metric: advance_m, limit: \"<= 10 m\"}}
+      - {{id: REQ-TD-OK, metric: tactical_diameter_m, limit: \"<= 10 L\"}}
+",
+            vessel.display()
+        ),
+    )
+    .unwrap();
+    let o = subsim(&[
+        "run",
+        campaign.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let text = format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o));
+    let failed: Vec<&str> = text.lines().filter(|l| l.starts_with("fail ")).collect();
+    assert_eq!(
+        failed,
+        [
+            "fail turn-speed_kn=8-rudder_deg=35: completed",
+            "fail turn-speed_kn=8-rudder_deg=-35: completed",
+            "fail turn-speed_kn=8-rudder_deg=20: completed",
+        ],
+        "{text}"
+    );
+    let named = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("REQ-ADV-SHORT: value "))
+        .count();
+    assert_eq!(named, 3, "{text}");
+    assert!(
+        !text.contains("REQ-TD-OK:"),
+        "a met requirement is not listed"
+    );
+}

@@ -60,7 +60,7 @@ impl CaseFiles {
         if c.status() != CaseStatus::Pass {
             summary = format!("{:<6} {}: {}\n", c.status(), c.id, c.outcome.describe());
             for v in c.verdicts.iter().filter(|v| v.fails_campaign()) {
-                summary.push_str(&format!("         {}\n", v.summary()));
+                summary.push_str(&format!("         {}: {}\n", v.id, v.summary()));
             }
         }
         let mut record_totals = Totals::default();
