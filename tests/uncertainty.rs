@@ -168,6 +168,19 @@ fn results(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&read(&dir.join("results.json"))).unwrap()
 }
 
+/// Runs the test campaign into a new folder `name`; the folder and its results.json.
+fn run_test_campaign(name: &str) -> (PathBuf, serde_json::Value) {
+    let dir = tempdir(name);
+    run_ok(&[
+        "run",
+        test_campaign().to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let r = results(&dir);
+    (dir, r)
+}
+
 #[test]
 fn uncertainty_results_are_bit_identical_for_any_jobs_and_shards() {
     let dir = tempdir("uncertainty-jobs");
@@ -216,14 +229,7 @@ fn uncertainty_results_are_bit_identical_for_any_jobs_and_shards() {
 
 #[test]
 fn uncertainty_cases_record_p_pass_quantiles_and_samples() {
-    let dir = tempdir("uncertainty-record");
-    run_ok(&[
-        "run",
-        test_campaign().to_str().unwrap(),
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    let r = results(&dir);
+    let (dir, r) = run_test_campaign("uncertainty-record");
     let turn = &r["cases"][1];
     let u = &turn["uncertainty"];
     assert_eq!(u["samples"], 24);
@@ -515,14 +521,7 @@ manoeuvres:
 
 #[test]
 fn uncertainty_report_section_and_cover_follow_the_records() {
-    let dir = tempdir("uncertainty-report");
-    run_ok(&[
-        "run",
-        test_campaign().to_str().unwrap(),
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    let r = results(&dir);
+    let (dir, r) = run_test_campaign("uncertainty-report");
     let html = read(&dir.join("report.html"));
     assert!(html.contains("<section class=\"uncertainty\" id=\"uncertainty\">"));
     // the cover lists exactly the requirements whose lower bound is below its target

@@ -154,28 +154,34 @@ mod tests {
         x[0].sin() + 7.0 * x[1].sin().powi(2) + 0.1 * x[2].powi(4) * x[0].sin()
     }
 
-    #[test]
-    fn uncertainty_saltelli_recovers_the_ishigami_indices() {
-        let n = 1 << 14;
+    /// Saltelli's indices of the Ishigami function plus `offset` over N = `n` Sobol' points,
+    /// with `resamples` bootstrap resamples.
+    fn ishigami_indices(n: usize, offset: f64, resamples: usize, seed: u64) -> Vec<SobolIndices> {
         let marginals = vec![Marginal::Uniform { lo: -PI, hi: PI }; 3];
         let d = Design::new(Method::Sobol, 0, n, marginals, &[]).unwrap();
+        let f = |x: &[f64]| ishigami(x) + offset;
         let a: Vec<Vec<f64>> = (0..n).map(|i| d.point(0, i)).collect();
         let b: Vec<Vec<f64>> = (0..n).map(|i| d.point(1, i)).collect();
-        let f_a: Vec<f64> = a.iter().map(|x| ishigami(x)).collect();
-        let f_b: Vec<f64> = b.iter().map(|x| ishigami(x)).collect();
+        let f_a: Vec<f64> = a.iter().map(|x| f(x)).collect();
+        let f_b: Vec<f64> = b.iter().map(|x| f(x)).collect();
         let f_ab: Vec<Vec<f64>> = (0..3)
             .map(|j| {
                 (0..n)
                     .map(|i| {
                         let mut x = a[i].clone();
                         x[j] = b[i][j];
-                        ishigami(&x)
+                        f(&x)
                     })
                     .collect()
             })
             .collect();
         let names: Vec<String> = ["x1", "x2", "x3"].map(String::from).to_vec();
-        let idx = saltelli(&names, &f_a, &f_b, &f_ab, 100, 0.95, 1);
+        saltelli(&names, &f_a, &f_b, &f_ab, resamples, 0.95, seed)
+    }
+
+    #[test]
+    fn uncertainty_saltelli_recovers_the_ishigami_indices() {
+        let idx = ishigami_indices(1 << 14, 0.0, 100, 1);
         let s1 = [0.3139, 0.4424, 0.0];
         let st = [0.5576, 0.4424, 0.2437];
         for j in 0..3 {
@@ -201,30 +207,8 @@ mod tests {
     fn uncertainty_saltelli_first_order_does_not_depend_on_the_output_mean() {
         // Ishigami plus a large constant (a tactical diameter is 200 m give or take 10): the
         // indices are those of Ishigami, and the first-order intervals stay as narrow.
-        let n = 1 << 10;
-        let marginals = vec![Marginal::Uniform { lo: -PI, hi: PI }; 3];
-        let d = Design::new(Method::Sobol, 0, n, marginals, &[]).unwrap();
-        let run = |offset: f64| {
-            let a: Vec<Vec<f64>> = (0..n).map(|i| d.point(0, i)).collect();
-            let b: Vec<Vec<f64>> = (0..n).map(|i| d.point(1, i)).collect();
-            let f = |x: &[f64]| ishigami(x) + offset;
-            let f_a: Vec<f64> = a.iter().map(|x| f(x)).collect();
-            let f_b: Vec<f64> = b.iter().map(|x| f(x)).collect();
-            let f_ab: Vec<Vec<f64>> = (0..3)
-                .map(|j| {
-                    (0..n)
-                        .map(|i| {
-                            let mut x = a[i].clone();
-                            x[j] = b[i][j];
-                            f(&x)
-                        })
-                        .collect()
-                })
-                .collect();
-            let names: Vec<String> = ["x1", "x2", "x3"].map(String::from).to_vec();
-            saltelli(&names, &f_a, &f_b, &f_ab, 200, 0.95, 7)
-        };
-        let (plain, shifted) = (run(0.0), run(1000.0));
+        let plain = ishigami_indices(1 << 10, 0.0, 200, 7);
+        let shifted = ishigami_indices(1 << 10, 1000.0, 200, 7);
         for (p, s) in plain.iter().zip(&shifted) {
             assert!((p.first.value - s.first.value).abs() < 1e-6, "{p:?} {s:?}");
             assert!((p.total.value - s.total.value).abs() < 1e-9, "{p:?} {s:?}");
