@@ -35,9 +35,10 @@ pub struct CaseFiles {
 }
 
 impl CaseFiles {
-    /// The parts of a case that just ran.
-    pub fn of(r: &CaseResult) -> Result<CaseFiles, OutputError> {
-        let mut files = CaseFiles::of_record(&r.record)?;
+    /// The parts of a case that just ran, whose record in canonical form is `value` (from
+    /// [`canonical`], which the case manifest shares).
+    pub fn of(r: &CaseResult, value: &serde_json::Value) -> Result<CaseFiles, OutputError> {
+        let mut files = CaseFiles::of_value(&r.record, value)?;
         let timing = CaseTiming {
             id: r.record.id.clone(),
             wall_s: r.wall_s,
@@ -51,11 +52,11 @@ impl CaseFiles {
 
     /// The parts of a case record (results.json and junit.xml; no timing).
     pub fn of_record(c: &CaseRecord) -> Result<CaseFiles, OutputError> {
-        // Canonical form: through `serde_json::Value`, whose objects keep their keys sorted.
-        let value = serde_json::to_value(c).map_err(|source| OutputError::Json {
-            path: PathBuf::from("results.json"),
-            source,
-        })?;
+        CaseFiles::of_value(c, &canonical(c)?)
+    }
+
+    /// The parts of record `c`, `value` its canonical form.
+    fn of_value(c: &CaseRecord, value: &serde_json::Value) -> Result<CaseFiles, OutputError> {
         let mut summary = String::new();
         if c.status() != CaseStatus::Pass {
             summary = format!("{:<6} {}: {}\n", c.status(), c.id, c.outcome.describe());
@@ -66,7 +67,7 @@ impl CaseFiles {
         let mut record_totals = Totals::default();
         record_totals.add(c);
         Ok(CaseFiles {
-            json: element(&value, "results.json")?,
+            json: element(value, "results.json")?,
             manoeuvre: c.manoeuvre.clone(),
             tests: case_tests(c),
             timing: None,
@@ -74,6 +75,15 @@ impl CaseFiles {
             record_totals,
         })
     }
+}
+
+/// A case record in canonical form: through `serde_json::Value`, whose objects keep their keys
+/// sorted.
+pub fn canonical(c: &CaseRecord) -> Result<serde_json::Value, OutputError> {
+    serde_json::to_value(c).map_err(|source| OutputError::Json {
+        path: PathBuf::from("results.json"),
+        source,
+    })
 }
 
 /// `value` as pretty JSON indented as an element of a top-level object's array (4 spaces; JSON

@@ -283,7 +283,9 @@ pub fn run_case_with(
                 files.extend(names_of(&base, sums));
             })
         }
-        Some(dir) => remove_stale_traces(dir),
+        // No trace: nothing to remove either, since the run cleared its output folder of
+        // what it will not write (and --resume the folders of the cases it runs again).
+        Some(_) => Ok(()),
     };
     let mut output_failure = sample_trace_failure;
     if let Err(e) = written {
@@ -502,21 +504,6 @@ fn write_traces(
         mcap.write_sample(s)?;
     }
     Ok([csv.commit_summed()?, mcap.commit_summed()?])
-}
-
-/// Removes the traces an earlier run left in the case folder `dir`, so that a case without a
-/// trace in this run never shows an old one.
-fn remove_stale_traces(dir: &Path) -> Result<(), OutputError> {
-    for name in ["trace.csv", "trace.mcap"] {
-        let path = dir.join(name);
-        match std::fs::remove_file(&path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(OutputError::io(&path, "remove the previous run's trace", e));
-            }
-            _ => {}
-        }
-    }
-    Ok(())
 }
 
 /// Compares a finished case with its legacy reference, and localises the discrepancy when asked.

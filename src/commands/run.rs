@@ -15,7 +15,7 @@ use super::{CommandError, outdir};
 use crate::campaign::envelope;
 use crate::campaign::envelope::file::{EnvelopeFile, SpeedEnvelope};
 use crate::campaign::envelope::run::{SearchRef, run_searches, searches};
-use crate::campaign::files::{CaseFiles, RunFiles};
+use crate::campaign::files::{CaseFiles, RunFiles, canonical};
 use crate::campaign::plan::{Campaign, Case, DEFAULT_MAX_CASES, PlanLimits, load_campaign_within};
 use crate::campaign::record::{CaseRecord, Totals, people};
 use crate::campaign::results::{CaseTiming, Results, Timings};
@@ -232,21 +232,20 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     let terminal = std::io::stderr().is_terminal();
     let progress = |k: usize, n: usize, r: &CaseResult| {
         let r = &r.record;
-        let mut e = std::io::stderr().lock();
-        if terminal {
-            let _ = write!(e, "\r[{k}/{n}] {:<60}", truncate(&r.id, 60));
-            if k == n {
-                let _ = writeln!(e);
-            }
+        // One write per line: stderr is unbuffered, and a formatted line written piece by
+        // piece costs a system call per piece (11 per case).
+        let line = if terminal {
+            let end = if k == n { "\n" } else { "" };
+            format!("\r[{k}/{n}] {:<60}{end}", truncate(&r.id, 60))
         } else {
-            let _ = writeln!(
-                e,
-                "[{k}/{n}] {}: {} ({})",
+            format!(
+                "[{k}/{n}] {}: {} ({})\n",
                 r.id,
                 r.status(),
                 r.outcome.describe()
-            );
-        }
+            )
+        };
+        let _ = std::io::stderr().lock().write_all(line.as_bytes());
     };
     // The cases' records, test cases and timings stream to spill files in the output folder
     // as the cases finish (in case order); only the totals stay in memory.
@@ -256,8 +255,9 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         if let Some(why) = &r.output_failure {
             return Err(CommandError::OutputFailed(why.clone()));
         }
-        let parts = CaseFiles::of(&r)?;
-        write_case_manifest(&out, &r)?;
+        let value = canonical(&r.record)?;
+        let parts = CaseFiles::of(&r, &value)?;
+        write_case_manifest(&out, &r, value)?;
         Ok((r.record.index, parts))
     };
     run_cases_in_order(
@@ -404,7 +404,11 @@ fn push_reused(
 
 /// Writes `cases/<id>/manifest.json` of a finished case: the files it wrote with their sizes
 /// and checksums (computed as they were written), its record and its timing.
-fn write_case_manifest(out: &Path, r: &CaseResult) -> Result<(), CommandError> {
+fn write_case_manifest(
+    out: &Path,
+    r: &CaseResult,
+    record: serde_json::Value,
+) -> Result<(), CommandError> {
     let json = |e| {
         CommandError::Output(OutputError::Json {
             path: PathBuf::from(MANIFEST),
@@ -427,7 +431,7 @@ fn write_case_manifest(out: &Path, r: &CaseResult) -> Result<(), CommandError> {
             .iter()
             .map(|(path, sum)| ManifestFile::new(path, *sum))
             .collect(),
-        record: serde_json::to_value(&r.record).map_err(json)?,
+        record,
         timing: Some(serde_json::to_value(&timing).map_err(json)?),
     };
     let path = case_manifest_path(out, &r.record.id);
@@ -631,8 +635,9 @@ fn print_summary(
     out: &Path,
 ) -> Result<(), OutputError> {
     {
-        let mut e = std::io::stderr().lock();
+        let mut e = std::io::BufWriter::new(std::io::stderr().lock());
         files.copy_summary(&mut e)?;
+        let _ = e.flush();
     }
     eprintln!("+-------+------+------+--------+-----------+");
     eprintln!("| cases | pass | fail | errors | wall time |");
