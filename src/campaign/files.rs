@@ -39,13 +39,7 @@ impl CaseFiles {
     /// [`canonical`], which the case manifest shares).
     pub fn of(r: &CaseResult, value: &serde_json::Value) -> Result<CaseFiles, OutputError> {
         let mut files = CaseFiles::of_value(&r.record, value)?;
-        let timing = CaseTiming {
-            id: r.record.id.clone(),
-            wall_s: r.wall_s,
-            simulate_s: r.stages.simulate_s,
-            metrics_s: r.stages.metrics_s,
-            write_s: r.stages.write_s,
-        };
+        let timing = CaseTiming::of(r);
         files.timing = Some(element(&timing, "timings.json")?);
         Ok(files)
     }

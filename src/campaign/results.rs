@@ -239,6 +239,19 @@ pub struct CaseTiming {
     pub write_s: f64,
 }
 
+impl CaseTiming {
+    /// The timing of a case that just ran.
+    pub fn of(r: &CaseResult) -> CaseTiming {
+        CaseTiming {
+            id: r.record.id.clone(),
+            wall_s: r.wall_s,
+            simulate_s: r.stages.simulate_s,
+            metrics_s: r.stages.metrics_s,
+            write_s: r.stages.write_s,
+        }
+    }
+}
+
 impl Results {
     /// The record of `results` (sorted by case index) of `campaign`.
     pub fn new(campaign: &Campaign, results: &[CaseResult], shard: Option<String>) -> Results {

@@ -415,13 +415,7 @@ fn write_case_manifest(
             source: e,
         })
     };
-    let timing = CaseTiming {
-        id: r.record.id.clone(),
-        wall_s: r.wall_s,
-        simulate_s: r.stages.simulate_s,
-        metrics_s: r.stages.metrics_s,
-        write_s: r.stages.write_s,
-    };
+    let timing = CaseTiming::of(r);
     let m = CaseManifest {
         format: CASE_FORMAT.into(),
         index: r.record.index,
