@@ -356,6 +356,9 @@ fn report(a: ReportArgs) -> Result<u8, CommandError> {
     for n in &r.notes {
         eprintln!("note: {n}");
     }
+    for c in &r.changes {
+        eprintln!("{c}");
+    }
     eprintln!(
         "report: {} ({} sections, {} figures, {} kB) in {:.2} s",
         path.display(),

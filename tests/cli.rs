@@ -472,3 +472,63 @@ manoeuvres:
         "a met requirement is not listed"
     );
 }
+
+#[test]
+fn a_run_with_a_baseline_prints_the_requirements_that_newly_fail_and_newly_pass() {
+    let dir = tempdir("summary-baseline");
+    let vessel = root().join("coefficients/flipper_topolino.yaml");
+    let campaign = |name: &str, adv: &str, td: &str| {
+        let path = dir.join(name);
+        std::fs::write(
+            &path,
+            format!(
+                "vessel: {}
+manoeuvres:
+  - name: turn
+    kind: turning_circle
+    sweep: {{speed_kn: [8], rudder_deg: [35, -35]}}
+    with: {{duration_s: 120}}
+    requirements:
+      - {{id: REQ-ADV, metric: advance_m, limit: \"{adv}\"}}
+      - {{id: REQ-TD, metric: tactical_diameter_m, limit: \"{td}\"}}
+",
+                vessel.display()
+            ),
+        )
+        .unwrap();
+        path
+    };
+    // night 1: the advance fails, the tactical diameter passes; night 2 the other way round
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    let a = campaign("a.yaml", "<= 10 m", "<= 10 L");
+    let b = campaign("b.yaml", "<= 1000 m", "<= 10 m");
+    let o = subsim(&["run", a.to_str().unwrap(), "--out", one.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let o = subsim(&[
+        "run",
+        b.to_str().unwrap(),
+        "--out",
+        two.to_str().unwrap(),
+        "--baseline",
+        one.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    let changes: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("newly "))
+        .map(|l| l.split(" (value").next().unwrap())
+        .collect();
+    assert_eq!(
+        changes,
+        [
+            "newly failing: REQ-TD on turn-speed_kn=8-rudder_deg=35: pass -> fail",
+            "newly failing: REQ-TD on turn-speed_kn=8-rudder_deg=-35: pass -> fail",
+            "newly passing: REQ-ADV on turn-speed_kn=8-rudder_deg=35: fail -> pass",
+            "newly passing: REQ-ADV on turn-speed_kn=8-rudder_deg=-35: fail -> pass",
+        ],
+        "{err}"
+    );
+    // without a baseline, no such lines
+    assert!(!stderr(&subsim(&["report", one.to_str().unwrap()])).contains("newly "));
+}

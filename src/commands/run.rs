@@ -333,6 +333,9 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     for n in &rendered.notes {
         eprintln!("note: {n}");
     }
+    for c in &rendered.changes {
+        eprintln!("{c}");
+    }
     eprintln!("report: {}", report.display());
     Ok(RunReport {
         exit_code: totals.exit_code(),

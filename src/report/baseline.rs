@@ -72,6 +72,21 @@ pub struct BaselineView {
     pub metrics_changed: usize,
 }
 
+/// The verdicts whose status changed against the baseline, for the terminal: the newly failing
+/// first, then the newly passing, each `newly failing: REQ-ID on CASE: pass -> fail (value OLD
+/// -> NEW)` in the order of the view (case order).
+pub fn status_changes(view: &BaselineView) -> Vec<String> {
+    let line = |what: &str, v: &VerdictChange| {
+        format!(
+            "{what}: {} on {}: {} -> {} (value {} -> {})",
+            v.requirement, v.case, v.old_status, v.new_status, v.old_value, v.new_value
+        )
+    };
+    let failing = view.newly_failing.iter().map(|v| line("newly failing", v));
+    let passing = view.newly_passing.iter().map(|v| line("newly passing", v));
+    failing.chain(passing).collect()
+}
+
 fn records(r: &Results) -> BTreeMap<String, CaseRecord> {
     r.cases.iter().map(|c| (c.id.clone(), c.clone())).collect()
 }

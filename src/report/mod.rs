@@ -113,6 +113,9 @@ pub struct Rendered {
     pub notes: Vec<String>,
     /// The campaign's exit code (0, 1 or 3) of the results rendered.
     pub exit_code: u8,
+    /// With a baseline: the requirements that newly fail, then those that newly pass, one
+    /// line each for the terminal ([`baseline::status_changes`]).
+    pub changes: Vec<String>,
 }
 
 /// The results file of the output folder `dir` (a file is taken as the results file itself).
@@ -154,6 +157,11 @@ pub fn render_report(
         opts.max_traces,
     )?;
     drop(baseline);
+    let changes = report
+        .baseline
+        .as_ref()
+        .map(baseline::status_changes)
+        .unwrap_or_default();
     let (mut figures, mut notes) = (report.figure_count(), report.all_notes());
     // The envelope section ([`envelope`]), from envelope.json when the folder has one.
     let envelope = match envelope::envelope_view(dir) {
@@ -192,6 +200,7 @@ pub fn render_report(
         figures,
         notes,
         exit_code: report.exit_code,
+        changes,
     })
 }
 
