@@ -6,7 +6,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{root, stderr, subsim, tempdir};
+use common::{ONE_OK_ONE_DIVERGING, root, run_into, stderr, subsim, tempdir};
 
 /// Writes a campaign into `dir` whose vessel path points at the shipped data set.
 fn campaign(dir: &Path, name: &str, body: &str) -> PathBuf {
@@ -185,12 +185,7 @@ fn shards_merge_into_exactly_a_single_run() {
     let dir = tempdir("shard");
     let c = campaign(&dir, "small.yaml", SMALL);
     let single = dir.join("single");
-    let o = subsim(&[
-        "run",
-        c.to_str().unwrap(),
-        "--out",
-        single.to_str().unwrap(),
-    ]);
+    let o = run_into(&c, &single, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let mut shard_dirs = Vec::new();
     for k in 0..3 {
@@ -262,21 +257,9 @@ fn shards_merge_into_exactly_a_single_run() {
 #[test]
 fn a_diverging_case_exits_3_and_the_others_complete() {
     let dir = tempdir("diverge");
-    let body = r#"manoeuvres:
-  - name: ok
-    kind: turning_circle
-    with: {speed_kn: 5, rudder_deg: -20, duration_s: 100}
-    requirements:
-      - {id: REQ-1, metric: advance_m, limit: "<= 200 m"}
-  - name: blows-up
-    kind: turning_circle
-    with: {speed_kn: 20, rudder_deg: -35, duration_s: 100, fixed_step_s: 10}
-    requirements:
-      - {id: REQ-2, metric: advance_m, limit: "<= 200 m"}
-"#;
-    let c = campaign(&dir, "diverge.yaml", body);
+    let c = campaign(&dir, "diverge.yaml", ONE_OK_ONE_DIVERGING);
     let out = dir.join("out");
-    let o = subsim(&["run", c.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = run_into(&c, &out, &[]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let r = json(&out.join("results.json"));
     assert_eq!(r["totals"]["cases"], 2);
@@ -498,12 +481,7 @@ fn an_unevaluable_limit_is_refused_before_running_and_a_merge_matches_a_single_r
 "#;
     let c = campaign(&dir, "v0.yaml", body);
     let single = dir.join("single");
-    let o = subsim(&[
-        "run",
-        c.to_str().unwrap(),
-        "--out",
-        single.to_str().unwrap(),
-    ]);
+    let o = run_into(&c, &single, &[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
         stderr(&o).contains(
@@ -620,12 +598,7 @@ fn a_merged_record_is_the_run_record_and_renders_without_the_vessel_file() {
     let dir = tempdir("record-round-trip");
     let c = campaign(&dir, "small.yaml", SMALL);
     let single = dir.join("single");
-    let o = subsim(&[
-        "run",
-        c.to_str().unwrap(),
-        "--out",
-        single.to_str().unwrap(),
-    ]);
+    let o = run_into(&c, &single, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let merged = dir.join("merged");
     let o = subsim(&[

@@ -8,7 +8,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{root, stderr, subsim, tempdir};
+use common::{root, run_into, stderr, subsim, tempdir};
 use subsim::commands::shard::VARIABLES;
 
 /// Five short cases: with three shards, shards of two, two and one case.
@@ -110,12 +110,7 @@ fn assert_like_single(single: &Path, merged: &Path) {
 
 fn single_run(dir: &Path, c: &Path) -> PathBuf {
     let single = dir.join("single");
-    let o = subsim(&[
-        "run",
-        c.to_str().unwrap(),
-        "--out",
-        single.to_str().unwrap(),
-    ]);
+    let o = run_into(c, &single, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     single
 }

@@ -7,7 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{root, stderr, subsim, tempdir};
+use common::{ONE_OK_ONE_DIVERGING, root, stderr, subsim, tempdir};
 use subsim::output::checksum::sum_file;
 
 /// Four short turning circles (two pass, two fail their advance criterion).
@@ -130,17 +130,7 @@ fn run_with_file_limit(kib: u64, c: &Path, out: &Path, extra: &[&str]) -> Output
 fn a_report_that_cannot_be_written_exits_4_and_leaves_no_results_json() {
     let dir = tempdir("outputs-report-full");
     // One case passes, one diverges (exit 3 on its own): an output failure outranks it.
-    let body = r#"manoeuvres:
-  - name: ok
-    kind: turning_circle
-    with: {speed_kn: 5, rudder_deg: -20, duration_s: 60}
-    requirements:
-      - {id: REQ-1, metric: advance_m, limit: "<= 2000 m"}
-  - name: blows-up
-    kind: turning_circle
-    with: {speed_kn: 20, rudder_deg: -35, duration_s: 100, fixed_step_s: 10}
-"#;
-    let c = campaign(&dir, body);
+    let c = campaign(&dir, ONE_OK_ONE_DIVERGING);
     let whole = dir.join("whole");
     let o = run(&c, &whole, &["--traces", "none"]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));

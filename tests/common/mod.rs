@@ -30,3 +30,30 @@ pub fn tempdir(name: &str) -> PathBuf {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// `subsim run CAMPAIGN --out OUT EXTRA...`.
+pub fn run_into(campaign: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "run",
+        campaign.to_str().expect("a UTF-8 path"),
+        "--out",
+        out.to_str().expect("a UTF-8 path"),
+    ];
+    args.extend_from_slice(extra);
+    subsim(&args)
+}
+
+/// A campaign body (after the vessel line) with one case that completes and one that diverges
+/// (20 kn, rudder hard over, 10 s fixed steps).
+pub const ONE_OK_ONE_DIVERGING: &str = r#"manoeuvres:
+  - name: ok
+    kind: turning_circle
+    with: {speed_kn: 5, rudder_deg: -20, duration_s: 100}
+    requirements:
+      - {id: REQ-1, metric: advance_m, limit: "<= 200 m"}
+  - name: blows-up
+    kind: turning_circle
+    with: {speed_kn: 20, rudder_deg: -35, duration_s: 100, fixed_step_s: 10}
+    requirements:
+      - {id: REQ-2, metric: advance_m, limit: "<= 200 m"}
+"#;
