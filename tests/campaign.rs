@@ -485,7 +485,7 @@ fn an_unevaluable_limit_is_refused_before_running_and_a_merge_matches_a_single_r
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
         stderr(&o).contains(
-            "v0.yaml:7:9: manoeuvres[0].requirements[0].limit: limit `<= 2*L/V s` cannot be evaluated for L = 62 m, V = 0 m/s: the bound is inf, not a finite number (case `acc`)"
+            "v0.yaml:7:56: manoeuvres[0].requirements[0].limit: limit `<= 2*L/V s` cannot be evaluated for L = 62 m, V = 0 m/s: the bound is inf, not a finite number (case `acc`)"
         ),
         "{}",
         stderr(&o)

@@ -78,7 +78,7 @@ fn a_long_operator_chain_in_a_limit_is_refused_at_its_position() {
         assert_eq!(code(&o), Some(2), "{}", &e[..e.len().min(2000)]);
         assert!(
             e.contains(
-                "chain.yaml:8:9: manoeuvres[0].requirements[0].limit: limit longer than 200 tokens"
+                "chain.yaml:8:257: manoeuvres[0].requirements[0].limit: limit longer than 200 tokens"
             ),
             "{}",
             &e[..e.len().min(2000)]
@@ -317,7 +317,17 @@ fn a_budget_is_refused_when_zero_and_the_manoeuvre_budget_replaces_the_campaign_
     let o = run(&file, &dir, &["--list"]);
     let e = stderr(&o);
     assert_eq!(code(&o), Some(2), "{e}");
-    assert!(e.contains("unknown field `rhs_evaluation`"), "{e}");
+    // Both problems of the file, each at its own position.
+    assert!(
+        e.contains(
+            "c.yaml:7:14: manoeuvres[0].budget.rhs_evaluation: unknown key `rhs_evaluation`"
+        ),
+        "{e}"
+    );
+    assert!(
+        e.contains("c.yaml:2:27: budget.rhs_evaluations: must be >= 1, found 0"),
+        "{e}"
+    );
     let text = "vessel: VESSEL\nbudget: {rhs_evaluations: 0}\nmanoeuvres:\n  - name: turn\n    kind: turning_circle\n    with: {speed_kn: 8, rudder_deg: 20, duration_s: 50}\n    budget: {rhs_evaluations: 100}\n  - name: straight\n    kind: straight_line\n    with: {speed_kn: 8, duration_s: 50}\n";
     let file = campaign(&dir, "c.yaml", text);
     let o = run(&file, &dir, &["--list"]);
@@ -453,7 +463,7 @@ fn limits_that_cannot_be_evaluated_are_refused_before_running_whatever_the_sever
             assert_eq!(code(&o), Some(2), "{limit} {severity}: {e}");
             assert!(
                 e.contains(&format!(
-                    "c.yaml:8:9: manoeuvres[0].requirements[0].limit: limit `{limit}` cannot be evaluated for L = 62 m, V = 4.116 m/s: the bound is inf, not a finite number (case `turn`)"
+                    "c.yaml:8:54: manoeuvres[0].requirements[0].limit: limit `{limit}` cannot be evaluated for L = 62 m, V = 4.116 m/s: the bound is inf, not a finite number (case `turn`)"
                 )),
                 "{limit} {severity}: {e}"
             );
@@ -471,7 +481,7 @@ fn a_metric_the_case_never_computes_is_refused_before_running() {
     let e = stderr(&o);
     assert_eq!(code(&o), Some(2), "{e}");
     assert!(
-        e.contains("c.yaml:9:9: manoeuvres[0].requirements[0].metric: metric `first_depth_overshoot_m` is never computed for this manoeuvre's cases (2 of 2 cases, the first `zz-speed_kn=4`), so the requirement could never be judged"),
+        e.contains("c.yaml:9:26: manoeuvres[0].requirements[0].metric: metric `first_depth_overshoot_m` is never computed for this manoeuvre's cases (2 of 2 cases, the first `zz-speed_kn=4`), so the requirement could never be judged"),
         "{e}"
     );
     // The same metric on a vertical zig-zag is computed.

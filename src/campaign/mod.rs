@@ -14,10 +14,13 @@
 //!   ([`requirement::Requirement`]), and its [`requirement::Verdict`] on one case's metric value.
 //! - [`requirement_checks`]: every requirement checked against every case at plan time (its
 //!   limit evaluates, the case computes its metric).
+//! - [`case_keys`]: the keys a manoeuvre gives its cases, checked against its kind's table.
 //! - [`evaluate`]: which metrics a case of each manoeuvre kind gets.
-//! - [`schema`]: the JSON Schema of the format (`subsim schema`).
+//! - [`schema`]: the JSON Schema of the format (`subsim schema`); `shape` checks a file serde
+//!   refused against it, to report every shape problem at once.
 
 pub mod case;
+pub mod case_keys;
 pub mod case_result;
 pub mod envelope;
 pub mod evaluate;
@@ -32,6 +35,7 @@ pub mod requirement_checks;
 pub mod results;
 pub mod runner;
 pub mod schema;
+mod shape;
 pub mod spec;
 pub mod thesis;
 pub mod uncertainty;

@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use serde::Serialize;
 use serde_json::{Map, Value};
+use serde_saphyr::Spanned;
 use sha2::{Digest, Sha256};
 
 pub use super::case::Case;
@@ -17,6 +18,7 @@ use super::evaluate::{case_metric_names, metric_names};
 use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
 use super::requirement_checks::{RequirementChecks, Written, case_context};
+use super::shape::Unreadable;
 use super::spec::{
     BudgetSpec, CampaignSpec, DefaultsSpec, EnvelopeSpec, ManoeuvreEntrySpec, RUN_KEYS, TraceMode,
     UncertaintySpec,
@@ -25,7 +27,8 @@ use super::uncertainty::plan::{UncertaintyPlan, plan_uncertainty};
 use crate::dataset::{DatasetError, LoadedVessel, load_vessel};
 use crate::manoeuvre::{Manoeuvre, ManoeuvreError, PreparedRun};
 use crate::physics::solver;
-use crate::yaml::{MAX_CAMPAIGN_BYTES, describe, nearest, read_input};
+
+use crate::yaml::{MAX_CAMPAIGN_BYTES, nearest, read_input};
 
 /// One problem in a campaign or the files it names.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
@@ -160,7 +163,21 @@ pub fn load_campaign_within(path: &Path, limits: &PlanLimits) -> Result<Campaign
         ))
     })?;
     let spec: CampaignSpec = serde_saphyr::from_str_with_options(&text, crate::yaml::options())
-        .map_err(|e| CampaignError::Syntax(describe(&file, &e)))?;
+        .map_err(|e| match super::shape::unreadable(&file, &text, &e) {
+            Unreadable::One(message) => CampaignError::Syntax(message),
+            Unreadable::Many(problems) => CampaignError::Invalid(
+                problems
+                    .into_iter()
+                    .map(|p| Problem {
+                        file: file.clone(),
+                        line: p.pos.line,
+                        column: p.pos.column,
+                        path: p.path,
+                        message: p.message,
+                    })
+                    .collect(),
+            ),
+        })?;
     let sha256 = hex(&Sha256::digest(&bytes));
     plan(path, &file, spec, sha256, limits)
 }
@@ -356,7 +373,12 @@ fn plan(
             .unwrap_or(campaign_budget.unwrap_or(solver::MAX_RHS_EVALS));
         let work = (budget, limits.case_timeout_s);
         let first_case = cases.len();
-        let resolved_cases = if within_max_cases {
+        let unknown = super::case_keys::unknown_keys(&at, e, kind);
+        let keys_known = unknown.is_empty();
+        for (loc, path, message) in unknown {
+            p.at(&loc, path, message);
+        }
+        let resolved_cases = if within_max_cases && keys_known {
             expand(&mut p, &at, e, &defaults)
         } else {
             Vec::new()
@@ -671,23 +693,23 @@ fn check_requirements(
     let mut out = Vec::new();
     for (ri, r) in e.requirements.iter().enumerate() {
         let rat = format!("{at}.requirements[{ri}]");
-        if !ids.insert(r.value.id.clone()) {
+        if !ids.insert(r.value.id.value.clone()) {
             p.at(
-                &r.referenced,
+                &r.value.id.referenced,
                 format!("{rat}.id"),
-                format!("duplicate requirement id `{}`", r.value.id),
+                format!("duplicate requirement id `{}`", r.value.id.value),
             );
         }
-        if !known.contains(&r.value.metric.as_str()) {
-            let hint = nearest(&r.value.metric, &known)
+        if !known.contains(&r.value.metric.value.as_str()) {
+            let hint = nearest(&r.value.metric.value, &known)
                 .map(|s| format!("; did you mean `{s}`?"))
                 .unwrap_or_default();
             p.at(
-                &r.referenced,
+                &r.value.metric.referenced,
                 format!("{rat}.metric"),
                 format!(
                     "unknown metric `{}` for a {kind}{hint} (metrics: {})",
-                    r.value.metric,
+                    r.value.metric.value,
                     known.join(", ")
                 ),
             );
@@ -697,8 +719,8 @@ fn check_requirements(
             Ok(req) => out.push((
                 Written {
                     path: rat.clone(),
-                    limit: r.referenced,
-                    metric: r.referenced,
+                    limit: r.value.limit.referenced,
+                    metric: r.value.metric.referenced,
                 },
                 req,
             )),
@@ -710,18 +732,41 @@ fn check_requirements(
                 } in errors
                 {
                     let col = column
+                        .filter(|_| !message.contains("column"))
                         .map(|c| format!(" (column {c} of the limit)"))
                         .unwrap_or_default();
-                    p.at(
-                        &r.referenced,
-                        format!("{rat}.{field}"),
-                        format!("{message}{col}"),
-                    );
+                    let (line, column) = match field {
+                        "id" => line_column(&r.value.id.referenced),
+                        "metric" => line_column(&r.value.metric.referenced),
+                        "limit" => {
+                            let (line, start) = line_column(&r.value.limit.referenced);
+                            let quote = usize::from(quoted(&r.value.limit));
+                            (line, start + quote + column.unwrap_or(1) - 1)
+                        }
+                        _ => line_column(&r.referenced),
+                    };
+                    p.list.push(Problem {
+                        file: p.file.to_string(),
+                        line,
+                        column,
+                        path: format!("{rat}.{field}"),
+                        message: format!("{message}{col}"),
+                    });
                 }
             }
         }
     }
     out
+}
+
+fn line_column(loc: &serde_saphyr::Location) -> (usize, usize) {
+    (loc.line() as usize, loc.column() as usize)
+}
+
+/// Whether a string scalar was written in quotes (its source is longer than its text), so that a
+/// column within the text is one further in the file.
+fn quoted(s: &Spanned<String>) -> bool {
+    s.referenced.span().len() as usize >= s.value.chars().count() + 2
 }
 
 /// A case's keys before typing, each with the position and YAML path of the value that set it.
@@ -888,7 +933,7 @@ fn resolve_case(
             let (loc, path) = key
                 .and_then(|k| r.keys.iter().find(|(key, ..)| key == k))
                 .map_or(
-                    (e.name.referenced, format!("{at}.with")),
+                    (super::case_keys::keys_position(e), format!("{at}.with")),
                     |(_, _, loc, path)| (*loc, path.clone()),
                 );
             p.at(&loc, path, err.to_string());

@@ -19,6 +19,7 @@
 //! whether it makes the campaign fail (exit code 1).
 
 use serde::{Deserialize, Serialize};
+use serde_saphyr::Spanned;
 
 use super::limit::{Bound, Context, Limit, Unit, format_number};
 
@@ -27,11 +28,12 @@ use super::limit::{Bound, Context, Limit, Unit, format_number};
 #[serde(deny_unknown_fields)]
 pub struct RequirementSpec {
     /// Identifier, e.g. `REQ-TURN-01`: letters, digits, `-`, `_` and `.`.
-    pub id: String,
+    pub id: Spanned<String>,
     /// Metric name, e.g. `tactical_diameter_m`; its suffix gives its unit ([`Unit::of_metric`]).
-    pub metric: String,
-    /// The limit, e.g. `"<= 5 L"` (grammar in [`super::limit`]).
-    pub limit: String,
+    pub metric: Spanned<String>,
+    /// The limit, e.g. `"<= 5 L"` (grammar in [`super::limit`]); its position places a limit
+    /// error at its own character.
+    pub limit: Spanned<String>,
     /// Where the requirement comes from (standard and clause).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub source: Option<String>,
@@ -42,6 +44,27 @@ pub struct RequirementSpec {
     /// meets this target (`">= 0.95"`, or `">= 95 %"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub probability: Option<String>,
+}
+
+impl RequirementSpec {
+    /// A required requirement written in code rather than read from a file (no positions).
+    pub fn new(id: &str, metric: &str, limit: &str) -> RequirementSpec {
+        let unplaced = |s: &str| {
+            Spanned::new(
+                s.to_string(),
+                serde_saphyr::Location::UNKNOWN,
+                serde_saphyr::Location::UNKNOWN,
+            )
+        };
+        RequirementSpec {
+            id: unplaced(id),
+            metric: unplaced(metric),
+            limit: unplaced(limit),
+            source: None,
+            severity: Severity::Required,
+            probability: None,
+        }
+    }
 }
 
 /// Whether a requirement that is not met fails the campaign.
@@ -92,26 +115,26 @@ impl Requirement {
             });
         };
         let id_char = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
-        if spec.id.is_empty() {
+        if spec.id.value.is_empty() {
             problem("id", "must not be empty".to_string());
-        } else if !spec.id.chars().all(id_char) {
+        } else if !spec.id.value.chars().all(id_char) {
             problem(
                 "id",
                 format!(
                     "`{}` may contain only letters, digits, `-`, `_` and `.`",
-                    spec.id
+                    spec.id.value
                 ),
             );
         }
         let metric_char = |c: char| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_';
-        if spec.metric.is_empty() {
+        if spec.metric.value.is_empty() {
             problem("metric", "must not be empty".to_string());
-        } else if !spec.metric.chars().all(metric_char) {
+        } else if !spec.metric.value.chars().all(metric_char) {
             problem(
                 "metric",
                 format!(
                     "`{}` may contain only lowercase letters, digits and `_`",
-                    spec.metric
+                    spec.metric.value
                 ),
             );
         }
@@ -129,7 +152,7 @@ impl Requirement {
             }
             None => None,
         };
-        let limit = Limit::parse(&spec.limit, &spec.metric);
+        let limit = Limit::parse(&spec.limit.value, &spec.metric.value);
         if let Err(e) = &limit {
             problems.push(RequirementError {
                 field: "limit",
@@ -139,8 +162,8 @@ impl Requirement {
         }
         match limit {
             Ok(limit) if problems.is_empty() => Ok(Requirement {
-                id: spec.id.clone(),
-                metric: spec.metric.clone(),
+                id: spec.id.value.clone(),
+                metric: spec.metric.value.clone(),
                 limit,
                 severity: spec.severity,
                 source: spec.source.clone(),
@@ -308,14 +331,7 @@ mod tests {
     use crate::manoeuvre::start::KNOT;
 
     fn spec(id: &str, metric: &str, limit: &str) -> RequirementSpec {
-        RequirementSpec {
-            id: id.into(),
-            metric: metric.into(),
-            limit: limit.into(),
-            source: None,
-            severity: Severity::Required,
-            probability: None,
-        }
+        RequirementSpec::new(id, metric, limit)
     }
 
     #[test]

@@ -89,6 +89,34 @@ fn budget_schema() -> Value {
     })
 }
 
+/// The `reference` key of a manoeuvre (crate::campaign::reference).
+fn reference_schema() -> Value {
+    let number = json!({"type": "number"});
+    json!({
+        "type": "object", "additionalProperties": false, "required": ["file"],
+        "description": "a legacy simulator's output to compare the manoeuvre's single case with",
+        "properties": {
+            "file": {"type": "string", "description": "legacy whitespace matrix or trace.csv layout, relative to the campaign file"},
+            "units": {"type": "object", "additionalProperties": {"type": "string"},
+                "description": "units of the legacy columns of a file without a unit header (psi: rad, n: rps)"},
+            "channels": {"type": "object", "additionalProperties": {"oneOf": [
+                {"type": "object", "additionalProperties": false, "required": ["band"], "properties": {"band": number}},
+                {"type": "object", "additionalProperties": false, "required": ["tube"], "properties": {"tube": {
+                    "type": "object", "additionalProperties": false, "required": ["dy", "dt"],
+                    "properties": {"dy": number, "dt": number}}}}
+            ]}},
+            "metrics": {"type": "object", "additionalProperties": {
+                "type": "object", "additionalProperties": false, "required": ["tol"],
+                "properties": {"tol": number, "value": number}}},
+            "localise": {"type": "object", "additionalProperties": false, "properties": {
+                "coefficients": {"type": "array", "items": {"type": "string"}},
+                "equations": {"type": "array", "items": {"enum": ["X", "Y", "Z", "K", "M", "N"]}},
+                "switches": {"type": "boolean"}
+            }}
+        }
+    })
+}
+
 /// The `envelope` key of a manoeuvre (crate::campaign::envelope).
 fn envelope_schema() -> Value {
     json!({
@@ -140,7 +168,7 @@ pub fn campaign_schema() -> Value {
         .iter()
         .map(|kind| {
             json!({
-                "if": {"properties": {"kind": {"const": kind}}},
+                "if": {"properties": {"kind": {"const": kind}}, "required": ["kind"]},
                 "then": {"properties": {
                     "with": with_schema(kind),
                     "sweep": sweep_schema(kind),
@@ -183,6 +211,7 @@ pub fn campaign_schema() -> Value {
                     "kind": {"enum": Manoeuvre::KINDS},
                     "with": {"type": "object"}, "sweep": {"type": "object"},
                     "cases": {"type": "array"}, "requirements": {"type": "array"},
+                    "reference": reference_schema(),
                     "envelope": envelope_schema(),
                     "uncertainty": uncertainty_schema(),
                     "budget": budget_schema()

@@ -9,7 +9,7 @@ use crate::physics::vessel::{DeriveError, Vessel};
 
 pub use super::diagnostic::Diagnostic;
 use super::walk::Diagnostics;
-use super::{read, tree, validate};
+use super::{read, validate};
 
 /// Why a data file could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -81,7 +81,11 @@ pub fn load_vessel(path: &Path) -> Result<LoadedVessel, DatasetError> {
                 .chars()
                 .count();
             let mut out = Diagnostics::new(&file);
-            out.push(tree::Pos { line, column }, "", "the file is not UTF-8 text");
+            out.push(
+                crate::yaml::tree::Pos { line, column },
+                "",
+                "the file is not UTF-8 text",
+            );
             return Err(DatasetError::Invalid {
                 file,
                 diagnostics: out.into_sorted(),
@@ -102,7 +106,7 @@ fn load_text(text: &str, file: &str, sha256: String) -> Result<LoadedVessel, Dat
         file: file.to_string(),
         diagnostics: errors.into_sorted(),
     };
-    let root = match tree::parse(text) {
+    let root = match crate::yaml::tree::parse(text) {
         Ok(root) => root,
         Err(e) => {
             errors.push(e.pos, "", format!("YAML syntax error: {}", e.message));
@@ -130,7 +134,11 @@ fn load_text(text: &str, file: &str, sha256: String) -> Result<LoadedVessel, Dat
             DeriveError::SingularInertia => "hydrodynamics",
             DeriveError::NoSelfPropulsion => "propeller.kt",
         };
-        errors.push(tree::Pos { line: 1, column: 1 }, path, e.to_string());
+        errors.push(
+            crate::yaml::tree::Pos { line: 1, column: 1 },
+            path,
+            e.to_string(),
+        );
         invalid(std::mem::replace(&mut errors, Diagnostics::new(file)))
     })?;
     crate::physics::ballast::attach(&mut vessel);

@@ -14,7 +14,7 @@
 //! A file is processed in documented passes, and **every** problem of a file is reported
 //! together, each as a [`Diagnostic`] with file, line, column and YAML path:
 //!
-//! 1. `tree`: the text is parsed (serde-saphyr) into a tree of nodes that keep their positions.
+//! 1. `crate::yaml::tree`: the text is parsed (serde-saphyr) into a tree of nodes that keep their positions.
 //!    Only a YAML syntax error stops here, since nothing after it can be trusted.
 //! 2. `read`: the tree is walked section by section; structure and types are checked
 //!    (docs/vessel-format.md Sec. 5 rules 1-2: unknown keys with the nearest valid name, missing required
@@ -33,7 +33,7 @@
 mod diagnostic;
 mod load;
 mod read;
-mod tree;
+
 mod validate;
 mod walk;
 

@@ -15,10 +15,10 @@ use crate::physics::vessel::{
     ControlSurfaceData, HullSection, PropellerData, SternConfiguration, VesselData, VortexData,
 };
 
-use super::tree::{Node, Pos, SpannedNode, pos};
 use super::walk::{
     Diagnostics, MapReader, boolean, check_keys, finite, integer, list, nearest, string,
 };
+use crate::yaml::tree::{Node, Pos, SpannedNode, pos};
 
 /// The top-level sections, in file order (docs/vessel-format.md Sec. 1).
 pub(crate) const SECTIONS: &[&str] = &[

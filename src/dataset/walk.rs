@@ -3,7 +3,7 @@
 //! nodes to numbers, integers, strings and booleans that report what they found instead.
 
 use super::diagnostic::Diagnostic;
-use super::tree::{Node, Pos, SpannedNode, pos};
+use crate::yaml::tree::{Node, Pos, SpannedNode, pos};
 
 /// The problems found so far in one file, in the order found.
 #[derive(Debug)]

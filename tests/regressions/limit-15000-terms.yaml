@@ -1,6 +1,6 @@
 # args: --list
 # exit: 2
-# expect: limit-15000-terms.yaml:10:9: manoeuvres[0].requirements[0].limit: limit longer than 200 tokens
+# expect: limit-15000-terms.yaml:10:257: manoeuvres[0].requirements[0].limit: limit longer than 200 tokens
 vessel: ../../coefficients/flipper_topolino.yaml
 manoeuvres:
   - name: turn

@@ -1,6 +1,6 @@
 # args: --list
 # exit: 2
-# expect: limit-l-minus-62.yaml:10:9: manoeuvres[0].requirements[0].limit: limit `<= L/(L-62)` cannot be evaluated for L = 62 m, V = 4.116 m/s
+# expect: limit-l-minus-62.yaml:10:54: manoeuvres[0].requirements[0].limit: limit `<= L/(L-62)` cannot be evaluated for L = 62 m, V = 4.116 m/s
 vessel: ../../coefficients/flipper_topolino.yaml
 manoeuvres:
   - name: turn

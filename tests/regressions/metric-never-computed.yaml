@@ -1,6 +1,6 @@
 # args: --list
 # exit: 2
-# expect: metric-never-computed.yaml:10:9: manoeuvres[0].requirements[0].metric: metric `first_depth_overshoot_m` is never computed for this manoeuvre's cases
+# expect: metric-never-computed.yaml:10:26: manoeuvres[0].requirements[0].metric: metric `first_depth_overshoot_m` is never computed for this manoeuvre's cases
 vessel: ../../coefficients/flipper_topolino.yaml
 manoeuvres:
   - name: zz

@@ -356,7 +356,7 @@ pub fn write_csv(
 mod tests {
     use super::*;
     use crate::campaign::limit::Context;
-    use crate::campaign::requirement::{RequirementSpec, Severity, evaluate};
+    use crate::campaign::requirement::{RequirementSpec, evaluate};
     use crate::campaign::uncertainty::design::{Design, Marginal};
     use crate::campaign::uncertainty::normal::cdf;
     use crate::campaign::uncertainty::plan::Input;
@@ -385,12 +385,8 @@ mod tests {
             design,
         };
         let req = Requirement::from_spec(&RequirementSpec {
-            id: "REQ-LIN".into(),
-            metric: "advance_m".into(),
-            limit: "<= 150 m".into(),
-            source: None,
-            severity: Severity::Required,
             probability: Some(">= 0.8".into()),
+            ..RequirementSpec::new("REQ-LIN", "advance_m", "<= 150 m")
         })
         .unwrap();
         let ctx = Context {

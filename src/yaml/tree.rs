@@ -11,17 +11,17 @@ use serde_saphyr::{DuplicateKeyPolicy, NonFiniteFloatPolicy, Spanned};
 
 /// A 1-based line and column in the file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default)]
-pub(crate) struct Pos {
+pub struct Pos {
     pub line: usize,
     pub column: usize,
 }
 
 /// One YAML node with its position.
-pub(crate) type SpannedNode = Spanned<Node>;
+pub type SpannedNode = Spanned<Node>;
 
 /// A YAML value after the core-schema resolution done by serde-saphyr.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) enum Node {
+pub enum Node {
     /// `~`, `null` or an empty value.
     Null,
     Bool(bool),
@@ -38,7 +38,7 @@ pub(crate) enum Node {
 
 impl Node {
     /// What the node is, for "expected a number, found ..." messages.
-    pub(crate) fn describe(&self) -> String {
+    pub fn describe(&self) -> String {
         match self {
             Node::Null => "nothing (null)".to_string(),
             Node::Bool(b) => format!("the boolean `{b}`"),
@@ -63,7 +63,7 @@ fn yaml_float(x: f64) -> String {
 }
 
 /// The position of a node (where it is used, for aliases the alias).
-pub(crate) fn pos(node: &SpannedNode) -> Pos {
+pub fn pos(node: &SpannedNode) -> Pos {
     Pos {
         line: usize::try_from(node.referenced.line()).unwrap_or(usize::MAX),
         column: usize::try_from(node.referenced.column()).unwrap_or(usize::MAX),
@@ -72,7 +72,7 @@ pub(crate) fn pos(node: &SpannedNode) -> Pos {
 
 /// A YAML syntax (or resource-budget) error: where and what.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct SyntaxError {
+pub struct SyntaxError {
     pub pos: Pos,
     pub message: String,
 }
@@ -80,7 +80,7 @@ pub(crate) struct SyntaxError {
 /// Parses one YAML document into a tree. Duplicate keys are passed through (the loader reports
 /// them together with everything else); non-finite floats reach the tree so that the loader can
 /// name the key that holds them; only `true`/`false` are booleans (YAML 1.2).
-pub(crate) fn parse(text: &str) -> Result<SpannedNode, SyntaxError> {
+pub fn parse(text: &str) -> Result<SpannedNode, SyntaxError> {
     let mut options = crate::yaml::options();
     options.duplicate_keys = DuplicateKeyPolicy::PassThrough;
     options.non_finite_float_policy = NonFiniteFloatPolicy::PassThrough;

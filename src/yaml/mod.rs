@@ -5,6 +5,9 @@
 use std::io::Read;
 use std::path::Path;
 
+pub mod schema_check;
+pub mod tree;
+
 /// Largest campaign file read [bytes] (8 MiB).
 pub const MAX_CAMPAIGN_BYTES: u64 = 8 << 20;
 /// Largest vessel data file read [bytes] (8 MiB).
@@ -85,15 +88,16 @@ pub fn options() -> serde_saphyr::Options {
 /// Describes a serde-saphyr error for a user: `file:line:column: message` followed by the
 /// snippet, with "did you mean" added to unknown-field errors.
 pub fn describe(file: &str, e: &serde_saphyr::Error) -> String {
+    describe_at(file, e, "")
+}
+
+/// [`describe`] with the YAML path of the key or value the error is about, when the caller knows
+/// it: `file:line:column: path: message` and the snippet.
+pub fn describe_at(file: &str, e: &serde_saphyr::Error, path: &str) -> String {
     let text = e.to_string();
     let mut lines = text.lines();
     let first = lines.next().unwrap_or_default();
-    let message = first
-        .strip_prefix("error: ")
-        .unwrap_or(first)
-        .split_once(": ")
-        .filter(|(head, _)| head.starts_with("line "))
-        .map_or(first, |(_, m)| m);
+    let message = reader_message(first);
     let words = product_words(message);
     let raw = message;
     let message = with_suggestion(&words);
@@ -105,11 +109,37 @@ pub fn describe(file: &str, e: &serde_saphyr::Error) -> String {
     let snippet: Vec<String> = lines
         .map(|l| l.replace("<input>", file).replace(raw, &words))
         .collect();
+    let message = if path.is_empty() {
+        message
+    } else {
+        format!("{path}: {message}")
+    };
     if snippet.is_empty() {
         format!("{file}:{position} {message}")
     } else {
         format!("{file}:{position} {message}\n{}", snippet.join("\n"))
     }
+}
+
+/// The message of the first line of a serde-saphyr error, without its `error: line X column Y: `
+/// head.
+fn reader_message(first: &str) -> &str {
+    let message = first.strip_prefix("error: ").unwrap_or(first);
+    message
+        .split_once(": ")
+        .filter(|(head, _)| head.starts_with("line "))
+        .map_or(message, |(_, m)| m)
+}
+
+/// A serde-saphyr error's message alone, in the product's words, with "did you mean" for a
+/// misspelt key: no position (the caller places it), no snippet, no trailing " at line X".
+pub fn plain_message(e: &serde_saphyr::Error) -> String {
+    let text = e.to_string();
+    let message = reader_message(text.lines().next().unwrap_or_default());
+    let message = message
+        .rfind(" at line ")
+        .map_or(message, |i| &message[..i]);
+    with_suggestion(&product_words(message))
 }
 
 /// A YAML reader's message in the product's words: the reader's advice to its own programmer
