@@ -1,22 +1,41 @@
-//! Design iteration: this run against a previous run's `results.json` (`--baseline OLD_DIR`).
+//! Design iteration: this run against a previous run's `results.json` (`--baseline OLD_DIR`),
+//! from the two results files alone.
 //!
 //! Cases are matched by id, verdicts by (case id, requirement id), metrics by (case id, metric
-//! name). The view lists the changed inputs (campaign and vessel hashes, subsim version), the
-//! requirements that newly fail (passed before, do not now) or newly pass, the cases that were
-//! added or removed, and the numeric metric deltas, largest relative change first. A metric
-//! that became reached or not reached counts as an infinite relative change.
+//! name). The view, in the order the section shows it:
+//!
+//! 1. The inputs: campaign and vessel names and hashes, subsim version, and what changed in
+//!    them value by value ([`inputs`]: vessel data set values and coefficients, requirement
+//!    definitions, manoeuvres, case parameters and settings).
+//! 2. The requirements that newly fail (passed before, do not now) or newly pass, the cases
+//!    that were added or removed, and the cases whose outcome changed ([`outcomes`]:
+//!    completed -> surfaced, depth limit -> completed, ...).
+//! 3. The requirement margins, baseline against now, ranked by their change as a fraction of
+//!    the limit, per requirement id and per case ([`margins`]).
+//! 4. The numeric metric deltas, ranked by their change as a fraction of the metric's scale,
+//!    with a relative change only where the baseline value is not near zero ([`metrics`]).
+//!
+//! The terminal gets [`status_changes`]: the newly failing and newly passing requirements and
+//! the outcome changes.
+
+pub mod inputs;
+pub mod margins;
+pub mod metrics;
+pub mod outcomes;
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::record::{CaseRecord, VerdictView, num};
+use super::record::{CaseRecord, VerdictView};
 use crate::campaign::requirement::Status;
 use crate::campaign::results::Results;
-use crate::metrics::MetricValue;
+use inputs::{InputDiff, input_diff};
+use margins::{Margins, margins};
+use metrics::{MetricDelta, metric_deltas};
+use outcomes::{OutcomeChange, outcome_changes};
 
-/// Most metric deltas listed (the count of all is shown).
-pub const MAX_DELTAS: usize = 60;
+pub use metrics::MAX_DELTAS;
 
 /// One input of the two runs.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -41,40 +60,30 @@ pub struct VerdictChange {
     pub class: String,
 }
 
-/// The change of one metric of one case.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct MetricDelta {
-    pub case: String,
-    pub metric: String,
-    pub old: String,
-    pub new: String,
-    pub delta: String,
-    pub relative: String,
-    /// |delta| / |old| for sorting (infinite when a value appeared or vanished).
-    pub relative_sort: f64,
-    /// delta / |old| as the table's sort key.
-    pub relative_key: String,
-}
-
 /// The design-iteration section.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct BaselineView {
     pub dir: String,
     pub inputs: Vec<InputChange>,
     pub inputs_changed: bool,
+    /// What changed in the inputs, value by value.
+    pub diff: InputDiff,
     pub newly_failing: Vec<VerdictChange>,
     pub newly_passing: Vec<VerdictChange>,
     pub added_cases: Vec<String>,
     pub removed_cases: Vec<String>,
+    pub outcomes: Vec<OutcomeChange>,
+    pub margins: Margins,
     pub deltas: Vec<MetricDelta>,
     /// Metric values compared, and how many of them changed.
     pub metrics_compared: usize,
     pub metrics_changed: usize,
 }
 
-/// The verdicts whose status changed against the baseline, for the terminal: the newly failing
-/// first, then the newly passing, each `newly failing: REQ-ID on CASE: pass -> fail (value OLD
-/// -> NEW)` in the order of the view (case order).
+/// The changes against the baseline for the terminal: the newly failing verdicts first, then
+/// the newly passing, each `newly failing: REQ-ID on CASE: pass -> fail (value OLD -> NEW)` in
+/// the order of the view (case order), then the cases whose outcome kind changed, `outcome
+/// changed: CASE: completed -> surfaced at t = 485.7 s`.
 pub fn status_changes(view: &BaselineView) -> Vec<String> {
     let line = |what: &str, v: &VerdictChange| {
         format!(
@@ -84,7 +93,12 @@ pub fn status_changes(view: &BaselineView) -> Vec<String> {
     };
     let failing = view.newly_failing.iter().map(|v| line("newly failing", v));
     let passing = view.newly_passing.iter().map(|v| line("newly passing", v));
-    failing.chain(passing).collect()
+    let outcomes = view
+        .outcomes
+        .iter()
+        .filter(|o| o.kind_changed)
+        .map(|o| format!("outcome changed: {}: {} -> {}", o.case, o.old, o.new));
+    failing.chain(passing).chain(outcomes).collect()
 }
 
 fn records(r: &Results) -> BTreeMap<String, CaseRecord> {
@@ -126,30 +140,38 @@ pub fn compare(dir: &str, old: &Results, new: &Results) -> BaselineView {
         ),
     ];
     let (old_cases, new_cases) = (records(old), records(new));
+    // In the new run's case order.
+    let mut order: Vec<&CaseRecord> = new_cases.values().collect();
+    order.sort_by_key(|c| c.index);
+    let pairs: Vec<(&CaseRecord, &CaseRecord)> = order
+        .iter()
+        .filter_map(|c| Some((old_cases.get(&c.id)?, *c)))
+        .collect();
+    let deltas = metric_deltas(&pairs);
     let mut view = BaselineView {
         dir: dir.to_string(),
         inputs_changed: inputs.iter().any(|i| i.changed),
         inputs,
+        diff: input_diff(old, new, &pairs),
         newly_failing: Vec::new(),
         newly_passing: Vec::new(),
-        added_cases: Vec::new(),
+        added_cases: order
+            .iter()
+            .filter(|c| !old_cases.contains_key(&c.id))
+            .map(|c| c.id.clone())
+            .collect(),
         removed_cases: old_cases
             .keys()
             .filter(|k| !new_cases.contains_key(*k))
             .cloned()
             .collect(),
-        deltas: Vec::new(),
-        metrics_compared: 0,
-        metrics_changed: 0,
+        outcomes: outcome_changes(&pairs),
+        margins: margins(&pairs),
+        deltas: deltas.deltas,
+        metrics_compared: deltas.compared,
+        metrics_changed: deltas.changed,
     };
-    // In the new run's case order.
-    let mut order: Vec<&CaseRecord> = new_cases.values().collect();
-    order.sort_by_key(|c| c.index);
-    for c in order {
-        let Some(o) = old_cases.get(&c.id) else {
-            view.added_cases.push(c.id.clone());
-            continue;
-        };
+    for (o, c) in &pairs {
         for v in &c.verdicts {
             let Some(ov) = o.verdicts.iter().find(|x| x.id == v.id) else {
                 continue;
@@ -175,78 +197,8 @@ pub fn compare(dir: &str, old: &Results, new: &Results) -> BaselineView {
                 view.newly_failing.push(change);
             }
         }
-        for (name, nv) in c.metrics.iter() {
-            let Some(ov) = o.metrics.get(name) else {
-                continue;
-            };
-            if let Some(d) = delta(&c.id, name, ov, nv) {
-                view.metrics_compared += 1;
-                if d.relative_sort > 0.0 {
-                    view.metrics_changed += 1;
-                    view.deltas.push(d);
-                }
-            }
-        }
     }
-    view.deltas.sort_by(|a, b| {
-        b.relative_sort
-            .total_cmp(&a.relative_sort)
-            .then_with(|| a.case.cmp(&b.case))
-            .then_with(|| a.metric.cmp(&b.metric))
-    });
-    view.deltas.truncate(MAX_DELTAS);
     view
-}
-
-/// The delta of a numeric (or null: not reached) metric; `None` for other kinds.
-fn delta(case: &str, metric: &str, old: &MetricValue, new: &MetricValue) -> Option<MetricDelta> {
-    let text = |v: Option<f64>| v.map_or("not reached".to_string(), num);
-    let scalar = |v: &MetricValue| match v {
-        MetricValue::NotReached => Some(None),
-        MetricValue::Number(x) => Some(Some(*x)),
-        _ => None,
-    };
-    let (o, n) = (scalar(old)?, scalar(new)?);
-    let (relative_sort, delta, relative, relative_key) = match (o, n) {
-        (Some(o), Some(n)) => {
-            let d = n - o;
-            let rel = if d == 0.0 {
-                0.0
-            } else if o == 0.0 {
-                f64::INFINITY
-            } else {
-                (d / o).abs()
-            };
-            let rel_text = if rel.is_finite() {
-                format!("{} %", num(100.0 * d / o.abs()))
-            } else {
-                "new".to_string()
-            };
-            let key = if rel.is_finite() {
-                format!("{:e}", d / o.abs())
-            } else {
-                "Infinity".to_string()
-            };
-            (rel, num(d), rel_text, key)
-        }
-        (None, None) => (0.0, "-".into(), "-".into(), String::new()),
-        _ => (
-            f64::INFINITY,
-            "-".into(),
-            "reached / not reached".into(),
-            "Infinity".into(),
-        ),
-    };
-    Some(MetricDelta {
-        case: case.to_string(),
-        metric: metric.to_string(),
-        old: text(o),
-        new: text(n),
-        delta,
-        relative,
-        relative_sort,
-        relative_key,
-    })
 }
 
 #[cfg(test)]
@@ -300,7 +252,7 @@ mod tests {
         assert_eq!(v.metrics_compared, 4);
         assert_eq!(v.metrics_changed, 2);
         assert_eq!(v.deltas[0].case, "a");
-        assert_eq!(v.deltas[0].relative, "33.33 %");
+        assert_eq!(v.deltas[0].relative, "+33.33 %");
         assert_eq!(v.deltas[1].relative, "-10 %");
     }
 
