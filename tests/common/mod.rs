@@ -57,3 +57,73 @@ pub const ONE_OK_ONE_DIVERGING: &str = r#"manoeuvres:
     requirements:
       - {id: REQ-2, metric: advance_m, limit: "<= 200 m"}
 "#;
+
+/// The first of `names` found on `PATH`.
+pub fn find_tool(names: &[&str]) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    names.iter().find_map(|n| {
+        std::env::split_paths(&path)
+            .map(|d| d.join(n))
+            .find(|p| p.is_file())
+    })
+}
+
+/// The headless browser, when one is installed.
+pub fn chromium_bin() -> Option<PathBuf> {
+    find_tool(&["chromium", "chromium-browser", "google-chrome"])
+}
+
+/// Runs headless Chromium on the file `page` with `extra` arguments (`--dump-dom`,
+/// `--print-to-pdf=...`), with a profile folder in `scratch`.
+pub fn chromium(page: &std::path::Path, extra: &[&str], scratch: &std::path::Path) -> Output {
+    let bin = chromium_bin().expect("chromium is installed");
+    let profile = scratch.join(format!("profile-{}", extra.len()));
+    Command::new(bin)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--no-pdf-header-footer",
+            "--enable-logging=stderr",
+            "--v=0",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(extra)
+        .arg(format!("file://{}", page.display()))
+        .output()
+        .expect("chromium runs")
+}
+
+/// A copy of the repository's vessel file in `dir` (named `name`) with each hydrodynamic
+/// coefficient of `scaled` multiplied by its factor; panics when a key is not in the file.
+pub fn vessel_variant(dir: &std::path::Path, name: &str, scaled: &[(&str, f64)]) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("coefficients/flipper_topolino.yaml")).unwrap();
+    let mut found = vec![false; scaled.len()];
+    let lines: Vec<String> = text
+        .lines()
+        .map(|line| {
+            for (i, (key, factor)) in scaled.iter().enumerate() {
+                // `  KEY: VALUE` in the hydrodynamics block (the provenance block's values
+                // are text, not numbers).
+                if let Some(v) = line.strip_prefix(&format!("  {key}: "))
+                    && let Ok(x) = v.trim().parse::<f64>()
+                {
+                    found[i] = true;
+                    return format!("  {key}: {:?}", x * factor);
+                }
+            }
+            line.to_string()
+        })
+        .collect();
+    assert!(
+        found.iter().all(|f| *f),
+        "keys {scaled:?} not all in the vessel file"
+    );
+    let path = dir.join(name);
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    path
+}
