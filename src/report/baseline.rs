@@ -219,7 +219,8 @@ mod tests {
             "outcome": {"kind": "completed"}, "metrics": {"advance_m": value, "turn_direction": "port",
             "tactical_diameter_m": null},
             "verdicts": [{"id": "R1", "metric": "advance_m", "unit": "m", "value": value,
-                "status": status, "severity": "required", "limit_text": "<= 100 m"}]})
+                "status": status, "severity": "required", "limit_text": "<= 100 m",
+                "limit": {"op": "<=", "value": 100.0}, "margin": 100.0 - value}]})
     }
 
     #[test]
@@ -262,5 +263,32 @@ mod tests {
         let v = compare("old", &r, &r);
         assert!(!v.inputs_changed);
         assert!(v.newly_failing.is_empty() && v.newly_passing.is_empty() && v.deltas.is_empty());
+        assert!(v.outcomes.is_empty() && v.margins.changes.is_empty() && !v.diff.any);
+        assert!(status_changes(&v).is_empty());
+    }
+
+    #[test]
+    fn the_terminal_lines_name_verdict_and_outcome_changes() {
+        let old = results(
+            "11",
+            vec![case("a", 0, 90.0, "pass"), case("b", 1, 90.0, "pass")],
+        );
+        let mut new = results(
+            "11",
+            vec![case("a", 0, 120.0, "fail"), case("b", 1, 90.0, "pass")],
+        );
+        new.cases[0].outcome =
+            serde_json::from_value(json!({"kind": "surfaced", "t": 485.7})).unwrap();
+        new.cases[1].outcome = serde_json::from_value(json!({"kind": "completed"})).unwrap();
+        let v = compare("old", &old, &new);
+        assert_eq!(
+            status_changes(&v),
+            [
+                "newly failing: R1 on a: pass -> fail (value 90 m -> 120 m)",
+                "outcome changed: a: completed -> surfaced at t = 485.7 s",
+            ]
+        );
+        // The margin of a: 10 m -> -20 m against 100 m.
+        assert_eq!(v.margins.changes[0].of_limit, "-30 %");
     }
 }

@@ -37,9 +37,9 @@
 //! with the limit and P(pass), a tornado chart of its drivers, a table) and the cover lists the
 //! requirements whose lower bound of P(pass) is below their target (0.95 without one).
 //!
-//! With a baseline ([`baseline`]), the report starts with the design iteration: changed inputs
-//! (campaign and vessel hashes), requirements that newly fail or newly pass, and the metric
-//! deltas sorted by relative change.
+//! With a baseline ([`baseline`]), the report starts with the design iteration: the inputs that
+//! changed (hashes, and value by value), requirements that newly fail or newly pass, outcome
+//! changes, requirement margins ranked by their change against the limit, and metric deltas.
 //!
 //! Exit codes: `subsim report` exits with the campaign's code (0, 1 or 3, as `subsim run`), 2
 //! when `results.json` is missing or unreadable (also for `--baseline`).
@@ -113,8 +113,8 @@ pub struct Rendered {
     pub notes: Vec<String>,
     /// The campaign's exit code (0, 1 or 3) of the results rendered.
     pub exit_code: u8,
-    /// With a baseline: the requirements that newly fail, then those that newly pass, one
-    /// line each for the terminal ([`baseline::status_changes`]).
+    /// With a baseline: the requirements that newly fail, then those that newly pass, then the
+    /// outcome changes, one line each for the terminal ([`baseline::status_changes`]).
     pub changes: Vec<String>,
 }
 
