@@ -337,3 +337,53 @@ fn chromium_shows_and_prints_the_coefficient_diff() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_turn_that_now_surfaces_is_an_outcome_change_in_the_terminal_and_the_report() {
+    // From 50 m the 8 kn, 20 deg turn rises about 29 m; with the weaker rudder about 42 m, past
+    // the 10 m surface limit.
+    let dir = tempdir("baseline-outcome");
+    let case = |name: &str, vessel: &Path| {
+        let text = format!(
+            "name: shallow\nvessel: {}\ndefaults: {{depth_m: 50, duration_s: 300}}\nmanoeuvres:\n  - name: shallow-turn\n    kind: turning_circle\n    with: {{speed_kn: 8, rudder_deg: 20}}\n    requirements:\n      - {{id: REQ-TD, metric: tactical_diameter_m, limit: \"<= 5 L\"}}\n",
+            vessel.display()
+        );
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let v0 = vessel_variant(&dir, "v0.yaml", &[]);
+    let v1 = vessel_variant(&dir, "v1.yaml", &[("Y_dr", 0.8), ("N_dr", 0.8)]);
+    let (old, new) = (dir.join("old"), dir.join("new"));
+    let o = run_into(&case("c0.yaml", &v0), &old, &[]);
+    assert!(
+        stderr(&o).contains("shallow-turn: pass (completed)"),
+        "{}",
+        stderr(&o)
+    );
+    let o = run_into(
+        &case("c1.yaml", &v1),
+        &new,
+        &["--baseline", old.to_str().unwrap()],
+    );
+    let err = stderr(&o);
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("outcome changed: "))
+        .unwrap_or_else(|| panic!("no outcome change printed: {err}"));
+    assert!(
+        line.starts_with("outcome changed: shallow-turn: completed -> surfaced at t = "),
+        "{line}"
+    );
+    let html = std::fs::read_to_string(new.join("report.html")).unwrap();
+    let outcomes = rows(table(&html, "outcome-table"));
+    assert_eq!(outcomes.len(), 1, "{outcomes:?}");
+    assert_eq!(outcomes[0][0], "shallow-turn");
+    assert_eq!(outcomes[0][1], "completed");
+    assert!(
+        outcomes[0][2].starts_with("surfaced at t = ")
+            && outcomes[0][2].ends_with("(completed -> surfaced)"),
+        "{outcomes:?}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
