@@ -419,13 +419,23 @@ pub fn input_diff(old: &Results, new: &Results, pairs: &[(&CaseRecord, &CaseReco
     match (summary(old), summary(new)) {
         (Some(a), Some(b)) => {
             d.vessel = vessel_changes(&a, &b);
-            if d.vessel.is_empty() && old.vessel_sha256 != new.vessel_sha256 {
-                d.vessel_note = format!(
-                    "The vessel file changed, but none of the values results.json summarises \
-                     did: the change is elsewhere (results.json keeps the main dimensions, mass \
-                     properties, propulsion, planes, ballast and the key coefficients {} only).",
-                    KEY_COEFFICIENTS.join(", ")
-                );
+            let kept = format!(
+                "results.json keeps the main dimensions, mass properties, propulsion, planes, \
+                 ballast and the key coefficients {} only",
+                KEY_COEFFICIENTS.join(", ")
+            );
+            if old.vessel_sha256 != new.vessel_sha256 {
+                d.vessel_note = if d.vessel.is_empty() {
+                    format!(
+                        "The vessel file changed, but none of the values results.json \
+                         summarises did: the change is elsewhere ({kept})."
+                    )
+                } else {
+                    format!(
+                        "The vessel file changed; other values than these may have changed too \
+                         ({kept}; e.g. the _eta terms are not among them)."
+                    )
+                };
             }
         }
         _ => {
@@ -509,7 +519,8 @@ mod tests {
                 ("name", "a", "b", "-"),
             ]
         );
-        assert!(d.any && d.vessel_note.is_empty());
+        // The hashes differ: other values may have changed too, and the note says so.
+        assert!(d.any && d.vessel_note.contains("may have changed too"));
     }
 
     #[test]
