@@ -17,6 +17,8 @@
 //!   largest change of any case and how many cases got worse or better; requirements ranked by
 //!   their largest case change, then in campaign order.
 
+use std::collections::HashMap;
+
 use serde::Serialize;
 
 use super::metrics::{NOISE, percent, quantity, signed};
@@ -230,7 +232,12 @@ pub fn margins(pairs: &[(&CaseRecord, &CaseRecord)]) -> Margins {
         .filter(|c| c.rank > 0.0)
         .collect();
     // Stable: equal ranks stay in case order.
-    let index = |case: &str| pairs.iter().position(|(_, n)| n.id == case);
+    let position: HashMap<&str, usize> = pairs
+        .iter()
+        .enumerate()
+        .map(|(i, (_, n))| (n.id.as_str(), i))
+        .collect();
+    let index = |case: &str| position.get(case).copied();
     out.changes.sort_by(|a, b| {
         b.rank
             .total_cmp(&a.rank)
