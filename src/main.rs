@@ -104,6 +104,10 @@ struct RunArgs {
     /// cases without a complete case manifest; a missing or empty folder starts afresh.
     #[arg(long)]
     resume: bool,
+    /// Also print report.html to report.pdf (A4) with headless Chromium ($SUBSIM_CHROMIUM, else
+    /// chromium, chromium-browser or google-chrome on PATH); exit 4 when none is found.
+    #[arg(long)]
+    pdf: bool,
 }
 
 #[derive(Args)]
@@ -116,6 +120,10 @@ struct ReportArgs {
     /// Date printed on the cover [default: $SOURCE_DATE_EPOCH, else now].
     #[arg(long)]
     date: Option<String>,
+    /// Also print report.html to report.pdf (A4) with headless Chromium ($SUBSIM_CHROMIUM, else
+    /// chromium, chromium-browser or google-chrome on PATH); exit 4 when none is found.
+    #[arg(long)]
+    pdf: bool,
 }
 
 #[derive(Args)]
@@ -335,7 +343,23 @@ fn run(a: RunArgs) -> Result<u8, CommandError> {
         case_timeout_s: a.case_timeout_s,
         resume: a.resume,
     };
-    Ok(subsim::commands::run::run_campaign(&opts)?.exit_code)
+    let done = subsim::commands::run::run_campaign(&opts)?;
+    if a.pdf && !a.list {
+        print_pdf(&done.out)?;
+    }
+    Ok(done.exit_code)
+}
+
+/// Prints DIR/report.html to DIR/report.pdf (`--pdf`).
+fn print_pdf(dir: &std::path::Path) -> Result<(), CommandError> {
+    let t0 = std::time::Instant::now();
+    let pdf = subsim::report::pdf::write_pdf(dir).map_err(subsim::report::ReportError::from)?;
+    eprintln!(
+        "report: {} in {:.2} s",
+        pdf.display(),
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
 
 fn parse_pair(s: &str) -> Result<(String, String), String> {
@@ -367,5 +391,8 @@ fn report(a: ReportArgs) -> Result<u8, CommandError> {
         r.bytes / 1024,
         t0.elapsed().as_secs_f64()
     );
+    if a.pdf {
+        print_pdf(&a.dir)?;
+    }
     Ok(r.exit_code)
 }

@@ -49,12 +49,13 @@ impl CommandError {
 }
 
 impl From<ReportError> for CommandError {
-    /// Unreadable results are bad input (exit 2); a report that cannot be rendered or written
-    /// is an output failure (exit 4).
+    /// Unreadable results are bad input (exit 2); a report that cannot be rendered, written or
+    /// printed to PDF is an output failure (exit 4).
     fn from(e: ReportError) -> Self {
         match e {
             ReportError::Results(r) => CommandError::Input(r.to_string()),
             ReportError::Output(o) => CommandError::Output(o),
+            ReportError::Pdf(p) => CommandError::OutputFailed(p.to_string()),
             ReportError::Template(m) => CommandError::Output(OutputError::Io {
                 path: PathBuf::from("report.html"),
                 action: "render the report".into(),

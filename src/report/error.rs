@@ -16,4 +16,7 @@ pub enum ReportError {
     /// `report.html` could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// `report.pdf` could not be printed (no browser, or the browser failed).
+    #[error(transparent)]
+    Pdf(#[from] super::pdf::PdfError),
 }

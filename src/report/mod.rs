@@ -41,6 +41,8 @@
 //! (campaign and vessel hashes), requirements that newly fail or newly pass, and the metric
 //! deltas sorted by relative change.
 //!
+//! With `--pdf`, [`pdf`] prints the written page to `report.pdf` with headless Chromium.
+//!
 //! Exit codes: `subsim report` exits with the campaign's code (0, 1 or 3, as `subsim run`), 2
 //! when `results.json` is missing or unreadable (also for `--baseline`).
 //!
@@ -58,6 +60,7 @@ pub mod figure;
 pub mod figures;
 pub mod model;
 pub mod page;
+pub mod pdf;
 pub mod record;
 pub mod rollup;
 pub mod sweep;
