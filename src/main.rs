@@ -120,6 +120,10 @@ struct ReportArgs {
     /// Date printed on the cover [default: $SOURCE_DATE_EPOCH, else now].
     #[arg(long)]
     date: Option<String>,
+    /// Older runs' output folders, oldest first (then --baseline, then DIR): the report's
+    /// "Trend across runs" draws each requirement's worst margin and each key metric over them.
+    #[arg(long, value_name = "OLD_DIR", num_args = 1..)]
+    history: Vec<PathBuf>,
     /// Also print report.html to report.pdf (A4) with headless Chromium ($SUBSIM_CHROMIUM, else
     /// chromium, chromium-browser or google-chrome on PATH); exit 4 when none is found.
     #[arg(long)]
@@ -374,6 +378,7 @@ fn report(a: ReportArgs) -> Result<u8, CommandError> {
     let opts = subsim::report::ReportOptions {
         baseline: a.baseline,
         date: a.date,
+        history: a.history,
         ..Default::default()
     };
     let (path, r) = subsim::report::write_report(&a.dir, &opts)?;

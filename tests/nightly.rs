@@ -190,3 +190,56 @@ fn report_pdf_without_a_browser_names_what_it_looked_for() {
     assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
     assert!(run.join("results.json").is_file());
 }
+
+#[test]
+fn report_history_draws_the_trend_and_names_an_unreadable_folder() {
+    let root = tempdir("history");
+    let (a, b, now) = (root.join("n1"), root.join("n2"), root.join("n3"));
+    for d in [&a, &b, &now] {
+        assert_eq!(run_smoke(d), 0);
+    }
+    let o = subsim(
+        &[
+            "report",
+            now.to_str().unwrap(),
+            "--baseline",
+            b.to_str().unwrap(),
+            "--history",
+            a.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let html = std::fs::read_to_string(now.join("report.html")).unwrap();
+    assert!(html.contains("<section id=\"history\" class=\"history\">"));
+    // The history folder, then the baseline, then this run.
+    let at = |s: &str| html.find(s).unwrap_or_else(|| panic!("no {s}"));
+    assert!(at(&a.display().to_string()) < at(&format!("{} (this run)", now.display())));
+    assert!(html.contains("3 runs, oldest first"));
+    // One worst-margin chart per requirement of the smoke campaign, after the design iteration.
+    assert_eq!(
+        html.matches("the smallest margin over the cases of each run;")
+            .count(),
+        5
+    );
+    assert!(at("id=\"iteration\"") < at("id=\"history\""));
+    assert!(at("id=\"history\"") < at("id=\"requirements\""));
+
+    // A history folder without results.json: exit 2, naming it.
+    let o = subsim(
+        &[
+            "report",
+            now.to_str().unwrap(),
+            "--history",
+            root.join("gone").to_str().unwrap(),
+            a.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&root.join("gone").join("results.json").display().to_string()),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -41,10 +41,15 @@
 //! (campaign and vessel hashes), requirements that newly fail or newly pass, and the metric
 //! deltas sorted by relative change.
 //!
+//! With `--history OLD_DIR...`, [`history`] adds the "Trend across runs" section after the
+//! design iteration: per requirement the worst margin of every run, per key metric its median
+//! and range over the cases.
+//!
 //! With `--pdf`, [`pdf`] prints the written page to `report.pdf` with headless Chromium.
 //!
 //! Exit codes: `subsim report` exits with the campaign's code (0, 1 or 3, as `subsim run`), 2
-//! when `results.json` is missing or unreadable (also for `--baseline`).
+//! when `results.json` is missing or unreadable (also for `--baseline` and `--history`), 4 when
+//! report.html (or with `--pdf` report.pdf) could not be written.
 //!
 //! The output is deterministic: the same folder and date give the same bytes. The date is
 //! [`ReportOptions::date`], else `SOURCE_DATE_EPOCH` (seconds since 1970, UTC), else the clock.
@@ -58,6 +63,7 @@ pub mod envelope;
 pub mod error;
 pub mod figure;
 pub mod figures;
+pub mod history;
 pub mod model;
 pub mod page;
 pub mod pdf;
@@ -90,6 +96,8 @@ pub struct ReportOptions {
     /// The results file to render, when not `DIR/results.json` (a run renders its report from
     /// results.json before giving it its name).
     pub results_file: Option<PathBuf>,
+    /// Older runs' output folders, oldest first, for the trend across runs ([`history`]).
+    pub history: Vec<PathBuf>,
 }
 
 impl Default for ReportOptions {
@@ -99,6 +107,7 @@ impl Default for ReportOptions {
             date: None,
             max_traces: 4,
             results_file: None,
+            history: Vec::new(),
         }
     }
 }
@@ -192,9 +201,20 @@ pub fn render_report(
         figures += view.figures.len();
         notes.extend(view.notes.iter().cloned());
     }
+    // The trend across runs ([`history`]), with `--history`.
+    let history = if opts.history.is_empty() {
+        None
+    } else {
+        let older = history::run_order(&opts.history, opts.baseline.as_deref());
+        Some(history::history_view(&older, dir, &results)?)
+    };
+    if let Some(view) = &history {
+        figures += view.margin_figures.len() + view.metric_figures.len();
+    }
     let sections = page::Sections {
         envelope: envelope.as_ref(),
         uncertainty: uncertain.as_ref(),
+        history: history.as_ref(),
     };
     let bytes = page::write_page(out, path, &report, &cases, &sections)?;
     Ok(Rendered {

@@ -13,6 +13,7 @@ use super::appendix::{autopilot_row, solver_row};
 use super::cases::Cases;
 use super::envelope::EnvelopeView;
 use super::error::ReportError;
+use super::history::HistoryView;
 use super::model::{Report, requirement_rows};
 use super::template::engine;
 use super::uncertainty::UncertaintyView;
@@ -83,6 +84,9 @@ pub struct Sections<'a> {
     /// From the cases' uncertainty records ([`super::uncertainty`]); the cover lists its
     /// requirements short of their target.
     pub uncertainty: Option<&'a UncertaintyView>,
+    /// From older runs' results.json (`--history`, [`super::history`]), after the design
+    /// iteration.
+    pub history: Option<&'a HistoryView>,
 }
 
 /// Writes the page of `report`, whose case records are `cases`, to `out` (named `path` in
@@ -110,6 +114,9 @@ pub fn write_page(
         ctx.insert("uncertainty", view);
     }
     ctx.insert("rollup", &report.rollup);
+    if let Some(view) = extra.history {
+        ctx.insert("history", view);
+    }
     page.piece("report.html", &ctx)?;
     // The rows not met first, then those met, each in case order.
     for met in [false, true] {
@@ -184,6 +191,7 @@ mod tests {
                 &Sections {
                     envelope: None,
                     uncertainty: None,
+                    history: None,
                 },
             )
             .unwrap();

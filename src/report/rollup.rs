@@ -112,6 +112,27 @@ impl Rollup {
     /// The rows, failures first (required, then advisory, each by failures, most first), then
     /// the requirements every case met, in the order they first appeared.
     pub fn rows(&self) -> Vec<RollupRow> {
+        self.sorted().into_iter().map(row).collect()
+    }
+
+    /// Each requirement's worst margin as a number, in the order of [`Rollup::rows`] (for the
+    /// trend across runs, [`super::history`]).
+    pub fn worst(&self) -> Vec<Worst> {
+        self.sorted()
+            .into_iter()
+            .map(|t| Worst {
+                id: t.id.clone(),
+                metric: t.metric.clone(),
+                unit: t.unit.unwrap_or(Unit::Dimensionless),
+                advisory: t.advisory,
+                failed: t.failed,
+                total: t.total,
+                margin: worst_of(t),
+            })
+            .collect()
+    }
+
+    fn sorted(&self) -> Vec<&Tally> {
         let mut tallies: Vec<&Tally> = self.tallies.iter().collect();
         tallies.sort_by_key(|t| {
             let group = match (t.failed > 0, t.advisory) {
@@ -126,7 +147,45 @@ impl Rollup {
             };
             (group, failures, t.order)
         });
-        tallies.into_iter().map(row).collect()
+        tallies
+    }
+}
+
+/// One requirement's worst margin over the cases, as [`RollupRow::worst_margin`] shows it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Worst {
+    pub id: String,
+    pub metric: String,
+    pub unit: Unit,
+    pub advisory: bool,
+    pub failed: usize,
+    pub total: usize,
+    pub margin: WorstMargin,
+}
+
+/// The worst margin of a requirement: a failure without a value first (the event was not even
+/// reached), then the failure with the smallest margin; when every case met it, the tightest.
+#[derive(Debug, Clone, PartialEq)]
+pub enum WorstMargin {
+    /// A case did not meet it and has no margin: `not reached` or `no value`, with the case.
+    Unvalued { why: &'static str, case: String },
+    /// The margin [the requirement's unit] and its case.
+    Margin { margin: f64, case: String },
+    /// No case had a margin.
+    None,
+}
+
+fn worst_of(t: &Tally) -> WorstMargin {
+    match (&t.unvalued_failure, &t.worst_failing, &t.tightest) {
+        (Some((id, _, why)), _, _) => WorstMargin::Unvalued {
+            why,
+            case: id.clone(),
+        },
+        (None, Some((m, id, _)), _) | (None, None, Some((m, id, _))) => WorstMargin::Margin {
+            margin: *m,
+            case: id.clone(),
+        },
+        (None, None, None) => WorstMargin::None,
     }
 }
 
@@ -136,18 +195,16 @@ fn row(t: &Tally) -> RollupRow {
         Unit::Dimensionless => format_number(x),
         u => format!("{} {u}", format_number(x)),
     };
-    // The worst case: a failure without a value (the event was not even reached) first, then
-    // the failure with the smallest margin; when every case met it, the tightest margin.
+    // The worst case ([`worst_of`]).
     let margin = |m: f64| (with_unit(m), format!("{m:e}"));
-    let (worst_margin, worst_margin_sort, worst_case) =
-        match (&t.unvalued_failure, &t.worst_failing, &t.tightest) {
-            (Some((id, _, why)), _, _) => (why.to_string(), format!("{:e}", f64::MIN), id.clone()),
-            (None, Some((m, id, _)), _) | (None, None, Some((m, id, _))) => {
-                let (text, sort) = margin(*m);
-                (text, sort, id.clone())
-            }
-            (None, None, None) => ("-".to_string(), String::new(), String::new()),
-        };
+    let (worst_margin, worst_margin_sort, worst_case) = match worst_of(t) {
+        WorstMargin::Unvalued { why, case } => (why.to_string(), format!("{:e}", f64::MIN), case),
+        WorstMargin::Margin { margin: m, case } => {
+            let (text, sort) = margin(m);
+            (text, sort, case)
+        }
+        WorstMargin::None => ("-".to_string(), String::new(), String::new()),
+    };
     RollupRow {
         id: t.id.clone(),
         metric: t.metric.clone(),

@@ -2,7 +2,7 @@
 //! by name, and the report date.
 //!
 //! The page is written in pieces, in this order ([`super::page`]): `report.html` (head, cover,
-//! `baseline.html`, and `requirements.html`, the requirement table up to its rows),
+//! `baseline.html`, `history.html` with `--history`, and `requirements.html`, the requirement table up to its rows),
 //! `requirement_rows.html` (the rows of one case, once per case), `requirements_end.html`,
 //! `sections.html` (`section.html` once per manoeuvre, with `cases.html`, then
 //! `comparison.html`, then `envelope.html` when the output folder has an envelope.json and
@@ -21,13 +21,14 @@ use tera::Tera;
 use super::error::ReportError;
 
 /// The templates, by name.
-pub const TEMPLATES: [(&str, &str); 19] = [
+pub const TEMPLATES: [(&str, &str); 20] = [
     ("report.html", include_str!("../../templates/report.html")),
     ("cover.html", include_str!("../../templates/cover.html")),
     (
         "baseline.html",
         include_str!("../../templates/baseline.html"),
     ),
+    ("history.html", include_str!("../../templates/history.html")),
     (
         "requirements.html",
         include_str!("../../templates/requirements.html"),
