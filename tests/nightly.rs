@@ -243,3 +243,182 @@ fn report_history_draws_the_trend_and_names_an_unreadable_folder() {
         stderr(&o)
     );
 }
+
+/// Runs examples/nightly/nightly.sh with `args` in the project root, subsim being the binary
+/// under test.
+fn nightly(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut cmd = Command::new("bash");
+    cmd.arg(root().join("examples/nightly/nightly.sh"))
+        .args(args)
+        .current_dir(root())
+        .env("SUBSIM", env!("CARGO_BIN_EXE_subsim"))
+        .env_remove("SOURCE_DATE_EPOCH");
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd.output().expect("bash runs the nightly script")
+}
+
+/// The design file with the rudder coefficients Y_dr, N_dr and their eta terms times `factor`.
+fn rudder_scaled(factor: f64) -> String {
+    let text = std::fs::read_to_string(root().join("coefficients/flipper_topolino.yaml")).unwrap();
+    let mut scaled = 0;
+    let lines: Vec<String> = text
+        .lines()
+        .map(|l| {
+            let key = l.trim_start().split(':').next().unwrap_or("");
+            match (
+                ["Y_dr", "N_dr", "Y_dr_eta", "N_dr_eta"].contains(&key),
+                l.split_once(": "),
+            ) {
+                (true, Some((k, v))) if v.trim().parse::<f64>().is_ok() => {
+                    scaled += 1;
+                    format!("{k}: {:?}", v.trim().parse::<f64>().unwrap() * factor)
+                }
+                _ => l.to_string(),
+            }
+        })
+        .collect();
+    assert_eq!(scaled, 4, "the four rudder coefficients are in the file");
+    lines.join("\n") + "\n"
+}
+
+/// The output folders kept in the nightly history, by name.
+fn nights(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("history"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn the_nightly_script_keeps_the_history_renders_the_trend_and_fails_only_on_required_criteria() {
+    let scratch = tempdir("job");
+    let design = scratch.join("design");
+    std::fs::create_dir_all(&design).unwrap();
+    let vessel = design.join("flipper_topolino.yaml");
+    std::fs::copy(root().join("coefficients/flipper_topolino.yaml"), &vessel).unwrap();
+    let job = scratch.join("nightly");
+    let publish = job.join("publish");
+    let smoke = smoke();
+    let args = |pdf: &'static str| -> Vec<String> {
+        [
+            "--campaign",
+            smoke.to_str().unwrap(),
+            "--vessel",
+            design.to_str().unwrap(),
+            "--dir",
+            job.to_str().unwrap(),
+            "--keep",
+            "2",
+            "--pdf",
+            pdf,
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let run = |pdf: &'static str| {
+        let a = args(pdf);
+        nightly(&a.iter().map(String::as_str).collect::<Vec<_>>(), &[])
+    };
+    let published = |name: &str| std::fs::read_to_string(publish.join(name)).unwrap();
+
+    // Night 1, the design files as they are: the advisory heel criterion fails, every required
+    // one passes: exit 0.
+    let o = run(if browser().is_some() { "yes" } else { "no" });
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let first = nights(&job);
+    assert_eq!(first.len(), 1, "{first:?}");
+    assert!(first[0].starts_with("0001-"), "{first:?}");
+    let results =
+        std::fs::read_to_string(job.join("history").join(&first[0]).join("results.json")).unwrap();
+    let results: serde_json::Value = serde_json::from_str(&results).unwrap();
+    let advisory_failed = results["cases"].as_array().unwrap().iter().any(|c| {
+        c["verdicts"].as_array().unwrap().iter().any(|v| {
+            v["id"] == "REQ-TURN-04" && v["severity"] == "advisory" && v["status"] == "fail"
+        })
+    });
+    assert!(advisory_failed, "an advisory criterion failed on night 1");
+    let html = published("report.html");
+    assert!(
+        !html.contains("id=\"iteration\""),
+        "no baseline on the first night"
+    );
+    assert!(!html.contains("id=\"history\""));
+    assert!(published("junit.xml").contains("<testsuites"));
+    assert_eq!(browser().is_some(), publish.join("report.pdf").is_file());
+    // The campaign copy names the design file by its absolute path.
+    let copy = std::fs::read_to_string(job.join("inputs/smoke.yaml")).unwrap();
+    assert!(
+        copy.contains(&format!("vessel: '{}'", vessel.display())),
+        "{copy}"
+    );
+
+    // Night 2, the rudder forces 20 % smaller: the tight turning criterion fails: exit 1, with
+    // night 1 as the baseline and in the trend.
+    std::fs::write(&vessel, rudder_scaled(0.8)).unwrap();
+    let o = run("no");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let log = stderr(&o);
+    assert!(
+        log.contains("newly failing: REQ-TURN-07 on turning-circle"),
+        "{log}"
+    );
+    let second = nights(&job);
+    assert_eq!(second.len(), 2, "{second:?}");
+    assert_eq!(second[0], first[0]);
+    assert!(second[1].starts_with("0002-"), "{second:?}");
+    let html = published("report.html");
+    assert!(html.contains("id=\"iteration\""), "the baseline section");
+    assert!(html.contains(&format!(
+        "Compared with the run in <span class=\"file\">{}",
+        job.join("history").join(&first[0]).display()
+    )));
+    assert!(html.contains("vessel file (sha256)</td><td class=\"hash\">"));
+    assert!(
+        html.contains("<section id=\"history\" class=\"history\">"),
+        "the trend section"
+    );
+    assert!(html.contains("2 runs, oldest first"));
+    assert!(html.contains("REQ-TURN-07 (tactical_diameter_m, required): the smallest margin"));
+    let junit = published("junit.xml");
+    assert!(junit.contains("REQ-TURN-07"), "{junit}");
+    assert!(
+        !publish.join("report.pdf").exists(),
+        "no stale PDF beside a new report"
+    );
+    assert_eq!(published("night.txt").trim(), second[1]);
+
+    // Night 3: the oldest night is rotated out (keep 2); the trend covers the kept nights.
+    let o = run("no");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let third = nights(&job);
+    assert_eq!(third.len(), 2, "{third:?}");
+    assert_eq!(third[0], second[1]);
+    assert!(third[1].starts_with("0003-"), "{third:?}");
+    let html = published("report.html");
+    assert!(html.contains("2 runs, oldest first"));
+    assert!(
+        !html.contains(&first[0]),
+        "the rotated night is gone from the report"
+    );
+
+    // Invalid input: exit 2, nothing runs, the history and the publish folder stay as they were.
+    let o = nightly(
+        &[
+            "--campaign",
+            scratch.join("missing.yaml").to_str().unwrap(),
+            "--dir",
+            job.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("missing.yaml"), "{}", stderr(&o));
+    assert_eq!(nights(&job), third);
+    assert_eq!(published("night.txt").trim(), third[1]);
+}
