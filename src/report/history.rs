@@ -73,7 +73,8 @@ pub struct HistoryRow {
     pub severity: String,
     /// Per run: the worst margin with its unit (`not reached`, `-` when not judged).
     pub cells: Vec<HistoryCell>,
-    /// This run's worst margin minus the oldest run's that has one, with its unit.
+    /// This run's worst margin minus the oldest run's that has one, with its unit (0 when the
+    /// two read the same to the digits shown).
     pub change: String,
     /// This run's class (`fail`, `advisory`, `pass`).
     pub class: String,
@@ -313,8 +314,13 @@ fn row(w: &Worst, per_run: &[Option<&Worst>]) -> HistoryRow {
     let first = per_run.iter().flatten().find_map(|x| margin_of(x));
     let last = per_run.last().copied().flatten();
     let change = match (first, last.and_then(margin_of)) {
+        // No change when the values read the same (a solver's last digits are not a drift).
         (Some(a), Some(b)) if per_run.iter().flatten().count() > 1 => {
-            let d = b - a;
+            let d = if with_unit(a, w.unit) == with_unit(b, w.unit) {
+                0.0
+            } else {
+                b - a
+            };
             let sign = if d > 0.0 { "+" } else { "" };
             format!("{sign}{}", with_unit(d, w.unit))
         }
@@ -533,12 +539,17 @@ mod tests {
         write(&a, "aaaa", &[Some(200.0), Some(220.0), Some(210.0)]);
         write(&b, "aaaa", &[Some(250.0), None, Some(240.0)]);
         write(&now, "bbbb", &[Some(290.0), Some(310.0), Some(280.0)]);
+        let (same_a, same_b) = (root.join("same-1"), root.join("same-2"));
+        write(&same_a, "aaaa", &[Some(200.0)]);
+        write(&same_b, "aaaa", &[Some(200.0 + 1e-9)]);
         let older = run_order(std::slice::from_ref(&a), Some(&b));
         assert_eq!(older, [a.clone(), b.clone()]);
         // The baseline given again as history counts once.
         assert_eq!(run_order(&[a.clone(), b.clone()], Some(&b)).len(), 2);
         let v = history_view(&older, &now, &now.join("results.json")).unwrap();
+        let same = history_view(&[same_a], &same_b, &same_b.join("results.json")).unwrap();
         std::fs::remove_dir_all(&root).unwrap();
+        assert_eq!(same.rows[0].change, "0 m", "the last digits are no drift");
 
         let labels: Vec<&str> = v.runs.iter().map(|r| r.label.as_str()).collect();
         assert_eq!(labels, ["night-1", "night-2", "now"]);
