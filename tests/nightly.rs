@@ -422,3 +422,55 @@ fn the_nightly_script_keeps_the_history_renders_the_trend_and_fails_only_on_requ
     assert_eq!(nights(&job), third);
     assert_eq!(published("night.txt").trim(), third[1]);
 }
+
+#[test]
+fn the_nightly_script_fails_on_a_case_that_could_not_run_and_on_a_missing_browser() {
+    let scratch = tempdir("job-codes");
+    let campaign = scratch.join("diverging.yaml");
+    // One case completes, one blows up (20 kn, rudder hard over, 10 s fixed steps).
+    std::fs::write(
+        &campaign,
+        format!(
+            "name: diverging\nvessel: {}\nmanoeuvres:\n  - name: ok\n    kind: turning_circle\n    with: {{speed_kn: 5, rudder_deg: -20, duration_s: 100}}\n    requirements:\n      - {{id: REQ-1, metric: advance_m, limit: \"<= 200 m\"}}\n  - name: blows-up\n    kind: turning_circle\n    with: {{speed_kn: 20, rudder_deg: -35, duration_s: 100, fixed_step_s: 10}}\n    requirements:\n      - {{id: REQ-2, metric: advance_m, limit: \"<= 200 m\"}}\n",
+            root().join("coefficients/flipper_topolino.yaml").display()
+        ),
+    )
+    .unwrap();
+    let job = scratch.join("nightly");
+    let base = |pdf: &str| {
+        vec![
+            "--campaign".to_string(),
+            campaign.to_str().unwrap().to_string(),
+            "--dir".into(),
+            job.to_str().unwrap().to_string(),
+            "--pdf".into(),
+            pdf.to_string(),
+        ]
+    };
+    let o = nightly(
+        &base("no").iter().map(String::as_str).collect::<Vec<_>>(),
+        &[],
+    );
+    // A case that could not run leaves its required criterion unjudged: the job fails (3), and
+    // the night is kept and published.
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert_eq!(nights(&job).len(), 1);
+    assert!(job.join("publish/report.html").is_file());
+    assert!(job.join("publish/junit.xml").is_file());
+
+    // --pdf yes without a browser: an output failure (4) outranks the campaign's 3; the report
+    // is still published and the night kept.
+    let o = nightly(
+        &base("yes").iter().map(String::as_str).collect::<Vec<_>>(),
+        &[("SUBSIM_CHROMIUM", "/nonexistent/chromium")],
+    );
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("SUBSIM_CHROMIUM=/nonexistent/chromium"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(nights(&job).len(), 2);
+    assert!(job.join("publish/report.html").is_file());
+    assert!(!job.join("publish/report.pdf").exists());
+}

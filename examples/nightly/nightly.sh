@@ -24,9 +24,13 @@ die() { # code message
     exit "$1"
 }
 
-usage() {
-    sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//' >&2
-    exit 2
+usage() { # exit code: 0 for --help (to stdout), 2 for a bad argument (to stderr)
+    if [ "$1" = 0 ]; then
+        sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'
+    else
+        sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//' >&2
+    fi
+    exit "$1"
 }
 
 CAMPAIGN=${NIGHTLY_CAMPAIGN:-campaigns/nightly.yaml}
@@ -46,8 +50,8 @@ while [ $# -gt 0 ]; do
         --publish) PUBLISH=${2:?--publish needs a folder}; shift 2 ;;
         --pdf) PDF=${2:?--pdf needs auto, yes or no}; shift 2 ;;
         --jobs) JOBS=${2:?--jobs needs a number}; shift 2 ;;
-        -h | --help) usage ;;
-        *) echo "nightly: unknown argument \`$1\`" >&2; usage ;;
+        -h | --help) usage 0 ;;
+        *) echo "nightly: unknown argument \`$1\`" >&2; usage 2 ;;
     esac
 done
 
