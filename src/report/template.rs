@@ -2,9 +2,9 @@
 //! by name, and the report date.
 //!
 //! The page is written in pieces, in this order ([`super::page`]): `report.html` (head, cover,
-//! `baseline.html`, `history.html` with `--history`, and `requirements.html`, the requirement table up to its rows),
-//! `requirement_rows.html` (the rows of one case, once per case), `requirements_end.html`,
-//! `sections.html` (`section.html` once per manoeuvre, with `cases.html`, then
+//! `baseline.html`, `history.html` with `--history`, and `requirements.html`, the requirement
+//! table up to its rows), `requirement_rows.html` (the rows of one case, once per case),
+//! `requirements_end.html`, `sections.html` (`section.html` once per manoeuvre, with `cases.html`, then
 //! `comparison.html`, then `envelope.html` when the output folder has an envelope.json and
 //! `uncertainty.html` when its cases ran uncertainty samples),
 //! `appendix.html` (up to the solver counter rows), `counter_rows.html` (once per case),
