@@ -135,8 +135,9 @@ fn a_changed_vessel_file_shows_its_coefficients_and_the_margins_it_moved() {
             &[key.to_string(), people(a), people(b), "-20 %".to_string()]
         );
     }
-    // The summary has no _eta terms: the report says other values may have changed.
-    assert!(html.contains("other values than these may have changed too"));
+    // results.json records every coefficient: the two are all that changed, and no note says
+    // that other values may have changed too.
+    assert!(!html.contains("may have changed too"));
     // Only the vessel changed: no requirement, manoeuvre or case setting is listed.
     for id in ["requirement-diff", "settings-diff"] {
         assert!(!html.contains(&format!("id=\"{id}\"")), "#{id} listed");

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize, Serializer};
 pub use super::case_result::{CaseResult, StageTimes};
 use super::plan::Campaign;
 use super::record::{CaseRecord, Totals, totals};
+use crate::physics::coefficients::COEFFICIENT_KEYS;
 use crate::physics::vessel::Vessel;
 
 /// `results.json`.
@@ -76,6 +77,11 @@ pub struct VesselSummary {
     pub max_deflection_rad: f64,
     /// The key coefficients ([`KEY_COEFFICIENTS`]) the data set has, in that order.
     pub coefficients: Vec<Coefficient>,
+    /// Every non-zero hydrodynamic coefficient of the data set, in the order of the key table
+    /// ([`COEFFICIENT_KEYS`]), so that a design iteration can say which values changed (absent
+    /// from the results of earlier versions).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub hydrodynamics: Vec<Coefficient>,
     /// The ballast section (docs/model.md Sec. 16), when the data set has one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ballast: Option<BallastSummary>,
@@ -154,6 +160,18 @@ impl VesselSummary {
                         key: k.to_string(),
                         value,
                     })
+                })
+                .collect(),
+            hydrodynamics: COEFFICIENT_KEYS
+                .iter()
+                .filter_map(|k| {
+                    d.hydro
+                        .get(k)
+                        .filter(|value| *value != 0.0)
+                        .map(|value| Coefficient {
+                            key: k.to_string(),
+                            value,
+                        })
                 })
                 .collect(),
             ballast: d.ballast.as_ref().map(|b| BallastSummary {

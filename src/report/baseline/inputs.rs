@@ -4,10 +4,11 @@
 //! - **Vessel data set**: every value of `vessel_summary` (main dimensions, mass properties,
 //!   propulsion, planes, the key coefficients, ballast), by key (`Y_dr`, `cg_m.z`,
 //!   `ballast.tank_groups.fwd.volume_m3`), with old and new value, their unit, and the relative
-//!   change. Coefficients are non-dimensional, as the file writes them. The summary holds only
-//!   the key coefficients ([`KEY_COEFFICIENTS`]): when the vessel file's hash changed but no
-//!   summarised value did, a note says that the change is in values results.json does not
-//!   record.
+//!   change. Coefficients are non-dimensional, as the file writes them. results.json records
+//!   every non-zero hydrodynamic coefficient (`vessel_summary.hydrodynamics`; a coefficient set
+//!   to zero shows as removed); results of earlier versions hold only the key coefficients
+//!   ([`KEY_COEFFICIENTS`]), and then a note says that other values may have changed too. When
+//!   the vessel file's hash changed but no recorded value did, a note says so.
 //! - **Requirements**, by id: added, removed, or another metric, limit (as written), severity
 //!   or source.
 //! - **Manoeuvres** added or removed (`manoeuvres` of results.json).
@@ -236,6 +237,34 @@ fn vessel_changes(old: &BTreeMap<String, Leaf>, new: &BTreeMap<String, Leaf>) ->
         .collect()
 }
 
+/// Whether a flattened summary records every hydrodynamic coefficient (`hydrodynamics.*`; the
+/// results of subsim versions before it have the key coefficients only).
+fn has_hydrodynamics(summary: &BTreeMap<String, Leaf>) -> bool {
+    summary.keys().any(|k| k.starts_with("hydrodynamics."))
+}
+
+/// A flattened summary with every coefficient as `coefficients.KEY` (the key coefficients'
+/// entries replaced by the full list, which holds them).
+fn every_coefficient(summary: BTreeMap<String, Leaf>) -> BTreeMap<String, Leaf> {
+    summary
+        .into_iter()
+        .filter(|(k, _)| !k.starts_with("coefficients."))
+        .map(|(k, v)| match k.strip_prefix("hydrodynamics.") {
+            Some(c) => (format!("coefficients.{c}"), v),
+            None => (k, v),
+        })
+        .collect()
+}
+
+/// A flattened summary of the key coefficients only (a results.json that has every coefficient
+/// compared with one that does not).
+fn key_coefficients(summary: BTreeMap<String, Leaf>) -> BTreeMap<String, Leaf> {
+    summary
+        .into_iter()
+        .filter(|(k, _)| !k.starts_with("hydrodynamics."))
+        .collect()
+}
+
 /// Each requirement id's definition in a run: (metric, limit as written, severity, source), in
 /// order of first appearance.
 fn requirement_specs(r: &Results) -> Vec<(String, [String; 4])> {
@@ -417,8 +446,18 @@ pub fn input_diff(old: &Results, new: &Results, pairs: &[(&CaseRecord, &CaseReco
     };
     let mut d = InputDiff::default();
     match (summary(old), summary(new)) {
+        (Some(a), Some(b)) if has_hydrodynamics(&a) && has_hydrodynamics(&b) => {
+            // Every coefficient is recorded: the key coefficients are among them.
+            d.vessel = vessel_changes(&every_coefficient(a), &every_coefficient(b));
+            if old.vessel_sha256 != new.vessel_sha256 && d.vessel.is_empty() {
+                d.vessel_note = "The vessel file changed, but none of the values results.json \
+                                 records did (the change is in a comment, the layout or a \
+                                 section it does not summarise)."
+                    .into();
+            }
+        }
         (Some(a), Some(b)) => {
-            d.vessel = vessel_changes(&a, &b);
+            d.vessel = vessel_changes(&key_coefficients(a), &key_coefficients(b));
             let kept = format!(
                 "results.json keeps the main dimensions, mass properties, propulsion, planes, \
                  ballast and the key coefficients {} only",
@@ -521,6 +560,31 @@ mod tests {
         );
         // The hashes differ: other values may have changed too, and the note says so.
         assert!(d.any && d.vessel_note.contains("may have changed too"));
+    }
+
+    #[test]
+    fn with_every_coefficient_recorded_the_eta_terms_are_listed_and_no_note_is_needed() {
+        let with_all = |name: &str, f: f64| {
+            let mut s = summary(name, 0.0034403 * f, -0.0015498 * f, -0.36697);
+            s["hydrodynamics"] = json!([{"key": "Y_v", "value": -0.061469},
+                {"key": "Y_dr", "value": 0.0034403 * f}, {"key": "N_dr", "value": -0.0015498 * f},
+                {"key": "Y_dr_eta", "value": -0.0008 * f}, {"key": "N_dr_eta", "value": 0.0004 * f}]);
+            s
+        };
+        let old = results(with_all("a", 1.0), json!([]));
+        let new = results(with_all("b", 0.8), json!([]));
+        let d = input_diff(&old, &new, &[]);
+        let keys: Vec<&str> = d.vessel.iter().map(|c| c.key.as_str()).collect();
+        // Each coefficient once (not also as a key coefficient), the eta terms among them.
+        assert_eq!(keys, ["Y_dr", "N_dr", "N_dr_eta", "Y_dr_eta", "name"]);
+        assert!(d.vessel.iter().take(4).all(|c| c.relative == "-20 %"));
+        assert!(d.vessel_note.is_empty(), "{}", d.vessel_note);
+        // Against an older results.json (key coefficients only): those, and the note.
+        let older = results(summary("a", 0.0034403, -0.0015498, -0.36697), json!([]));
+        let d = input_diff(&older, &new, &[]);
+        let keys: Vec<&str> = d.vessel.iter().map(|c| c.key.as_str()).collect();
+        assert_eq!(keys, ["Y_dr", "N_dr", "name"]);
+        assert!(d.vessel_note.contains("may have changed too"));
     }
 
     #[test]
