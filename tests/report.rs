@@ -104,6 +104,30 @@ fn run_writes_a_self_contained_report_that_report_renders_again() {
         assert!(!without_ns.contains(needle), "found `{needle}`");
     }
     assert!(html.matches("<svg").count() >= 30);
+    // Each listed case links to its traces, relative to the folder, and the links resolve.
+    let links: Vec<&str> = html
+        .split("href=\"cases/")
+        .skip(1)
+        .map(|rest| &rest[..rest.find('"').unwrap()])
+        .collect();
+    assert!(links.len() >= 26, "{}", links.len());
+    for l in &links {
+        let file = l.replace("&#x2F;", "/");
+        assert!(out.join("cases").join(&file).is_file(), "{file}");
+    }
+    assert!(links.iter().any(|l| l.ends_with("trace.mcap")));
+    // Metric names copy as written (no zero-width characters), paths as a reader writes them.
+    assert!(!html.contains('\u{200b}'));
+    assert!(!html.contains("/../"), "a path with a detour");
+    assert!(html.contains("class=\"file\">coefficients/flipper_topolino.yaml"));
+    // The sign conventions, once, from the vessel's derivatives.
+    assert_eq!(html.matches("<h2>Sign conventions</h2>").count(), 1);
+    assert!(
+        html.contains(
+            "a positive rudder angle turns the boat to port, a negative one to starboard"
+        )
+    );
+    assert!(html.contains("puts the bow down: the boat dives"));
     // Print layout.
     assert!(html.contains("@page { size: A4; margin: 12mm; }"));
     assert!(html.contains("figure { margin: 4mm 0; break-inside: avoid;"));

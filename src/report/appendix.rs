@@ -94,7 +94,7 @@ fn entry(key: &str, value: String) -> Entry {
 pub fn appendix(results: &Results) -> (Appendix, Hull) {
     let mut vessel = vec![
         entry("name", results.vessel.clone()),
-        entry("file", results.vessel_file.clone()),
+        entry("file", super::signs::tidy_path(&results.vessel_file)),
         entry("sha256", results.vessel_sha256.clone()),
     ];
     let mut coefficients = Vec::new();

@@ -159,7 +159,7 @@ pub fn view(dir: &Path, case: &CaseRecord) -> Option<ComparisonView> {
     Some(ComparisonView {
         case: case.id.clone(),
         manoeuvre: case.manoeuvre.clone(),
-        reference_file: record.reference_file.clone(),
+        reference_file: super::signs::tidy_path(&record.reference_file),
         verdict: v,
         class,
         channels,
@@ -224,7 +224,7 @@ fn overlays(
                 "{} of {} (solid) and of {} (dashed).",
                 ch.name,
                 case.id,
-                path.display()
+                super::signs::tidy_path(&record.reference_file)
             ),
         )?);
     }

@@ -25,6 +25,41 @@ pub struct CaseRow {
     pub class: String,
     pub verdicts: String,
     pub shown: bool,
+    /// Relative links to the case's trace files that exist in the output folder (`trace.csv`,
+    /// `trace.mcap`), so the folder can be zipped with the report.
+    pub traces: Vec<TraceLink>,
+}
+
+/// A link to one trace file of a case.
+#[derive(Debug, Clone, Serialize)]
+pub struct TraceLink {
+    pub name: &'static str,
+    pub href: String,
+}
+
+/// The trace files of case `id` that exist in the output folder `dir`, as links relative to it.
+pub fn trace_links(dir: &std::path::Path, id: &str) -> Vec<TraceLink> {
+    ["trace.csv", "trace.mcap"]
+        .into_iter()
+        .filter(|name| dir.join("cases").join(id).join(name).is_file())
+        .map(|name| TraceLink {
+            name,
+            href: format!("cases/{}/{name}", href_escape(id)),
+        })
+        .collect()
+}
+
+/// A case id in a URL path: the characters case ids may hold are safe except `=`, which is
+/// kept, and anything else (never written by the planner) percent-encoded.
+fn href_escape(id: &str) -> String {
+    id.bytes()
+        .map(|b| match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'_' | b'.' | b'=' => {
+                (b as char).to_string()
+            }
+            other => format!("%{other:02X}"),
+        })
+        .collect()
 }
 
 impl CaseRow {
@@ -48,6 +83,7 @@ impl CaseRow {
                 )
             },
             shown: false,
+            traces: Vec::new(),
         }
     }
 }

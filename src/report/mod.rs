@@ -69,6 +69,7 @@ pub mod page;
 pub mod pdf;
 pub mod record;
 pub mod rollup;
+pub mod signs;
 pub mod sweep;
 pub mod template;
 pub mod track;

@@ -21,6 +21,7 @@ use super::digest::{Digest, ManoeuvreDigest};
 use super::figures::{Figure, Shown, trace_figures};
 use super::record::{CaseRecord, CaseView, VerdictView};
 use super::rollup::{Rollup, RollupRow};
+use super::signs::tidy_path;
 use super::sweep::{case_label, fixed_params, representatives, sweep_figures};
 use super::track::Hull;
 use crate::campaign::limit::Unit;
@@ -76,6 +77,8 @@ pub struct Cover {
     pub verdicts_not_reached: usize,
     pub advisory_failed: usize,
     pub manoeuvres: Vec<ManoeuvreSummary>,
+    /// The sign conventions, stated once ([`super::signs::sign_conventions`]).
+    pub signs: Vec<String>,
 }
 
 /// One line of the cover's manoeuvre table.
@@ -280,10 +283,10 @@ fn cover(results: &Results, d: &Digest, sections: &[Section], date: &str) -> Cov
         .collect();
     Cover {
         campaign: results.campaign.clone(),
-        campaign_file: results.campaign_file.clone(),
+        campaign_file: tidy_path(&results.campaign_file),
         campaign_sha256: results.campaign_sha256.clone(),
         vessel: results.vessel.clone(),
-        vessel_file: results.vessel_file.clone(),
+        vessel_file: tidy_path(&results.vessel_file),
         vessel_sha256: results.vessel_sha256.clone(),
         subsim_version: results.subsim_version.clone(),
         report_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -301,6 +304,7 @@ fn cover(results: &Results, d: &Digest, sections: &[Section], date: &str) -> Cov
         verdicts_not_reached: d.verdicts_not_reached,
         advisory_failed: d.advisory_failed,
         manoeuvres,
+        signs: super::signs::sign_conventions(results.vessel_summary.as_ref()),
     }
 }
 
@@ -334,8 +338,8 @@ pub fn requirement_rows(c: &CaseRecord) -> Vec<RequirementRow> {
                 anchor: anchor(&c.manoeuvre),
                 id: v.id.clone(),
                 source: v.source.clone().unwrap_or_default(),
-                // Break points after underscores for the narrow column.
-                metric: v.metric.replace('_', "_\u{200b}"),
+                // As written in campaigns (it copies as it is); the table's CSS breaks it.
+                metric: v.metric.clone(),
                 limit,
                 value: v.with_unit(v.value),
                 value_sort: sort(v.value),
@@ -395,6 +399,7 @@ fn section(dir: &Path, m: &ManoeuvreDigest, picked: &[&CaseRecord], hull: Hull) 
         .into_iter()
         .map(|(_, mut row)| {
             row.shown = shown_ids.contains(&row.id);
+            row.traces = super::digest::trace_links(dir, &row.id);
             row
         })
         .collect();
