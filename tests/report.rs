@@ -120,6 +120,14 @@ fn run_writes_a_self_contained_report_that_report_renders_again() {
     assert!(!html.contains('\u{200b}'));
     assert!(!html.contains("/../"), "a path with a detour");
     assert!(html.contains("class=\"file\">coefficients/flipper_topolino.yaml"));
+    // Every metric comparison the campaign asks for is a row (value, reference, difference,
+    // tolerance, verdict), as every channel is.
+    let asked = read(&root().join("campaigns/thesis.yaml"))
+        .matches("      metrics:")
+        .count();
+    assert!(asked >= 2);
+    assert_eq!(html.matches("<table class=\"metrics\">").count(), asked);
+    assert!(html.contains("<td class=\"metric\">tactical_diameter_m</td>"));
     // The sign conventions, once, from the vessel's derivatives.
     assert_eq!(html.matches("<h2>Sign conventions</h2>").count(), 1);
     assert!(

@@ -21,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use super::figures::{Figure, MAX_POINTS, render};
 use super::record::{CaseRecord, CaseView, num};
+use crate::campaign::limit::Unit;
 use crate::physics::channels::{CHANNELS, Channel};
 use crate::physics::sample::Sample;
 use crate::plot::{LineChart, LineStyle, Series, decimate};
@@ -32,7 +33,21 @@ pub struct ComparisonRecord {
     pub reference_file: String,
     pub pass: Option<bool>,
     pub channels: Vec<ChannelRecord>,
+    pub metrics: Vec<MetricRecord>,
     pub overlays: Vec<OverlayRecord>,
+}
+
+/// One metric compared with the reference's (`reference:` `metrics:` of the campaign).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default)]
+pub struct MetricRecord {
+    pub name: String,
+    pub subsim: Option<f64>,
+    pub reference: Option<f64>,
+    /// subsim - reference, in the metric's unit.
+    pub error: Option<f64>,
+    pub tolerance: Option<f64>,
+    pub pass: Option<bool>,
 }
 
 /// The error of one channel against the reference.
@@ -82,6 +97,7 @@ pub struct ComparisonView {
     pub verdict: String,
     pub class: String,
     pub channels: Vec<ChannelRow>,
+    pub metrics: Vec<MetricRow>,
     pub figures: Vec<Figure>,
     pub notes: Vec<String>,
 }
@@ -97,6 +113,42 @@ pub struct ChannelRow {
     pub tolerance: String,
     pub verdict: String,
     pub class: String,
+}
+
+/// One row of the metric table: value, reference, difference and tolerance, each with the
+/// metric's unit.
+#[derive(Debug, Clone, Serialize)]
+pub struct MetricRow {
+    pub metric: String,
+    pub subsim: String,
+    pub reference: String,
+    pub difference: String,
+    pub tolerance: String,
+    pub verdict: String,
+    pub class: String,
+}
+
+impl MetricRow {
+    fn of(m: &MetricRecord) -> MetricRow {
+        let unit = Unit::of_metric(&m.name).symbol();
+        let with_unit = |x: Option<f64>| match (x, unit) {
+            (None, _) => "not reached".to_string(),
+            (Some(x), "-") => num(x),
+            (Some(x), u) => format!("{} {u}", num(x)),
+        };
+        let (verdict, class) = verdict(m.pass);
+        MetricRow {
+            metric: m.name.clone(),
+            subsim: with_unit(m.subsim),
+            reference: with_unit(m.reference),
+            difference: m.error.map_or("-".into(), |e| with_unit(Some(e))),
+            tolerance: m
+                .tolerance
+                .map_or("-".into(), |t| format!("±{}", with_unit(Some(t)))),
+            verdict,
+            class,
+        }
+    }
 }
 
 fn verdict(pass: Option<bool>) -> (String, String) {
@@ -137,6 +189,7 @@ pub fn view(dir: &Path, case: &CaseRecord) -> Option<ComparisonView> {
             }
         })
         .collect();
+    let metrics = record.metrics.iter().map(MetricRow::of).collect();
     let mut figures = Vec::new();
     // Without an explicit list, overlay the first compared channels.
     let mut record = record;
@@ -163,6 +216,7 @@ pub fn view(dir: &Path, case: &CaseRecord) -> Option<ComparisonView> {
         verdict: v,
         class,
         channels,
+        metrics,
         figures,
         notes,
     })
@@ -257,5 +311,57 @@ mod tests {
         assert_eq!(v.notes.len(), 1, "{:?}", v.notes);
         case.comparison = None;
         assert!(view(Path::new("."), &case).is_none());
+    }
+
+    #[test]
+    fn every_metric_comparison_is_a_row_with_its_unit() {
+        let raw = serde_json::json!({"index": 0, "id": "c", "manoeuvre": "m",
+            "outcome": {"kind": "completed"}, "comparison": {"reference_file": "campaigns/../r.txt",
+            "pass": false, "channels": [], "metrics": [
+                {"name": "tactical_diameter_m", "subsim": 152.7276, "reference": 152.729,
+                 "error": -0.0014, "tolerance": 0.5, "pass": true},
+                {"name": "final_speed_kn", "subsim": 9.9, "reference": 10.0, "error": -0.1,
+                 "tolerance": 0.01, "pass": false},
+                {"name": "time_to_90_s", "subsim": null, "reference": 50.0, "error": null,
+                 "tolerance": 1.0, "pass": false}]}});
+        let case: CaseRecord = serde_json::from_value(raw).unwrap();
+        let v = view(Path::new("/nonexistent"), &case).unwrap();
+        assert_eq!(v.reference_file, "r.txt");
+        let rows: Vec<[&str; 6]> = v
+            .metrics
+            .iter()
+            .map(|m| {
+                [
+                    m.metric.as_str(),
+                    &m.subsim,
+                    &m.reference,
+                    &m.difference,
+                    &m.tolerance,
+                    &m.verdict,
+                ]
+            })
+            .collect();
+        assert_eq!(
+            rows,
+            [
+                [
+                    "tactical_diameter_m",
+                    "152.7 m",
+                    "152.7 m",
+                    "-0.0014 m",
+                    "±0.5 m",
+                    "PASS"
+                ],
+                [
+                    "final_speed_kn",
+                    "9.9 kn",
+                    "10 kn",
+                    "-0.1 kn",
+                    "±0.01 kn",
+                    "FAIL"
+                ],
+                ["time_to_90_s", "not reached", "50 s", "-", "±1 s", "FAIL"],
+            ]
+        );
     }
 }
