@@ -128,6 +128,22 @@ fn run_writes_a_self_contained_report_that_report_renders_again() {
     assert!(asked >= 2);
     assert_eq!(html.matches("<table class=\"metrics\">").count(), asked);
     assert!(html.contains("<td class=\"metric\">tactical_diameter_m</td>"));
+    // Every compared channel is overlaid and has its error against time with the band.
+    let results: serde_json::Value =
+        serde_json::from_str(&read(&out.join("results.json"))).unwrap();
+    let compared: usize = results["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|c| c["comparison"]["channels"].as_array())
+        .map(Vec::len)
+        .sum();
+    assert!(compared >= 30, "{compared}");
+    assert_eq!(
+        html.matches("error against the reference").count(),
+        compared
+    );
+    assert_eq!(html.matches("(solid) and of reference/").count(), compared);
     // The sign conventions, once, from the vessel's derivatives.
     assert_eq!(html.matches("<h2>Sign conventions</h2>").count(), 1);
     assert!(

@@ -9,8 +9,10 @@
 //! ```
 //!
 //! Every compared case becomes a [`ComparisonView`] in [`Report::comparisons`]: a table of the
-//! channel errors, and per overlay channel a plot of the case trace against the reference file
-//! (a trace CSV; a relative path is tried from the working folder, then from the output folder).
+//! channel errors, a table of the metric comparisons, and per overlay channel (by default every
+//! compared channel) a plot of the case trace against the reference file (a relative path is
+//! tried from the working folder, then from the output folder) followed, for a compared channel,
+//! by its error against time with the tolerance band ([`super::comparison_error`]).
 //! A record that does not parse or a reference that cannot be read is a note, not a failure.
 //!
 //! [`Report::comparisons`]: super::model::Report::comparisons
@@ -63,9 +65,6 @@ pub struct ChannelRecord {
     pub tolerance: Option<serde_json::Value>,
     pub pass: Option<bool>,
 }
-
-/// Overlays drawn for a comparison that names none.
-const MAX_DEFAULT_OVERLAYS: usize = 4;
 
 /// A tolerance as the table shows it: `0.5`, `±0.5` (band) or `±0.25, ±1 s` (tube).
 fn tolerance_text(t: Option<&serde_json::Value>) -> String {
@@ -191,13 +190,12 @@ pub fn view(dir: &Path, case: &CaseRecord) -> Option<ComparisonView> {
         .collect();
     let metrics = record.metrics.iter().map(MetricRow::of).collect();
     let mut figures = Vec::new();
-    // Without an explicit list, overlay the first compared channels.
+    // Without an explicit list, overlay every compared channel.
     let mut record = record;
     if record.overlays.is_empty() {
         record.overlays = record
             .channels
             .iter()
-            .take(MAX_DEFAULT_OVERLAYS)
             .map(|c| OverlayRecord {
                 channel: c.channel.clone(),
             })
@@ -271,16 +269,23 @@ fn overlays(
                 .with_style(LineStyle::Dashed)
                 .with_colour(1),
         );
+        let file = super::signs::tidy_path(&record.reference_file);
         figures.push(render(
             &chart,
             super::figures::TIME_H,
-            format!(
-                "{} of {} (solid) and of {} (dashed).",
-                ch.name,
-                case.id,
-                super::signs::tidy_path(&record.reference_file)
-            ),
+            format!("{} of {} (solid) and of {file} (dashed).", ch.name, case.id),
         )?);
+        // A compared channel also gets its error against time, with the tolerance band.
+        if let Some(compared) = record.channels.iter().find(|c| c.channel == o.channel) {
+            figures.push(super::comparison_error::error_figure(
+                &case.id,
+                ch,
+                &ours,
+                &reference,
+                compared.tolerance.as_ref(),
+                &file,
+            )?);
+        }
     }
     Ok(figures)
 }

@@ -58,6 +58,7 @@ pub mod appendix;
 pub mod baseline;
 pub mod cases;
 pub mod comparison;
+pub mod comparison_error;
 pub mod digest;
 pub mod envelope;
 pub mod error;
