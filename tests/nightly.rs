@@ -4,8 +4,12 @@
 //! The Chromium checks need the Debian packages `chromium` and `poppler-utils`; without them
 //! those tests print why and pass (CI installs them).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+use common::{Scratch, find_tool};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -33,42 +37,12 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// A scratch folder, removed when the test passes (kept for a look when it fails).
-struct Scratch(PathBuf);
-
-impl std::ops::Deref for Scratch {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        if !std::thread::panicking() {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
-
 fn tempdir(name: &str) -> Scratch {
-    let d = std::env::temp_dir().join(format!("subsim-nightly-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    Scratch(d)
-}
-
-fn find_tool(names: &[&str]) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    names.iter().find_map(|n| {
-        std::env::split_paths(&path)
-            .map(|d| d.join(n))
-            .find(|p| p.is_file())
-    })
+    common::scratch(&format!("nightly-{name}"))
 }
 
 fn browser() -> Option<PathBuf> {
-    find_tool(&["chromium", "chromium-browser", "google-chrome"])
+    common::chromium_bin()
 }
 
 /// Runs the smoke campaign into `out`; returns the exit code.

@@ -6,8 +6,12 @@
 //! The Chromium checks need the Debian packages `chromium` and `poppler-utils`; without them
 //! the test prints why and passes (CI installs them).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+use common::{Scratch, chromium, find_tool};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -24,29 +28,8 @@ fn subsim(args: &[&str], env: &[(&str, &str)]) -> Output {
     cmd.output().expect("the subsim binary runs")
 }
 
-/// A scratch folder, removed when the test passes (kept for a look when it fails).
-struct Scratch(PathBuf);
-
-impl std::ops::Deref for Scratch {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        if !std::thread::panicking() {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
-
 fn tempdir(name: &str) -> Scratch {
-    let d = std::env::temp_dir().join(format!("subsim-report-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    Scratch(d)
+    common::scratch(&format!("report-{name}"))
 }
 
 fn stderr(o: &Output) -> String {
@@ -334,38 +317,6 @@ fn baseline_shows_changed_inputs_new_failures_and_metric_deltas() {
 
 // ---------------------------------------------------------------------------------------------
 // Headless Chromium.
-
-fn find_tool(names: &[&str]) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    names.iter().find_map(|n| {
-        std::env::split_paths(&path)
-            .map(|d| d.join(n))
-            .find(|p| p.is_file())
-    })
-}
-
-fn chromium(page: &Path, extra: &[&str], scratch: &Path) -> Output {
-    let bin = find_tool(&["chromium", "chromium-browser", "google-chrome"]).unwrap();
-    let profile = scratch.join(format!("profile-{}", extra.len()));
-    Command::new(bin)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--no-pdf-header-footer",
-            "--enable-logging=stderr",
-            "--v=0",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .args(extra)
-        .arg(format!("file://{}", page.display()))
-        .output()
-        .expect("chromium runs")
-}
 
 /// Mean and variance of the luminance of an 8-bit PNG.
 fn png_stats(path: &Path) -> (f64, f64) {

@@ -127,3 +127,26 @@ pub fn vessel_variant(dir: &std::path::Path, name: &str, scaled: &[(&str, f64)])
     std::fs::write(&path, lines.join("\n") + "\n").unwrap();
     path
 }
+
+/// A scratch folder, removed when the test passes (kept for a look when it fails).
+pub struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+/// A fresh, empty [`Scratch`] folder named after the test.
+pub fn scratch(name: &str) -> Scratch {
+    Scratch(tempdir(name))
+}
