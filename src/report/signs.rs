@@ -112,7 +112,7 @@ mod tests {
             "coefficients/flipper_topolino.yaml"
         );
         assert_eq!(tidy_path("./a/./b/../c.csv"), "a/c.csv");
-        assert_eq!(tidy_path("../shared/x.yaml"), "../shared/x.yaml");
+        assert_eq!(tidy_path("../other/x.yaml"), "../other/x.yaml");
         assert_eq!(tidy_path("a/../../x"), "../x");
         assert_eq!(tidy_path("/tmp/../etc/x"), "/etc/x");
         assert_eq!(tidy_path("a/.."), ".");
