@@ -23,6 +23,21 @@ use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
+/// The flags headless Chromium runs with here (no sandbox: CI runs as root; no network, updates
+/// or first-run dialogs; no header or footer on the printed pages). The browser tests use them
+/// too.
+pub const HEADLESS_FLAGS: &[&str] = &[
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--no-default-browser-check",
+    "--no-pdf-header-footer",
+];
+
 /// The environment variable that names the browser.
 pub const BROWSER_ENV: &str = "SUBSIM_CHROMIUM";
 
@@ -160,17 +175,7 @@ pub fn print_pdf(browser: &Path, html: &Path, pdf: &Path) -> Result<(), PdfError
     };
 
     let mut child = Command::new(browser)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--no-default-browser-check",
-            "--no-pdf-header-footer",
-        ])
+        .args(HEADLESS_FLAGS)
         .arg(format!("--user-data-dir={}", profile.display()))
         .arg(format!("--print-to-pdf={}", tmp.display()))
         .arg(url_of(&page))

@@ -79,18 +79,8 @@ pub fn chromium(page: &std::path::Path, extra: &[&str], scratch: &std::path::Pat
     let bin = chromium_bin().expect("chromium is installed");
     let profile = scratch.join(format!("profile-{}", extra.len()));
     Command::new(bin)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--no-pdf-header-footer",
-            "--enable-logging=stderr",
-            "--v=0",
-        ])
+        .args(subsim::report::pdf::HEADLESS_FLAGS)
+        .args(["--enable-logging=stderr", "--v=0"])
         .arg(format!("--user-data-dir={}", profile.display()))
         .args(extra)
         .arg(format!("file://{}", page.display()))
