@@ -276,9 +276,26 @@ fn the_run_manifest_names_the_inputs_and_each_case_manifest_its_files() {
     assert_eq!(m["selection"]["traces"], "failed");
     assert_eq!(m["cases"], 4);
     let mut with_traces = 0;
+    // The cases that wrote no file (the passing ones) have their manifests in the journal,
+    // one line each, and no folder.
+    let journal: Vec<serde_json::Value> = std::fs::read_to_string(out.join("journal.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(journal.len(), 2, "{journal:?}");
     for (i, case) in results["cases"].as_array().unwrap().iter().enumerate() {
         let id = case["id"].as_str().unwrap();
-        let cm = json(&out.join("cases").join(id).join("manifest.json"));
+        let folder = out.join("cases").join(id);
+        let passed = case["verdicts"][0]["status"] == "pass";
+        assert_eq!(folder.exists(), !passed, "{id}");
+        let cm = if passed {
+            let line = journal.iter().find(|m| m["id"] == id).expect("journalled");
+            assert_eq!(line["files"].as_array().map(Vec::len), Some(0));
+            line.clone()
+        } else {
+            json(&folder.join("manifest.json"))
+        };
         assert_eq!(cm["format"], "subsim-case/1");
         assert_eq!(
             (cm["index"].as_u64(), cm["id"].as_str()),
@@ -574,4 +591,80 @@ fn a_sample_trace_that_cannot_be_written_exits_4() {
     assert_eq!(o.status.code(), Some(4), "{e}");
     assert!(e.contains("samples") && e.contains("File too large"), "{e}");
     assert!(!out.join("results.json").exists());
+}
+
+#[test]
+fn cases_without_traces_keep_their_manifests_in_the_journal_and_resume_and_merge_from_it() {
+    let dir = tempdir("outputs-journal");
+    let c = campaign(&dir, FOUR);
+    let whole = dir.join("whole");
+    assert_eq!(
+        run(&c, &whole, &["--traces", "none"]).status.code(),
+        Some(1)
+    );
+    assert!(
+        !whole.join("cases").exists(),
+        "no case folder without files"
+    );
+    let lines = |out: &Path| -> Vec<serde_json::Value> {
+        std::fs::read_to_string(out.join("journal.jsonl"))
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect()
+    };
+    let journal = lines(&whole);
+    let results = json(&whole.join("results.json"));
+    assert_eq!(journal.len(), 4);
+    for (m, case) in journal.iter().zip(results["cases"].as_array().unwrap()) {
+        assert_eq!(
+            &m["record"], case,
+            "in case order, with the record of results.json"
+        );
+    }
+    // As after a kill in the middle of the last append: the torn case runs again, the others
+    // are taken from the journal.
+    let out = dir.join("out");
+    assert_eq!(run(&c, &out, &["--traces", "none"]).status.code(), Some(1));
+    let text = read(&out.join("journal.jsonl"));
+    std::fs::write(out.join("journal.jsonl"), &text[..text.len() - 40]).unwrap();
+    std::fs::remove_file(out.join("results.json")).unwrap();
+    let o = run(&c, &out, &["--traces", "none", "--resume"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains("resume: 3 of 4 case(s) complete"), "{e}");
+    assert_eq!(
+        read(&out.join("results.json")),
+        read(&whole.join("results.json"))
+    );
+    assert_eq!(lines(&out).len(), 4, "the torn line is replaced");
+    // Shards without traces merge from their journals into one journal in case order.
+    let shards = [dir.join("s0"), dir.join("s1")];
+    for (k, s) in shards.iter().enumerate() {
+        let o = run(&c, s, &["--traces", "none", "--shard", &format!("{k}/2")]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    }
+    let merged = dir.join("merged");
+    let o = merge(&merged, &shards);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(
+        read(&merged.join("results.json")),
+        read(&whole.join("results.json"))
+    );
+    let records = |j: Vec<serde_json::Value>| -> Vec<serde_json::Value> {
+        j.into_iter().map(|m| m["record"].clone()).collect()
+    };
+    assert_eq!(records(lines(&merged)), records(journal));
+    // A shard whose journal lost a case is refused, naming the case.
+    let text = std::fs::read_to_string(shards[1].join("journal.jsonl")).unwrap();
+    let first = text.lines().next().unwrap().to_string();
+    std::fs::write(
+        shards[1].join("journal.jsonl"),
+        text.replacen(&format!("{first}\n"), "", 1),
+    )
+    .unwrap();
+    let o = merge(&dir.join("merged2"), &shards);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("no case manifest"), "{e}");
 }

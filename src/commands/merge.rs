@@ -3,13 +3,14 @@
 //!
 //! Every shard is checked before anything is written: its run manifest (the same campaign,
 //! inputs and selection as the others), its results.json (present: the shard completed), and
-//! for each of its cases the case manifest, whose files must be there with their sizes and
-//! checksums. Only the files the case manifests list are copied: the debris of killed
+//! for each of its cases the case manifest (its own file, or its line of the case journal),
+//! whose files must be there with their sizes and checksums. Only the files the case manifests list are copied: the debris of killed
 //! processes and stray files stay behind (with a warning for the stray ones).
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
+use super::outdir::ManifestIn;
 use super::{CommandError, outdir};
 use crate::campaign::envelope;
 use crate::campaign::envelope::file::EnvelopeFile;
@@ -17,14 +18,15 @@ use crate::campaign::files::write_all;
 use crate::campaign::record::CaseRecord;
 use crate::campaign::results::{Results, Timings};
 use crate::output::OutputError;
+use crate::output::journal::{self, JOURNAL, Journal};
 use crate::output::manifest::{
     CaseManifest, MANIFEST, RunManifest, case_manifest_path, is_debris, read_json,
 };
 
-/// One checked shard: its folder and the manifests of its cases.
+/// One checked shard: its folder and the manifests of its cases, with where each was found.
 struct Shard {
     dir: PathBuf,
-    cases: Vec<CaseManifest>,
+    cases: Vec<(CaseManifest, ManifestIn)>,
 }
 
 /// Runs `subsim merge --out DIR SHARD_DIR...`.
@@ -99,6 +101,15 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<u8, CommandError> {
     for shard in &checked {
         copy_cases(shard, out)?;
     }
+    // The journalled cases of all shards, in case order, in the merged folder's journal.
+    let mut journalled: Vec<&CaseManifest> = checked
+        .iter()
+        .flat_map(|s| &s.cases)
+        .filter(|(_, found)| *found == ManifestIn::Journal)
+        .map(|(m, _)| m)
+        .collect();
+    journalled.sort_by_key(|m| m.index);
+    Journal::resume(out, journalled)?;
     merge_envelopes(out, shards)?;
     write_all(out, &m, &timings)?;
     eprintln!(
@@ -140,20 +151,25 @@ fn same_run(a: &RunManifest, b: &RunManifest) -> bool {
 /// case, holds the record results.json holds, and lists files that are all there, with their
 /// sizes and checksums.
 fn check_cases(dir: &Path, cases: &[CaseRecord]) -> Result<Shard, CommandError> {
+    let journal = journal::read(dir)
+        .map_err(|e| CommandError::Input(format!("merge: {}: {e}", dir.display())))?;
     let mut manifests = Vec::with_capacity(cases.len());
     for c in cases {
         let bad = |why: String| {
             CommandError::Input(format!("merge: {}: case {}: {why}", dir.display(), c.id))
         };
-        let m = outdir::complete_case(dir, c.index, &c.id).map_err(bad)?;
+        let (m, found) = outdir::complete_case(dir, c.index, &c.id, &journal).map_err(bad)?;
         let record = serde_json::to_value(c).map_err(|e| bad(e.to_string()))?;
         if m.record != record {
+            let manifest = match found {
+                ManifestIn::Folder => case_manifest_path(dir, &c.id).display().to_string(),
+                ManifestIn::Journal => format!("line in {JOURNAL}"),
+            };
             return Err(bad(format!(
-                "its {} and results.json hold different records",
-                case_manifest_path(dir, &c.id).display()
+                "its {manifest} and results.json hold different records"
             )));
         }
-        manifests.push(m);
+        manifests.push((m, found));
     }
     Ok(Shard {
         dir: dir.to_path_buf(),
@@ -195,14 +211,10 @@ fn check_coverage(m: &Results) -> Result<(), CommandError> {
 /// of the files under its `cases/` and uncertainty folders that no manifest lists.
 fn copy_cases(shard: &Shard, out: &Path) -> Result<(), CommandError> {
     let mut listed = BTreeSet::new();
-    for m in &shard.cases {
+    for (m, found) in &shard.cases {
         let manifest = format!("cases/{}/{MANIFEST}", m.id);
-        for rel in m
-            .files
-            .iter()
-            .map(|f| f.path.as_str())
-            .chain([manifest.as_str()])
-        {
+        let own = (*found == ManifestIn::Folder).then_some(manifest.as_str());
+        for rel in m.files.iter().map(|f| f.path.as_str()).chain(own) {
             copy_file(&shard.dir, out, rel)?;
             listed.insert(rel.to_string());
         }

@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use super::CommandError;
+use crate::output::journal::{Entries, JOURNAL};
 use crate::output::manifest::{
     CASE_FORMAT, CaseManifest, MANIFEST, RunManifest, case_manifest_path, is_debris, read_json,
     verify_files,
@@ -71,7 +72,7 @@ fn made_by_older_subsim(out: &Path) -> bool {
 /// Takes the output folder `out` for a run described by `manifest`: creates it, refuses a
 /// non-empty one no subsim run made (exit 2), clears an earlier run's outputs and writes
 /// `manifest`. With `resume` and an earlier manifest equal to `manifest`, keeps the case
-/// folders and the uncertainty files (the caller checks which cases are complete) and returns
+/// folders, the case journal and the uncertainty files (the caller checks which cases are complete) and returns
 /// `true`; a different one is refused (exit 2). `what` names the command in messages.
 pub fn take(
     out: &Path,
@@ -126,6 +127,7 @@ pub fn take(
         let kept: &[&str] = if resuming {
             &[
                 MANIFEST,
+                JOURNAL,
                 "cases",
                 crate::campaign::uncertainty::record::FOLDER,
             ]
@@ -200,20 +202,38 @@ fn difference(old: &RunManifest, new: &RunManifest) -> String {
     "its manifest differs".into()
 }
 
-/// The case manifest of case `index`/`id` in `out` when the case is complete: the manifest reads
-/// back, names this case, and every file it lists is there with its size and checksum.
-/// Otherwise the reason, in words.
-pub fn complete_case(out: &Path, index: usize, id: &str) -> Result<CaseManifest, String> {
+/// Where a complete case's manifest was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ManifestIn {
+    /// `cases/<id>/manifest.json`, beside the case's files.
+    Folder,
+    /// A line of the case journal (a case that wrote no file).
+    Journal,
+}
+
+/// The case manifest of case `index`/`id` in `out` when the case is complete: the manifest (its
+/// own file, else its line of the case journal, `journal` as read by
+/// [`crate::output::journal::read`]) names this case, and every file it lists is there with
+/// its size and checksum. Otherwise the reason, in words.
+pub fn complete_case(
+    out: &Path,
+    index: usize,
+    id: &str,
+    journal: &Entries,
+) -> Result<(CaseManifest, ManifestIn), String> {
     let path = case_manifest_path(out, id);
-    let m: CaseManifest = read_json(&path)?.ok_or_else(|| "no case manifest".to_string())?;
+    let (m, found, source) = match read_json::<CaseManifest>(&path)? {
+        Some(m) => (m, ManifestIn::Folder, path.display().to_string()),
+        None => match journal.get(id) {
+            Some(m) => (m.clone(), ManifestIn::Journal, JOURNAL.to_string()),
+            None => return Err("no case manifest".to_string()),
+        },
+    };
     if m.format != CASE_FORMAT || m.index != index || m.id != id {
-        return Err(format!(
-            "{}: the manifest of another case or format",
-            path.display()
-        ));
+        return Err(format!("{source}: the manifest of another case or format"));
     }
     verify_files(out, &m.files)?;
-    Ok(m)
+    Ok((m, found))
 }
 
 #[cfg(test)]

@@ -11,6 +11,7 @@ use std::time::Instant;
 
 use sha2::{Digest, Sha256};
 
+use super::outdir::ManifestIn;
 use super::{CommandError, outdir};
 use crate::campaign::envelope;
 use crate::campaign::envelope::file::{EnvelopeFile, SpeedEnvelope};
@@ -21,6 +22,7 @@ use crate::campaign::record::{CaseRecord, Totals, people};
 use crate::campaign::results::{CaseTiming, Results, Timings};
 use crate::campaign::runner::{CaseResult, run_cases_in_order};
 use crate::campaign::spec::TraceMode;
+use crate::output::journal::{self, Journal};
 use crate::output::manifest::{
     CASE_FORMAT, CaseManifest, InputFile, MANIFEST, ManifestFile, RUN_FORMAT, RunManifest,
     Selection, case_manifest_path,
@@ -214,10 +216,10 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     }
     let resuming = outdir::take(&out, &manifest, opts.resume, "run")?;
     // With --resume, the complete cases are taken from their manifests; the others run.
-    let (mut reused, todo) = if resuming {
+    let (mut reused, todo, mut journal) = if resuming {
         resumable(&out, &cases)?
     } else {
-        (BTreeMap::new(), cases.clone())
+        (BTreeMap::new(), cases.clone(), Journal::create(&out))
     };
     if resuming {
         eprintln!(
@@ -251,14 +253,14 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     // as the cases finish (in case order); only the totals stay in memory.
     let mut files = RunFiles::new(&out, &campaign.name, &manoeuvre_names(&campaign))?;
     let mut failed: Option<CommandError> = None;
-    let finish_case = |r: CaseResult| -> Result<(usize, CaseFiles), CommandError> {
+    let finish_case = |r: CaseResult| -> Result<Finished, CommandError> {
         if let Some(why) = &r.output_failure {
             return Err(CommandError::OutputFailed(why.clone()));
         }
         let value = canonical(&r.record)?;
         let parts = CaseFiles::of(&r, &value)?;
-        write_case_manifest(&out, &r, value)?;
-        Ok((r.record.index, parts))
+        let line = keep_case_manifest(&out, &r, value)?;
+        Ok((r.record.index, parts, line))
     };
     run_cases_in_order(
         &campaign,
@@ -269,7 +271,10 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
         &finish_case,
         &mut |c| {
             if failed.is_none()
-                && let Err(e) = c.and_then(|(index, parts)| {
+                && let Err(e) = c.and_then(|(index, parts, line)| {
+                    if let Some(line) = line {
+                        journal.append_line(&line)?;
+                    }
                     push_reused(&mut files, &mut reused, Some(index))?;
                     Ok(files.push(&parts)?)
                 })
@@ -346,12 +351,17 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
 /// A case taken from its manifest by `--resume`: its parts of the run's files and its timing.
 type Reused = (CaseFiles, Option<CaseTiming>);
 
-/// With `--resume`: the complete cases of `cases` in `out` (by index) and the cases to run
-/// again, whose folders are removed; case folders of no selected case go too.
+/// A finished case on its way to the run's files: its index, its parts of them, and its line
+/// of the case journal when it wrote no file.
+type Finished = (usize, CaseFiles, Option<Vec<u8>>);
+
+/// With `--resume`: the complete cases of `cases` in `out` (by index), the cases to run again,
+/// whose folders are removed (case folders of no selected case go too), and the case journal,
+/// rewritten with the complete cases it held.
 fn resumable<'c>(
     out: &Path,
     cases: &[&'c Case],
-) -> Result<(BTreeMap<usize, Reused>, Vec<&'c Case>), CommandError> {
+) -> Result<(BTreeMap<usize, Reused>, Vec<&'c Case>, Journal), CommandError> {
     let ids: BTreeSet<&str> = cases.iter().map(|c| c.id.as_str()).collect();
     if let Ok(list) = std::fs::read_dir(out.join("cases")) {
         for e in list.flatten() {
@@ -360,14 +370,22 @@ fn resumable<'c>(
             }
         }
     }
+    let journal = journal::read(out).map_err(CommandError::Input)?;
+    let mut journalled = Vec::new();
     let mut reused = BTreeMap::new();
     let mut todo = Vec::new();
     for c in cases {
-        let taken = outdir::complete_case(out, c.index, &c.id).and_then(|m| {
-            let record: CaseRecord = serde_json::from_value(m.record)
+        let taken = outdir::complete_case(out, c.index, &c.id, &journal).and_then(|(m, found)| {
+            let record: CaseRecord = serde_json::from_value(m.record.clone())
                 .map_err(|e| format!("the record in its manifest: {e}"))?;
-            let timing = m.timing.and_then(|t| serde_json::from_value(t).ok());
+            let timing = m
+                .timing
+                .clone()
+                .and_then(|t| serde_json::from_value(t).ok());
             let parts = CaseFiles::of_record(&record).map_err(|e| e.to_string())?;
+            if found == ManifestIn::Journal {
+                journalled.push(m);
+            }
             Ok((parts, timing))
         });
         match taken {
@@ -375,7 +393,7 @@ fn resumable<'c>(
                 reused.insert(c.index, r);
             }
             Err(why) => {
-                if out.join("cases").join(&c.id).exists() {
+                if out.join("cases").join(&c.id).exists() || journal.contains_key(&c.id) {
                     eprintln!("resume: case {} runs again: {why}", c.id);
                 }
                 outdir::remove(&out.join("cases").join(&c.id))?;
@@ -383,7 +401,8 @@ fn resumable<'c>(
             }
         }
     }
-    Ok((reused, todo))
+    let journal = Journal::resume(out, &journalled)?;
+    Ok((reused, todo, journal))
 }
 
 /// Adds the reused cases before case index `before` (all with `None`) to the run's files.
@@ -405,13 +424,15 @@ fn push_reused(
     Ok(())
 }
 
-/// Writes `cases/<id>/manifest.json` of a finished case: the files it wrote with their sizes
-/// and checksums (computed as they were written), its record and its timing.
-fn write_case_manifest(
+/// Keeps the manifest of a finished case: the files it wrote with their sizes and checksums
+/// (computed as they were written), its record and its timing. A case that wrote files gets
+/// `cases/<id>/manifest.json` beside them; one that wrote none gets a line of the case journal
+/// instead (returned, to be appended in case order), which spares it a folder and a rename.
+fn keep_case_manifest(
     out: &Path,
     r: &CaseResult,
     record: serde_json::Value,
-) -> Result<(), CommandError> {
+) -> Result<Option<Vec<u8>>, CommandError> {
     let json = |e| {
         CommandError::Output(OutputError::Json {
             path: PathBuf::from(MANIFEST),
@@ -431,13 +452,16 @@ fn write_case_manifest(
         record,
         timing: Some(serde_json::to_value(&timing).map_err(json)?),
     };
+    if m.files.is_empty() {
+        return Ok(Some(journal::line(&m).map_err(json)?));
+    }
     let path = case_manifest_path(out, &r.record.id);
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)
             .map_err(|e| OutputError::io(dir, "create the case folder", e))?;
     }
     write_json_atomic(&path, &m)?;
-    Ok(())
+    Ok(None)
 }
 
 /// The run manifest of a run of `cases` cases of `campaign` (its input files hashed).

@@ -23,6 +23,7 @@ mod atomic;
 mod buffers;
 pub mod checksum;
 mod csv_trace;
+pub mod journal;
 pub mod junit;
 pub mod manifest;
 mod mcap_file;
