@@ -16,7 +16,7 @@ fn thesis_campaign(c: &mut Criterion) {
     c.bench_function("thesis_campaign_end_to_end", |b| {
         b.iter(|| {
             let campaign = load_campaign(&file).expect("thesis campaign is valid");
-            let cases: Vec<_> = campaign.cases.iter().collect();
+            let cases: Vec<usize> = (0..campaign.case_count()).collect();
             let results = run_cases(&campaign, &cases, &out, jobs, &|_, _, _| {});
             let record = Results::new(&campaign, &results, None);
             write_all(&out, &record, &Timings::default()).expect("outputs written");

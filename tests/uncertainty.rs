@@ -427,7 +427,7 @@ fn uncertainty_shipped_campaigns_are_valid() {
     let c = load_campaign(&root().join("campaigns/uncertainty.yaml")).unwrap();
     let u = c.manoeuvres[0].uncertainty.as_ref().unwrap();
     assert_eq!(u.samples, 200);
-    assert_eq!(c.cases.len(), 62);
+    assert_eq!(c.case_count(), 62);
     assert!(c.manoeuvres.iter().all(|m| {
         m.uncertainty
             .as_ref()

@@ -100,7 +100,15 @@ pub struct Campaign {
     pub vessel_file: PathBuf,
     pub vessel: LoadedVessel,
     pub manoeuvres: Vec<ManoeuvrePlan>,
-    pub cases: Vec<Case>,
+    /// Where each manoeuvre's cases come from: the cases are resolved again from the campaign
+    /// file when they are asked for ([`Campaign::case`]), not held, so the plan does not grow
+    /// with the number of cases.
+    sources: Vec<CaseSource>,
+    /// The number of cases.
+    case_total: usize,
+    /// The campaign file as read, and its defaults, that the cases are resolved from.
+    spec: CampaignSpec,
+    defaults: DefaultsSpec,
     /// The envelope searches, one per manoeuvre with an `envelope`, in campaign order.
     pub envelopes: Vec<EnvelopePlan>,
     /// Which cases write their traces (`traces:`, default all).
@@ -110,7 +118,78 @@ pub struct Campaign {
     pub sample: Option<usize>,
 }
 
+/// The cases of one manoeuvre: case indices `first..first + count`, the `count` combinations of
+/// entry `entry` of the campaign file.
+#[derive(Debug, Clone, Copy)]
+struct CaseSource {
+    entry: usize,
+    kind: &'static str,
+    manoeuvre: usize,
+    first: usize,
+    count: usize,
+    /// The right-hand-side budget and the wall-clock limit of its cases.
+    work: (u64, Option<f64>),
+}
+
 impl Campaign {
+    /// The number of cases.
+    pub fn case_count(&self) -> usize {
+        self.case_total
+    }
+
+    /// Case `index` (`< case_count()`), resolved from the campaign file as the plan resolved
+    /// and checked it: every case of a planned campaign resolves, so this never fails.
+    ///
+    /// # Panics
+    /// On an index out of range.
+    pub fn case(&self, index: usize) -> Case {
+        assert!(
+            index < self.case_total,
+            "case {index} of {}",
+            self.case_total
+        );
+        let at = self.sources.partition_point(|s| s.first + s.count <= index);
+        let s = self.sources[at];
+        let e = &self.spec.manoeuvres[s.entry].value;
+        let path = format!("manoeuvres[{}]", s.entry);
+        let mut p = Problems {
+            file: "",
+            list: Vec::new(),
+        };
+        let resolved = resolve_at(&path, e, &self.defaults, index - s.first);
+        resolve_case(
+            &mut p,
+            &path,
+            e,
+            s.kind,
+            resolved,
+            (index, s.manoeuvre, s.work),
+            &self.defaults,
+        )
+        .expect("a case of a planned campaign resolves")
+    }
+
+    /// Whether any of the cases `indices` samples an uncertainty design (its manoeuvre has
+    /// one).
+    pub fn has_uncertainty(&self, indices: &[usize]) -> bool {
+        let sampled: Vec<&CaseSource> = self
+            .sources
+            .iter()
+            .filter(|s| self.manoeuvres[s.manoeuvre].uncertainty.is_some())
+            .collect();
+        !sampled.is_empty()
+            && indices.iter().any(|i| {
+                sampled
+                    .iter()
+                    .any(|s| (s.first..s.first + s.count).contains(i))
+            })
+    }
+
+    /// Every case, in case order, each resolved when it is reached.
+    pub fn cases(&self) -> impl ExactSizeIterator<Item = Case> + '_ {
+        (0..self.case_total).map(|i| self.case(i))
+    }
+
     /// The prepared run of `case`. Validation prepared every case to check it and kept none
     /// (a prepared run is about 1.5 kB, so a large sweep would hold them all until they run):
     /// the case is prepared again when it runs, on the case's thread.
@@ -279,7 +358,8 @@ fn plan(
     let within_max_cases = check_case_count(&mut p, &spec, limits.max_cases);
     let campaign_budget = check_budget(&mut p, spec.budget.as_ref(), "budget".into());
     let mut manoeuvres = Vec::new();
-    let mut cases: Vec<Case> = Vec::new();
+    let mut sources: Vec<CaseSource> = Vec::new();
+    let mut case_total = 0usize;
     let mut names = BTreeSet::new();
     let mut requirement_ids = BTreeSet::new();
     let mut case_ids = BTreeSet::new();
@@ -372,19 +452,23 @@ fn plan(
         let budget = check_budget(&mut p, e.budget.as_ref(), format!("{at}.budget"))
             .unwrap_or(campaign_budget.unwrap_or(solver::MAX_RHS_EVALS));
         let work = (budget, limits.case_timeout_s);
-        let first_case = cases.len();
+        let first_case = case_total;
         let unknown = super::case_keys::unknown_keys(&at, e, kind);
         let keys_known = unknown.is_empty();
         for (loc, path, message) in unknown {
             p.at(&loc, path, message);
         }
-        let resolved_cases = if within_max_cases && keys_known {
-            expand(&mut p, &at, e, &defaults)
+        let count = if within_max_cases && keys_known {
+            check_sweep_lists(&mut p, &at, e);
+            case_count(e) as usize
         } else {
-            Vec::new()
+            0
         };
-        for resolved in resolved_cases {
-            let index = cases.len();
+        // Each case is resolved, checked and dropped: `Campaign::case` resolves it again when
+        // it runs, so the plan holds no case.
+        for k in 0..count {
+            let index = case_total;
+            let resolved = resolve_at(&at, e, &defaults, k);
             let Some(case) = resolve_case(
                 &mut p,
                 &at,
@@ -419,8 +503,16 @@ fn plan(
                     format!("two cases have the id `{}`: give the manoeuvres different names or the cases different keys", case.id),
                 );
             }
-            cases.push(case);
+            case_total += 1;
         }
+        sources.push(CaseSource {
+            entry: mi,
+            kind,
+            manoeuvre: manoeuvres.len() - 1,
+            first: first_case,
+            count: case_total - first_case,
+            work,
+        });
         if let Some(env) = &e.envelope
             && let Some(plan) = plan_envelope(
                 &mut p,
@@ -448,14 +540,14 @@ fn plan(
             p.at(&loc, path, message);
         }
         if let Some(r) = &e.reference
-            && cases.len() - first_case > 1
+            && case_total - first_case > 1
         {
             p.at(
                 &r.referenced,
                 format!("{at}.reference"),
                 format!(
                     "a reference belongs to one case, but this manoeuvre has {}: give it no sweep (or one case)",
-                    cases.len() - first_case
+                    case_total - first_case
                 ),
             );
         }
@@ -475,9 +567,12 @@ fn plan(
             vessel_file,
             vessel,
             manoeuvres,
-            cases,
-            envelopes,
+            sources,
+            case_total,
             traces: spec.traces.unwrap_or_default(),
+            spec,
+            defaults,
+            envelopes,
             sample: None,
         }),
         _ => Err(CampaignError::Invalid(list)),
@@ -815,15 +910,9 @@ fn base_keys(at: &str, e: &ManoeuvreEntrySpec, defaults: &DefaultsSpec) -> Keys 
     base
 }
 
-fn expand(
-    p: &mut Problems,
-    at: &str,
-    e: &ManoeuvreEntrySpec,
-    defaults: &DefaultsSpec,
-) -> Vec<Resolved> {
-    let base = base_keys(at, e, defaults);
-    // Sweep: cartesian product, first key slowest.
-    let mut combos: Vec<Vec<(String, Value, serde_saphyr::Location, String)>> = vec![vec![]];
+/// A problem at each empty sweep list of entry `e` (which [`case_count`] counts as one value
+/// and [`resolve_at`] skips).
+fn check_sweep_lists(p: &mut Problems, at: &str, e: &ManoeuvreEntrySpec) {
     for (k, list) in &e.sweep.0 {
         if list.value.is_empty() {
             p.at(
@@ -831,58 +920,59 @@ fn expand(
                 format!("{at}.sweep.{k}"),
                 "expected a non-empty list of values".into(),
             );
-            continue;
-        }
-        combos = combos
-            .into_iter()
-            .flat_map(|c| {
-                list.value.iter().map(move |v| {
-                    let mut c = c.clone();
-                    c.push((
-                        k.clone(),
-                        v.clone(),
-                        list.referenced,
-                        format!("{at}.sweep.{k}"),
-                    ));
-                    c
-                })
-            })
-            .collect();
-    }
-    let explicit: Vec<Option<usize>> = if e.cases.is_empty() {
-        vec![None]
-    } else {
-        (0..e.cases.len()).map(Some).collect()
-    };
-    let mut out = Vec::new();
-    for ci in explicit {
-        for combo in &combos {
-            let mut keys = base.clone();
-            let mut id_keys = Vec::new();
-            if let Some(ci) = ci {
-                for (k, v) in &e.cases[ci].value.0 {
-                    set_key(
-                        &mut keys,
-                        k,
-                        v.value.clone(),
-                        v.referenced,
-                        format!("{at}.cases[{ci}].{k}"),
-                    );
-                    id_keys.push((k.clone(), v.value.clone()));
-                }
-            }
-            for (k, v, loc, path) in combo {
-                set_key(&mut keys, k, v.clone(), *loc, path.clone());
-                id_keys.push((k.clone(), v.clone()));
-            }
-            out.push(Resolved {
-                keys,
-                id_keys,
-                explicit_index: ci,
-            });
         }
     }
-    out
+}
+
+/// Combination `k` (`< case_count(e)`) of entry `e`: the explicit cases in order (one, none,
+/// when there are none), each over the cartesian product of the sweep, first sweep key
+/// slowest; the keys start from [`base_keys`], the explicit case's keys, then the swept values.
+fn resolve_at(at: &str, e: &ManoeuvreEntrySpec, defaults: &DefaultsSpec, k: usize) -> Resolved {
+    let lists: Vec<_> = e
+        .sweep
+        .0
+        .iter()
+        .filter(|(_, l)| !l.value.is_empty())
+        .collect();
+    let combos: usize = lists.iter().map(|(_, l)| l.value.len()).product();
+    let (ci, mut combo) = (k / combos, k % combos);
+    let explicit = (!e.cases.is_empty()).then_some(ci);
+    let mut keys = base_keys(at, e, defaults);
+    let mut id_keys = Vec::new();
+    if let Some(ci) = explicit {
+        for (key, v) in &e.cases[ci].value.0 {
+            set_key(
+                &mut keys,
+                key,
+                v.value.clone(),
+                v.referenced,
+                format!("{at}.cases[{ci}].{key}"),
+            );
+            id_keys.push((key.clone(), v.value.clone()));
+        }
+    }
+    // Mixed radix, the last key fastest.
+    let mut picks = vec![0; lists.len()];
+    for (pick, (_, list)) in picks.iter_mut().zip(&lists).rev() {
+        *pick = combo % list.value.len();
+        combo /= list.value.len();
+    }
+    for ((key, list), pick) in lists.iter().zip(picks) {
+        let v = list.value[pick].clone();
+        set_key(
+            &mut keys,
+            key,
+            v.clone(),
+            list.referenced,
+            format!("{at}.sweep.{key}"),
+        );
+        id_keys.push(((*key).clone(), v));
+    }
+    Resolved {
+        keys,
+        id_keys,
+        explicit_index: explicit,
+    }
 }
 
 fn resolve_case(
@@ -1013,12 +1103,54 @@ mod tests {
     use super::*;
 
     #[test]
+    fn cases_resolve_in_order_explicit_cases_outer_first_sweep_key_slowest() {
+        let dir = std::env::temp_dir().join(format!("subsim-plan-order-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let vessel =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("coefficients/flipper_topolino.yaml");
+        let file = dir.join("c.yaml");
+        std::fs::write(
+            &file,
+            format!(
+                "vessel: {}\nmanoeuvres:\n  - name: t\n    kind: turning_circle\n    with: {{duration_s: 10}}\n    sweep: {{speed_kn: [5, 8], rudder_deg: [-20, 0, 20]}}\n    cases: [{{sample_s: 1}}, {{sample_s: 2}}]\n  - name: z\n    kind: straight_line\n    with: {{speed_kn: 6, duration_s: 10}}\n",
+                vessel.display()
+            ),
+        )
+        .unwrap();
+        let campaign = load_campaign(&file).expect("valid");
+        assert_eq!(campaign.case_count(), 13);
+        let cases: Vec<Case> = campaign.cases().collect();
+        let ids: Vec<&str> = cases.iter().map(|c| c.id.as_str()).collect();
+        let sweep = |s: &str| -> Vec<String> {
+            let mut v = Vec::new();
+            for speed in ["5", "8"] {
+                for rudder in ["-20", "0", "20"] {
+                    v.push(format!("t-{s}speed_kn={speed}-rudder_deg={rudder}"));
+                }
+            }
+            v
+        };
+        let mut expected = sweep("sample_s=1-");
+        expected.extend(sweep("sample_s=2-"));
+        expected.push("z".into());
+        assert_eq!(ids, expected);
+        for (i, c) in cases.iter().enumerate() {
+            assert_eq!(c.index, i);
+            assert_eq!(c.manoeuvre, usize::from(i == 12));
+        }
+        assert_eq!(cases[7].sample_s, 2.0);
+        assert_eq!(cases[7].params["rudder_deg"], 0);
+        assert!(!campaign.has_uncertainty(&[0, 12]));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn a_case_runs_twice_alike() {
         let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/thesis.yaml");
         let campaign = load_campaign(&file).expect("the thesis campaign");
-        let case = &campaign.cases[1];
-        let once = super::super::runner::run_in_memory(&campaign, case).expect("runs");
-        let again = super::super::runner::run_in_memory(&campaign, case).expect("runs again");
+        let case = campaign.case(1);
+        let once = super::super::runner::run_in_memory(&campaign, &case).expect("runs");
+        let again = super::super::runner::run_in_memory(&campaign, &case).expect("runs again");
         assert_eq!(once.samples, again.samples);
     }
 }

@@ -294,7 +294,7 @@ impl Results {
             vessel_file: campaign.vessel_file.display().to_string(),
             vessel_sha256: campaign.vessel.sha256.clone(),
             vessel_summary: Some(VesselSummary::of(&campaign.vessel.vessel)),
-            total_cases: campaign.cases.len(),
+            total_cases: campaign.case_count(),
             shard,
             totals,
             analytic: serde_json::to_value(crate::metrics::analytic(&campaign.vessel.vessel))

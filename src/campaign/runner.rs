@@ -44,12 +44,13 @@ use crate::physics::sample::Sample;
 use crate::physics::simulate::Outcome;
 use crate::physics::vessel::Vessel;
 
-/// Runs `cases` (a subset of `campaign.cases`, e.g. one shard) on `jobs` threads, writing case
-/// folders under `out/cases/`, and returns their results in the order of `cases`; `progress` is
-/// called once per finished case (any order).
+/// Runs `cases` (indices of a subset of the campaign's cases, e.g. one shard) on `jobs`
+/// threads, writing case folders under `out/cases/`, and returns their results in the order of
+/// `cases`; `progress` is called once per finished case (any order). Each case is resolved on
+/// its thread ([`Campaign::case`]).
 pub fn run_cases(
     campaign: &Campaign,
-    cases: &[&Case],
+    cases: &[usize],
     out: &Path,
     jobs: usize,
     progress: &(dyn Fn(usize, usize, &CaseResult) + Sync),
@@ -67,7 +68,7 @@ pub fn run_cases(
 /// completes the sequence, one call at a time).
 pub fn run_cases_in_order<T: Send>(
     campaign: &Campaign,
-    cases: &[&Case],
+    cases: &[usize],
     out: &Path,
     jobs: usize,
     progress: &(dyn Fn(usize, usize, &CaseResult) + Sync),
@@ -89,16 +90,13 @@ pub fn run_cases_in_order<T: Send>(
     });
     // With uncertainty, the samples of one case share the threads (a case's N runs outweigh
     // its nominal one), and the cases run one after the other.
-    let sampled = campaign.sample.is_none()
-        && cases
-            .iter()
-            .any(|c| campaign.manoeuvres[c.manoeuvre].uncertainty.is_some());
+    let sampled = campaign.sample.is_none() && campaign.has_uncertainty(cases);
     let (outer, inner) = if sampled { (1, jobs.max(1)) } else { (jobs, 1) };
     let work = || {
         loop {
             let i = taken.fetch_add(1, Ordering::SeqCst);
-            let Some(case) = cases.get(i) else { break };
-            let r = run_case_with(campaign, case, Some(out), inner);
+            let Some(&index) = cases.get(i) else { break };
+            let r = run_case_with(campaign, &campaign.case(index), Some(out), inner);
             let k = done.fetch_add(1, Ordering::SeqCst) + 1;
             progress(k, total, &r);
             let item = map(r);

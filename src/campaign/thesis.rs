@@ -47,11 +47,10 @@ pub fn thesis_table(campaign: &Campaign, reported: &Value) -> Result<Vec<ThesisR
             .position(|m| m.name == name)
             .ok_or_else(|| format!("the thesis campaign has no manoeuvre `{name}`"))?;
         let case = campaign
-            .cases
-            .iter()
+            .cases()
             .find(|c| c.manoeuvre == mi)
             .ok_or_else(|| format!("manoeuvre `{name}` has no case"))?;
-        let run = run_in_memory(campaign, case)?;
+        let run = run_in_memory(campaign, &case)?;
         for q in quantities.as_array().into_iter().flatten() {
             let quantity = q["quantity"].as_str().unwrap_or_default().to_string();
             let value = named(&quantity, &run.samples, &run.metrics);

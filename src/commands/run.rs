@@ -17,7 +17,7 @@ use crate::campaign::envelope;
 use crate::campaign::envelope::file::{EnvelopeFile, SpeedEnvelope};
 use crate::campaign::envelope::run::{SearchRef, run_searches, searches};
 use crate::campaign::files::{CaseFiles, RunFiles, canonical};
-use crate::campaign::plan::{Campaign, Case, DEFAULT_MAX_CASES, PlanLimits, load_campaign_within};
+use crate::campaign::plan::{Campaign, DEFAULT_MAX_CASES, PlanLimits, load_campaign_within};
 use crate::campaign::record::{CaseRecord, Totals, people};
 use crate::campaign::results::{CaseTiming, Results, Timings};
 use crate::campaign::runner::{CaseResult, run_cases_in_order};
@@ -105,17 +105,16 @@ pub fn matches(pattern: &str, id: &str) -> bool {
 
 pub use super::shard::parse_shard;
 
-/// The cases selected by filter and shard, in campaign order.
-pub fn select<'c>(
-    campaign: &'c Campaign,
+/// The indices of the cases selected by filter and shard, in campaign order. Only a filter
+/// needs the cases' ids, so only then is each case resolved.
+pub fn select(
+    campaign: &Campaign,
     filter: Option<&str>,
     shard: Option<(usize, usize)>,
-) -> Vec<&'c Case> {
-    campaign
-        .cases
-        .iter()
-        .filter(|c| filter.is_none_or(|f| matches(f, &c.id)))
-        .filter(|c| shard.is_none_or(|(k, n)| c.index % n == k))
+) -> Vec<usize> {
+    (0..campaign.case_count())
+        .filter(|&i| shard.is_none_or(|(k, n)| i % n == k))
+        .filter(|&i| filter.is_none_or(|f| matches(f, &campaign.case(i).id)))
         .collect()
 }
 
@@ -217,7 +216,7 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
     let resuming = outdir::take(&out, &manifest, opts.resume, "run")?;
     // With --resume, the complete cases are taken from their manifests; the others run.
     let (mut reused, todo, mut journal) = if resuming {
-        resumable(&out, &cases)?
+        resumable(&out, &campaign, &cases)?
     } else {
         (BTreeMap::new(), cases.clone(), Journal::create(&out))
     };
@@ -358,11 +357,12 @@ type Finished = (usize, CaseFiles, Option<Vec<u8>>);
 /// With `--resume`: the complete cases of `cases` in `out` (by index), the cases to run again,
 /// whose folders are removed (case folders of no selected case go too), and the case journal,
 /// rewritten with the complete cases it held.
-fn resumable<'c>(
+fn resumable(
     out: &Path,
-    cases: &[&'c Case],
-) -> Result<(BTreeMap<usize, Reused>, Vec<&'c Case>, Journal), CommandError> {
-    let ids: BTreeSet<&str> = cases.iter().map(|c| c.id.as_str()).collect();
+    campaign: &Campaign,
+    cases: &[usize],
+) -> Result<(BTreeMap<usize, Reused>, Vec<usize>, Journal), CommandError> {
+    let ids: BTreeSet<String> = cases.iter().map(|&i| campaign.case(i).id).collect();
     if let Ok(list) = std::fs::read_dir(out.join("cases")) {
         for e in list.flatten() {
             if !ids.contains(e.file_name().to_string_lossy().as_ref()) {
@@ -374,7 +374,7 @@ fn resumable<'c>(
     let mut journalled = Vec::new();
     let mut reused = BTreeMap::new();
     let mut todo = Vec::new();
-    for c in cases {
+    for c in cases.iter().map(|&i| campaign.case(i)) {
         let taken = outdir::complete_case(out, c.index, &c.id, &journal).and_then(|(m, found)| {
             let record: CaseRecord = serde_json::from_value(m.record.clone())
                 .map_err(|e| format!("the record in its manifest: {e}"))?;
@@ -397,7 +397,7 @@ fn resumable<'c>(
                     eprintln!("resume: case {} runs again: {why}", c.id);
                 }
                 outdir::remove(&out.join("cases").join(&c.id))?;
-                todo.push(*c);
+                todo.push(c.index);
             }
         }
     }
@@ -525,8 +525,8 @@ fn hex(bytes: &[u8]) -> String {
 
 /// `--sample K` needs every selected case to have an uncertainty design with more than K
 /// samples.
-fn check_sample(campaign: &Campaign, cases: &[&Case], k: usize) -> Result<(), CommandError> {
-    for c in cases {
+fn check_sample(campaign: &Campaign, cases: &[usize], k: usize) -> Result<(), CommandError> {
+    for c in cases.iter().map(|&i| campaign.case(i)) {
         match &campaign.manoeuvres[c.manoeuvre].uncertainty {
             None => {
                 return Err(CommandError::Input(format!(
@@ -572,17 +572,17 @@ fn truncate(s: &str, n: usize) -> &str {
     }
 }
 
-fn print_list(campaign: &Campaign, cases: &[&Case]) {
+fn print_list(campaign: &Campaign, cases: &[usize]) {
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
         out,
         "{}: {} of {} cases (vessel {})",
         campaign.name,
         cases.len(),
-        campaign.cases.len(),
+        campaign.case_count(),
         campaign.vessel.vessel.data.name
     );
-    for c in cases {
+    for c in cases.iter().map(|&i| campaign.case(i)) {
         let m = &campaign.manoeuvres[c.manoeuvre];
         let params = serde_json::Value::Object(c.params.clone());
         let _ = writeln!(
