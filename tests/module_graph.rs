@@ -95,11 +95,7 @@ fn no_cycle_between_top_level_modules() {
 
 /// Circles of files that are known and not yet broken up (each sorted). The test fails on any
 /// other circle, and on a listed circle that no longer exists, so the list only shrinks.
-const KNOWN_CIRCLES: &[&[&str]] = &[
-    &["campaign::limit", "campaign::limit::syntax"],
-    &["campaign::reference", "campaign::spec"],
-    &["manoeuvre", "manoeuvre::registry"],
-];
+const KNOWN_CIRCLES: &[&[&str]] = &[];
 
 #[test]
 fn no_circle_of_files_inside_a_module() {

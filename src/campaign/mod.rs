@@ -27,6 +27,7 @@ pub mod evaluate;
 pub mod files;
 pub mod junit;
 pub mod limit;
+mod ordered_map;
 pub mod plan;
 pub mod record;
 pub mod reference;

@@ -24,7 +24,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use serde_saphyr::Spanned;
 
-use super::spec::OrderedMap;
+use super::ordered_map::OrderedMap;
 use crate::compare::{
     ChannelCheck, LegacyUnits, ReferenceSeries, Tolerance, Variant, read_reference,
 };

@@ -1,5 +1,6 @@
 //! The manoeuvre-kind registry: what every kind declares beside its command logic, and the one
-//! list of kinds ([`kinds!`], invoked in `manoeuvre/mod.rs`) that builds [`Manoeuvre`] from them.
+//! list of kinds ([`kinds!`], invoked in `manoeuvre/mod.rs`) that builds
+//! [`Manoeuvre`](super::Manoeuvre) from them.
 //!
 //! A kind declares, in its own file,
 //! - its name and keys: the `manoeuvre_spec!` struct, whose fields carry their unit and default
@@ -12,7 +13,8 @@
 //! listed kind does not compile, so a new kind never falls back to another kind's metrics or
 //! figures.
 
-use super::Manoeuvre;
+// The kind list is expanded in `manoeuvre/mod.rs`, where `Manoeuvre` is defined: this file
+// names it only inside the macro, so it does not import from its parent.
 
 /// Which metric extraction a kind's cases get (besides the extrema every case gets).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -143,16 +145,9 @@ pub struct KindInfo {
     pub metric_family: MetricFamily,
 }
 
-impl Manoeuvre {
-    /// The registry entry of the kind named `kind`, or `None` for a name that is not a kind.
-    pub fn kind_info(kind: &str) -> Option<&'static KindInfo> {
-        Manoeuvre::REGISTRY.iter().find(|k| k.kind == kind)
-    }
-}
-
-/// Builds [`Manoeuvre`] and its registry from the list of kind structs: the enum (one variant per
-/// kind, named like its struct), [`Manoeuvre::KINDS`], [`Manoeuvre::REGISTRY`] and the
-/// per-manoeuvre dispatch. Each struct must come from `manoeuvre_spec!` and implement
+/// Builds [`Manoeuvre`](super::Manoeuvre) and its registry from the list of kind structs: the
+/// enum (one variant per kind, named like its struct), `Manoeuvre::KINDS`,
+/// `Manoeuvre::REGISTRY`, `Manoeuvre::kind_info` and the per-manoeuvre dispatch. Each struct must come from `manoeuvre_spec!` and implement
 /// [`Plan`](super::prepare::Plan) and [`Kind`].
 macro_rules! kinds {
     ($($variant:ident),* $(,)?) => {
@@ -181,6 +176,12 @@ macro_rules! kinds {
                         <$variant as $crate::manoeuvre::registry::Kind>::METRIC_FAMILY,
                 }
             ),*];
+
+            /// The registry entry of the kind named `kind`, or `None` for a name that is not a
+            /// kind.
+            pub fn kind_info(kind: &str) -> Option<&'static $crate::manoeuvre::registry::KindInfo> {
+                Manoeuvre::REGISTRY.iter().find(|k| k.kind == kind)
+            }
 
             /// This manoeuvre's kind name.
             pub fn kind(&self) -> &'static str {

@@ -1,7 +1,8 @@
 //! The limit grammar (see the parent module): tokenizer, recursive-descent parser and the
 //! expression tree it builds.
 
-use super::{Context, LimitError, MAX_DEPTH, MAX_TOKENS, Unit, format_number};
+use super::context::{Context, LimitError, MAX_DEPTH, MAX_TOKENS, format_number};
+use super::unit::Unit;
 
 /// A binary operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
