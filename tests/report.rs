@@ -1,7 +1,7 @@
 //! The HTML report as a user meets it: `subsim run` writes it, `subsim report` renders it again
 //! from the files alone, a baseline shows the design iteration, and headless Chromium loads it
 //! without console errors, shows a non-blank page and prints it to A4 with every manoeuvre
-//! section on its own pages and no figure taller than a page.
+//! section heading kept with its content and no figure taller than a page.
 //!
 //! The Chromium checks need the Debian packages `chromium` and `poppler-utils`; without them
 //! the test prints why and passes (CI installs them).
@@ -398,7 +398,7 @@ fn chromium_loads_shows_and_prints_the_report() {
         "blank screenshot? mean {mean}, variance {var}"
     );
 
-    // Printed to A4: a page per section at least, every section starts a page.
+    // Printed to A4: more pages than sections.
     let pdf = out.join("report.pdf");
     let o = chromium(&page, &[&format!("--print-to-pdf={}", pdf.display())], &out);
     assert!(pdf.exists(), "{}", stderr(&o));
@@ -428,7 +428,10 @@ fn chromium_loads_shows_and_prints_the_report() {
         "{pages} pages for {sections} sections"
     );
     assert!(info.contains("(A4)"), "A4 pages: {info}");
-    let firsts: Vec<String> = (1..=pages)
+    // Every section heading is printed, and never as the last line of its page (a section
+    // starts a new page only when the page so far is about half full; tests/report_print.rs
+    // checks the page layout in detail).
+    let texts: Vec<Vec<String>> = (1..=pages)
         .map(|p| {
             let t = Command::new(&pdftotext)
                 .args(["-f", &p.to_string(), "-l", &p.to_string(), "-layout"])
@@ -436,12 +439,12 @@ fn chromium_loads_shows_and_prints_the_report() {
                 .arg("-")
                 .output()
                 .unwrap();
-            let text = String::from_utf8_lossy(&t.stdout).into_owned();
-            text.lines()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("")
-                .trim()
-                .to_string()
+            String::from_utf8_lossy(&t.stdout)
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .map(str::to_string)
+                .collect()
         })
         .collect();
     for name in [
@@ -451,9 +454,14 @@ fn chromium_loads_shows_and_prints_the_report() {
         "stern-plane-jam",
         "hydroplane-jam",
     ] {
+        let heading =
+            |l: &String| l.starts_with(&format!("{name} ")) && l.split_whitespace().count() == 2;
+        let at = texts
+            .iter()
+            .find_map(|t| t.iter().position(heading).map(|i| (i, t.len())));
         assert!(
-            firsts.iter().any(|f| f.starts_with(&format!("{name} "))),
-            "section {name} does not start a page: {firsts:#?}"
+            matches!(at, Some((i, n)) if i + 1 < n),
+            "section {name}: heading missing or alone at the foot of a page: {at:?}"
         );
     }
     // Every page rendered to pixels shows something, and most pages carry a figure or a table

@@ -28,8 +28,10 @@
 //!    table, case x requirement; solver counters and autopilot gains per case) as the records
 //!    are read again. The page has
 //!    no external asset and no network access; the only script is a small inline table sorter.
-//!    Print CSS lays it out on A4 (`@page { size: A4; margin: 12mm }`), every manoeuvre section
-//!    starts a new page and no figure is split by a page break.
+//!    Print CSS lays it out on A4 (`@page { size: A4; margin: 12mm }`): a major part (a
+//!    manoeuvre section, the appendix, ...) starts a new page when the page so far is about
+//!    half full, no heading or table header is left alone at the foot of a page and no figure
+//!    is split by a page break.
 //!
 //! When the output folder has an `envelope.json`, [`envelope`] adds the "Safe operating
 //! envelope" section (diagram and table) from that file alone. When cases carry uncertainty

@@ -1,6 +1,6 @@
 //! `report.pdf`: the written `report.html` printed to A4 by headless Chromium (`subsim report
 //! DIR --pdf`, `subsim run ... --pdf`), so that a nightly mail can carry the report as a PDF.
-//! The page's print CSS does the layout (A4, 12 mm margins, a page per manoeuvre section);
+//! The page's print CSS does the layout (A4, 12 mm margins, no orphaned heading or row);
 //! Chromium adds no header or footer.
 //!
 //! Rules:
