@@ -16,6 +16,7 @@
 //!   limit evaluates, the case computes its metric).
 //! - [`case_keys`]: the keys a manoeuvre gives its cases, checked against its kind's table.
 //! - [`evaluate`]: which metrics a case of each manoeuvre kind gets.
+//! - [`plots`]: which cases the report draws the traces of (`plots:`, or the default rule).
 //! - [`schema`]: the JSON Schema of the format (`subsim schema`); `shape` checks a file serde
 //!   refused against it, to report every shape problem at once.
 
@@ -28,6 +29,7 @@ pub mod files;
 pub mod junit;
 pub mod limit;
 pub mod plan;
+pub mod plots;
 pub mod record;
 pub mod reference;
 pub mod requirement;

@@ -15,6 +15,7 @@ use sha2::{Digest, Sha256};
 pub use super::case::Case;
 use super::envelope::plan::{EnvelopePlan, check_envelope};
 use super::evaluate::{case_metric_names, metric_names};
+use super::plots::{ChosenBy, DEFAULT_PLOTS, PlotCase, Plotted, default_plots, varying_keys};
 use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
 use super::requirement_checks::{RequirementChecks, Written, case_context};
@@ -88,6 +89,9 @@ pub struct ManoeuvrePlan {
     /// every manoeuvre under the campaign's block draws the same boats).
     #[serde(skip)]
     pub uncertainty: Option<Arc<UncertaintyPlan>>,
+    /// The cases the report draws the traces of ([`super::plots`]), chosen from the plan.
+    #[serde(skip)]
+    pub plotted: Plotted,
 }
 
 /// A validated, planned campaign.
@@ -368,6 +372,10 @@ fn plan(
             requirements,
             reference,
             uncertainty,
+            plotted: Plotted {
+                chosen_by: ChosenBy::Default,
+                cases: Vec::new(),
+            },
         });
         let budget = check_budget(&mut p, e.budget.as_ref(), format!("{at}.budget"))
             .unwrap_or(campaign_budget.unwrap_or(solver::MAX_RHS_EVALS));
@@ -383,6 +391,13 @@ fn plan(
         } else {
             Vec::new()
         };
+        let plot_cases: Vec<PlotCase> = resolved_cases
+            .iter()
+            .map(|r| PlotCase {
+                id: case_id(&e.name.value, &r.id_keys, r.explicit_index),
+                keys: r.id_keys.clone(),
+            })
+            .collect();
         for resolved in resolved_cases {
             let index = cases.len();
             let Some(case) = resolve_case(
@@ -420,6 +435,15 @@ fn plan(
                 );
             }
             cases.push(case);
+        }
+        // Checked only when the cases were built (a campaign over the maximum or with unknown
+        // keys builds none, and its plots would name cases that are not there).
+        if within_max_cases
+            && keys_known
+            && let Some(plotted) = plotted_cases(&mut p, &at, e, &plot_cases, &cases[first_case..])
+            && let Some(m) = manoeuvres.last_mut()
+        {
+            m.plotted = plotted;
         }
         if let Some(env) = &e.envelope
             && let Some(plan) = plan_envelope(
@@ -482,6 +506,51 @@ fn plan(
         }),
         _ => Err(CampaignError::Invalid(list)),
     }
+}
+
+/// The plotted cases of entry `e` ([`super::plots`]): those its `plots:` selects among
+/// `plot_cases` (every case it resolved to, in order), else the default rule on the
+/// parameters of its `cases`; `None` (with problems at `plots:`) when the selection is invalid
+/// or a case did not resolve.
+fn plotted_cases(
+    p: &mut Problems,
+    at: &str,
+    e: &ManoeuvreEntrySpec,
+    plot_cases: &[PlotCase],
+    cases: &[Case],
+) -> Option<Plotted> {
+    let positions = match &e.plots {
+        Some(plots) => match super::plots::chosen(at, plots, plot_cases) {
+            Ok(positions) => positions,
+            Err(problems) => {
+                for (loc, path, message) in problems {
+                    p.at(&loc, path, message);
+                }
+                return None;
+            }
+        },
+        None => {
+            let params: Vec<&Map<String, Value>> = cases.iter().map(|c| &c.params).collect();
+            let keys = varying_keys(&params);
+            default_plots(
+                cases.len(),
+                &keys,
+                &|c, k| cases[c].params.get(k),
+                DEFAULT_PLOTS,
+            )
+        }
+    };
+    if cases.len() != plot_cases.len() {
+        return None;
+    }
+    Some(Plotted {
+        chosen_by: if e.plots.is_some() {
+            ChosenBy::Plots
+        } else {
+            ChosenBy::Default
+        },
+        cases: positions.iter().map(|&c| cases[c].id.clone()).collect(),
+    })
 }
 
 /// The right-hand-side budget of a `budget` block, if one is given and valid (a problem at it

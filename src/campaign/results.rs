@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize, Serializer};
 
 pub use super::case_result::{CaseResult, StageTimes};
 use super::plan::Campaign;
+use super::plots::ChosenBy;
 use super::record::{CaseRecord, Totals, totals};
 use crate::physics::coefficients::COEFFICIENT_KEYS;
 use crate::physics::vessel::Vessel;
@@ -42,9 +43,25 @@ pub struct Results {
     pub analytic: serde_json::Value,
     /// Manoeuvre names in campaign order (JUnit suites and report sections follow it).
     pub manoeuvres: Vec<String>,
+    /// Per manoeuvre, in campaign order, the cases whose traces the report draws, chosen by the
+    /// campaign from the plan ([`super::plots`]), so that every run draws the same cases
+    /// (absent from the results of earlier versions: the report then applies the default rule
+    /// to the recorded parameters).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plotted: Option<Vec<PlottedCases>>,
     /// The case records, by case index; each in canonical JSON form (keys sorted at every level).
     #[serde(serialize_with = "canonical")]
     pub cases: Vec<CaseRecord>,
+}
+
+/// The plotted cases of one manoeuvre.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlottedCases {
+    pub manoeuvre: String,
+    /// `plots` (the manoeuvre's `plots:` key) or `default` (the default rule).
+    pub chosen_by: ChosenBy,
+    /// Case ids, in case order.
+    pub cases: Vec<String>,
 }
 
 /// The data set as the report's appendix summarises it, SI units.
@@ -300,6 +317,17 @@ impl Results {
             analytic: serde_json::to_value(crate::metrics::analytic(&campaign.vessel.vessel))
                 .unwrap_or_default(),
             manoeuvres: campaign.manoeuvres.iter().map(|m| m.name.clone()).collect(),
+            plotted: Some(
+                campaign
+                    .manoeuvres
+                    .iter()
+                    .map(|m| PlottedCases {
+                        manoeuvre: m.name.clone(),
+                        chosen_by: m.plotted.chosen_by,
+                        cases: m.plotted.cases.clone(),
+                    })
+                    .collect(),
+            ),
             cases: Vec::new(),
         }
     }
@@ -320,6 +348,7 @@ impl Results {
             totals: self.totals,
             analytic: self.analytic.clone(),
             manoeuvres: self.manoeuvres.clone(),
+            plotted: self.plotted.clone(),
             cases: Vec::new(),
         }
     }

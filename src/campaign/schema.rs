@@ -117,6 +117,21 @@ fn reference_schema() -> Value {
     })
 }
 
+/// The `plots` key of a manoeuvre (crate::campaign::plots).
+fn plots_schema() -> Value {
+    json!({
+        "description": "the cases whose traces the report draws, chosen by the campaign so that every run draws the same: all, none, or a list of case ids and mappings of swept keys to values ({speed_kn: 16, rudder_deg: 35}); default: at most 4 cases at the lowest, highest and middle values of the swept keys",
+        "oneOf": [
+            {"enum": ["all", "none"]},
+            {"type": "array", "items": {"oneOf": [
+                {"type": "string", "description": "a case id"},
+                {"type": "object", "minProperties": 1,
+                    "description": "swept keys and values: every case with these values"}
+            ]}}
+        ]
+    })
+}
+
 /// The `envelope` key of a manoeuvre (crate::campaign::envelope).
 fn envelope_schema() -> Value {
     json!({
@@ -214,7 +229,8 @@ pub fn campaign_schema() -> Value {
                     "reference": reference_schema(),
                     "envelope": envelope_schema(),
                     "uncertainty": uncertainty_schema(),
-                    "budget": budget_schema()
+                    "budget": budget_schema(),
+                    "plots": plots_schema()
                 },
                 "allOf": variants
             }}

@@ -255,6 +255,87 @@ pub struct ManoeuvreEntrySpec {
     /// The work budget of this manoeuvre's cases (replaces the campaign's `budget`).
     #[serde(default)]
     pub budget: Option<Spanned<BudgetSpec>>,
+    /// Which cases the report draws the trace figures of (default: a fixed rule on the swept
+    /// keys, [`super::plots::default_plots`]).
+    #[serde(default)]
+    pub plots: Option<Spanned<PlotsSpec>>,
+}
+
+/// `plots: all`, `plots: none` or `plots: [PICK, ...]`: the cases whose traces a manoeuvre's
+/// figures draw, chosen in the campaign so that the same cases are drawn every night.
+#[derive(Debug, Clone)]
+pub enum PlotsSpec {
+    /// Every case of the manoeuvre.
+    All,
+    /// No case: the section has only its sweep figures.
+    None,
+    /// The cases each pick selects, in case order (an empty list is `none`).
+    Picks(Vec<Spanned<PlotPick>>),
+}
+
+/// One entry of a `plots:` list.
+#[derive(Debug, Clone)]
+pub enum PlotPick {
+    /// A case id (`turn-speed_kn=8-rudder_deg=20`).
+    Id(String),
+    /// Swept keys and values (`{speed_kn: 16, rudder_deg: 35}`): every case with those values
+    /// (the keys not named may take any value).
+    Keys(OrderedMap<SpannedValue>),
+}
+
+impl<'de> Deserialize<'de> for PlotsSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V_;
+        impl<'de> Visitor<'de> for V_ {
+            type Value = PlotsSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "`all`, `none` or a list of case ids and mappings of swept keys to values",
+                )
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<PlotsSpec, E> {
+                match s {
+                    "all" => Ok(PlotsSpec::All),
+                    "none" => Ok(PlotsSpec::None),
+                    _ => Err(E::invalid_value(serde::de::Unexpected::Str(s), &self)),
+                }
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<PlotsSpec, A::Error> {
+                let mut picks = Vec::new();
+                while let Some(p) = seq.next_element::<Spanned<PlotPick>>()? {
+                    picks.push(p);
+                }
+                Ok(PlotsSpec::Picks(picks))
+            }
+        }
+        d.deserialize_any(V_)
+    }
+}
+
+impl<'de> Deserialize<'de> for PlotPick {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V_;
+        impl<'de> Visitor<'de> for V_ {
+            type Value = PlotPick;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a case id or a mapping of swept keys to values")
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<PlotPick, E> {
+                Ok(PlotPick::Id(s.to_string()))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<PlotPick, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = map.next_entry::<String, SpannedValue>()? {
+                    out.push((k, v));
+                }
+                Ok(PlotPick::Keys(OrderedMap(out)))
+            }
+        }
+        d.deserialize_any(V_)
+    }
 }
 
 /// `envelope: {speeds_kn: [...], search: depth_m, range: [LO, HI], resolution: R, coarse: 8}`.
