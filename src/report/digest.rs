@@ -10,7 +10,7 @@ use serde_json::{Map, Value};
 
 use super::record::{CaseRecord, CaseView, VerdictView};
 use crate::campaign::limit::Unit;
-use crate::campaign::record::{CaseStatus, Totals};
+use crate::campaign::record::{CaseOutcome, CaseStatus, Totals};
 use crate::campaign::requirement::Status;
 
 /// A section lists every case up to this many; beyond, only those that did not pass.
@@ -140,6 +140,18 @@ pub struct ManoeuvreDigest {
     /// The rows the section lists so far, by position in `cases`: every case while there are
     /// at most [`MAX_CASE_ROWS`], beyond only those that did not pass.
     pub rows: Vec<(usize, CaseRow)>,
+    /// The cases a reader must find whether plotted or not, by position in `cases`: failed, a
+    /// verdict not reached, errored or ended early ([`needs_a_look`]).
+    pub flagged: Vec<(usize, CaseRow)>,
+}
+
+/// Whether case `c` failed, has a verdict not reached (advisory ones too), errored or ended
+/// before its end time (surfaced, depth limit): the cases listed under a section's figures
+/// when they are not among the plotted ones.
+pub fn needs_a_look(c: &CaseRecord) -> bool {
+    c.status() != CaseStatus::Pass
+        || !matches!(c.outcome, CaseOutcome::Completed)
+        || c.verdicts.iter().any(|v| v.status == Status::NotReached)
 }
 
 impl ManoeuvreDigest {
@@ -224,6 +236,9 @@ impl ManoeuvreDigest {
             verdicts,
         });
         let n = self.cases.len();
+        if needs_a_look(c) {
+            self.flagged.push((n - 1, CaseRow::of(c)));
+        }
         if n <= MAX_CASE_ROWS || status != CaseStatus::Pass {
             self.rows.push((n - 1, CaseRow::of(c)));
         }
@@ -245,13 +260,22 @@ impl ManoeuvreDigest {
     /// deflections (`*_deg`), then the others, each group in key order.
     pub fn swept_keys(&self) -> Vec<String> {
         let mut keys = self.keys.clone();
-        let rank = |k: &str| match k {
-            "speed_kn" => 0,
-            k if k.ends_with("_deg") => 1,
-            _ => 2,
-        };
-        keys.sort_by(|a, b| rank(a).cmp(&rank(b)).then(a.cmp(b)));
+        // The order the default rule of the plotted cases uses too.
+        crate::campaign::plots::order_keys(&mut keys);
         keys
+    }
+
+    /// The positions in `cases` of the default rule of the plotted cases
+    /// ([`crate::campaign::plots::default_plots`]) on the recorded parameters, at most `max`:
+    /// for a results.json from before the plan recorded its choice (`plotted`).
+    pub fn default_plots(&self, max: usize) -> Vec<usize> {
+        let keys = self.swept_keys();
+        crate::campaign::plots::default_plots(
+            self.cases.len(),
+            &keys,
+            &|c, k| self.param(&self.cases[c], k),
+            max,
+        )
     }
 }
 

@@ -18,9 +18,9 @@
 //!    outlines and the advance / transfer / tactical-diameter limits, zig-zag angle and rudder
 //!    with the overshoots marked, depth / pitch / planes with the depth limits, speed / rpm /
 //!    torque, and for a swept manoeuvre each required metric against speed (one series per
-//!    other swept value, at most [`sweep::MAX_SERIES`]). Traces are read for at most
-//!    [`ReportOptions::max_traces`] representative cases per manoeuvre and every series is
-//!    decimated to [`figures::MAX_POINTS`] points. A trace that is missing or unreadable
+//!    other swept value, at most [`sweep::MAX_SERIES`]). Traces are read for the cases the
+//!    campaign chose to plot (results.json `plotted`, [`crate::campaign::plots`]) and every
+//!    series is decimated to [`figures::MAX_POINTS`] points. A trace that is missing or unreadable
 //!    becomes a note in the report, not a failure.
 //! 3. [`page`] and [`template`]: the page is written in page order from the Tera templates in
 //!    `templates/` (compiled into the binary with `include_str!`, so the report needs nothing
@@ -93,7 +93,8 @@ pub struct ReportOptions {
     pub baseline: Option<PathBuf>,
     /// The date printed on the cover; `None`: [`report_date`] of the environment.
     pub date: Option<String>,
-    /// Representative cases whose traces are overlaid per manoeuvre.
+    /// Most cases the default rule plots per manoeuvre for a results.json that does not
+    /// record the campaign's choice (`plotted`); 4, as the planner.
     pub max_traces: usize,
     /// The results file to render, when not `DIR/results.json` (a run renders its report from
     /// results.json before giving it its name).

@@ -22,9 +22,10 @@ use super::figures::{Figure, Shown, trace_figures};
 use super::record::{CaseRecord, CaseView, VerdictView};
 use super::rollup::{Rollup, RollupRow};
 use super::signs::tidy_path;
-use super::sweep::{case_label, fixed_params, representatives, sweep_figures};
+use super::sweep::{case_label, fixed_params, sweep_figures};
 use super::track::Hull;
 use crate::campaign::limit::Unit;
+use crate::campaign::plots::ChosenBy;
 use crate::campaign::results::{Results, ResultsError};
 
 /// The whole report.
@@ -133,8 +134,81 @@ pub struct Section {
     pub hidden_cases: usize,
     /// Cases whose traces are plotted.
     pub shown: Vec<String>,
+    /// The cases the campaign chose to plot ([`crate::campaign::plots`]), found in the results,
+    /// in case order (a chosen case without a trace is here, not in `shown`).
+    pub plotted: Vec<String>,
+    /// How the plotted cases were chosen, for the reader.
+    pub plots_note: String,
+    /// The cases that failed, did not reach a metric, errored or ended early and are not
+    /// plotted, with links to their traces.
+    pub unplotted: Vec<CaseRow>,
     pub figures: Vec<Figure>,
     pub notes: Vec<String>,
+}
+
+/// The cases a section plots: those results.json records (`plotted`, chosen from the plan), or
+/// for an older results.json the default rule on the recorded parameters.
+#[derive(Debug, Clone)]
+struct Selection {
+    /// `None`: the results did not record the choice.
+    chosen_by: Option<ChosenBy>,
+    /// Case ids (recorded) or case indices (the default rule applied here).
+    ids: Vec<String>,
+    indices: Vec<usize>,
+}
+
+impl Selection {
+    /// The selection of manoeuvre `m` by the results `head`, the default rule capped at `max`
+    /// cases when it records none.
+    fn of(head: &Results, m: &ManoeuvreDigest, max: usize) -> Selection {
+        let recorded = head
+            .plotted
+            .as_ref()
+            .and_then(|all| all.iter().find(|p| p.manoeuvre == m.name));
+        match recorded {
+            Some(p) => Selection {
+                chosen_by: Some(p.chosen_by),
+                ids: p.cases.clone(),
+                indices: Vec::new(),
+            },
+            None => Selection {
+                chosen_by: None,
+                ids: Vec::new(),
+                indices: m
+                    .default_plots(max)
+                    .into_iter()
+                    .map(|at| m.cases[at].index)
+                    .collect(),
+            },
+        }
+    }
+
+    fn holds(&self, c: &CaseRecord) -> bool {
+        self.indices.contains(&c.index) || self.ids.contains(&c.id)
+    }
+
+    /// What the section says about the choice; `missing`: chosen cases not in the results.
+    fn note(&self, missing: &[String]) -> String {
+        let mut note = match self.chosen_by {
+            Some(ChosenBy::Plots) => {
+                "Trace figures show the cases the campaign names under plots:, the same in every run."
+                    .to_string()
+            }
+            Some(ChosenBy::Default) => format!(
+                "Trace figures show the cases the campaign's default rule chooses from the swept                  values (lowest, highest and middle, at most {} cases), the same every run; the                  manoeuvre's `plots:` key chooses others.",
+                crate::campaign::plots::DEFAULT_PLOTS
+            ),
+            None => "Trace figures show the cases of the default rule on the swept values                      (lowest, highest and middle), applied to the recorded parameters: this                      results.json does not record the campaign's choice."
+                .to_string(),
+        };
+        if !missing.is_empty() {
+            note.push_str(&format!(
+                " Not in these results (another shard or --filter): {}.",
+                missing.join(", ")
+            ));
+        }
+        note
+    }
 }
 
 impl Report {
@@ -184,9 +258,11 @@ impl Gathered {
 
 /// Builds the report of the output folder `dir` from its results file `file`, compared with
 /// `baseline` (folder, results, and this run's results, both with their cases) when given,
-/// dated `date`, plotting at most `max_traces` cases per figure; returns it with the case
-/// records for the page's rows. Reads the records twice: once for the totals, the sweep points
-/// and the comparisons, once for the few cases whose traces are plotted.
+/// dated `date`; returns it with the case records for the page's rows. The trace figures draw
+/// the cases the campaign chose (results.json `plotted`); for a results.json without that
+/// field, the default rule on the recorded parameters, at most `max_traces` cases (4, as the
+/// planner). Reads the records twice: once for the totals, the sweep points and the
+/// comparisons, once for the few cases whose traces are plotted.
 pub fn build(
     dir: &Path,
     file: &Path,
@@ -206,14 +282,15 @@ pub fn build(
         rollup,
     } = first;
     digest.in_campaign_order(&head.manoeuvres);
-    let picked: Vec<Vec<usize>> = digest
+    let picked: Vec<Selection> = digest
         .manoeuvres
         .iter()
-        .map(|m| representatives(m, max_traces.max(1)))
+        .map(|m| Selection::of(&head, m, max_traces.max(1)))
         .collect();
     let mut plotted: Vec<CaseRecord> = Vec::new();
     cases.for_each(&mut |c| {
-        if picked.iter().flatten().any(|&i| i == c.index) {
+        let of = digest.manoeuvres.iter().position(|m| m.name == c.manoeuvre);
+        if of.is_some_and(|m| picked[m].holds(c)) {
             plotted.push(c.clone());
         }
     })?;
@@ -223,11 +300,14 @@ pub fn build(
         .iter()
         .zip(&picked)
         .map(|(m, picked)| {
-            let of: Vec<&CaseRecord> = plotted
+            let of: Vec<&CaseRecord> = plotted.iter().filter(|c| c.manoeuvre == m.name).collect();
+            let missing: Vec<String> = picked
+                .ids
                 .iter()
-                .filter(|c| c.manoeuvre == m.name && picked.contains(&c.index))
+                .filter(|id| of.iter().all(|c| &c.id != *id))
+                .cloned()
                 .collect();
-            section(dir, m, &of, hull)
+            section(dir, m, &of, hull, picked.note(&missing))
         })
         .collect();
     let report = Report {
@@ -355,7 +435,13 @@ pub fn requirement_rows(c: &CaseRecord) -> Vec<RequirementRow> {
     rows
 }
 
-fn section(dir: &Path, m: &ManoeuvreDigest, picked: &[&CaseRecord], hull: Hull) -> Section {
+fn section(
+    dir: &Path,
+    m: &ManoeuvreDigest,
+    picked: &[&CaseRecord],
+    hull: Hull,
+    plots_note: String,
+) -> Section {
     let swept = m.swept_keys();
     let mut notes = Vec::new();
     let mut shown: Vec<Shown<'_>> = Vec::new();
@@ -403,6 +489,16 @@ fn section(dir: &Path, m: &ManoeuvreDigest, picked: &[&CaseRecord], hull: Hull) 
             row
         })
         .collect();
+    let plotted: Vec<String> = picked.iter().map(|c| c.id.clone()).collect();
+    let unplotted: Vec<CaseRow> = m
+        .flagged
+        .iter()
+        .filter(|(_, row)| !plotted.contains(&row.id))
+        .map(|(_, row)| CaseRow {
+            traces: super::digest::trace_links(dir, &row.id),
+            ..row.clone()
+        })
+        .collect();
     Section {
         name: m.name.clone(),
         anchor: anchor(&m.name),
@@ -414,6 +510,9 @@ fn section(dir: &Path, m: &ManoeuvreDigest, picked: &[&CaseRecord], hull: Hull) 
         hidden_cases: m.cases.len() - cases.len(),
         cases,
         shown: shown_ids,
+        plotted,
+        plots_note,
+        unplotted,
         figures,
         notes,
     }
@@ -430,6 +529,86 @@ mod tests {
             "vessel_file": "/nonexistent/v.yaml", "vessel_sha256": "aa", "total_cases": cases.len(),
             "shard": null, "totals": {}, "manoeuvres": ["turn", "dive"], "cases": cases}))
         .unwrap()
+    }
+
+    /// A 3 x 2 sweep of `turn` whose cases with an index in `failing` fail REQ-A.
+    fn sweep_results(failing: &[usize], plotted: Option<serde_json::Value>) -> Results {
+        let mut cases = Vec::new();
+        for (i, (s, r)) in [(4, -35), (4, 35), (8, -35), (8, 35), (12, -35), (12, 35)]
+            .into_iter()
+            .enumerate()
+        {
+            let fail = failing.contains(&i);
+            cases.push(json!({"index": i, "id": format!("turn-speed_kn={s}-rudder_deg={r}"),
+                "manoeuvre": "turn", "kind": "turning_circle",
+                "params": {"speed_kn": s, "rudder_deg": r, "depth_m": 100},
+                "outcome": {"kind": "completed"}, "verdicts": [{"id": "REQ-A", "metric": "advance_m",
+                "unit": "m", "value": if fail { 300.0 } else { 100.0 },
+                "limit": {"op": "<=", "value": 279.0}, "limit_text": "<= 279 m",
+                "margin": if fail { -21.0 } else { 179.0 },
+                "status": if fail { "fail" } else { "pass" }, "severity": "required"}]}));
+        }
+        let mut r = results(cases);
+        r.manoeuvres = vec!["turn".into()];
+        r.plotted = plotted.map(|p| serde_json::from_value(p).unwrap());
+        r
+    }
+
+    /// The plotted ids and the listed failing, unplotted ids of `r`'s section.
+    fn plotted_of(r: &Results, name: &str) -> (Vec<String>, Vec<String>, String) {
+        let dir = std::env::temp_dir().join(format!("subsim-plots-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("results.json");
+        std::fs::write(&file, serde_json::to_string(r).unwrap()).unwrap();
+        let (report, _) = build(Path::new("/nonexistent"), &file, None, "today", 4).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let s = &report.sections[0];
+        let unplotted = s.unplotted.iter().map(|c| c.id.clone()).collect();
+        (s.plotted.clone(), unplotted, s.plots_note.clone())
+    }
+
+    #[test]
+    fn the_plotted_cases_are_the_recorded_ones_whatever_fails() {
+        let chosen = json!([{"manoeuvre": "turn", "chosen_by": "plots",
+            "cases": ["turn-speed_kn=4-rudder_deg=35", "turn-speed_kn=12-rudder_deg=-35"]}]);
+        let (a, none_listed, note) = plotted_of(&sweep_results(&[], Some(chosen.clone())), "a");
+        let (b, listed, _) = plotted_of(&sweep_results(&[1, 2, 3], Some(chosen)), "b");
+        assert_eq!(
+            a,
+            [
+                "turn-speed_kn=4-rudder_deg=35",
+                "turn-speed_kn=12-rudder_deg=-35"
+            ]
+        );
+        assert_eq!(a, b);
+        assert!(none_listed.is_empty());
+        // case 1 fails but is plotted; 2 and 3 are listed
+        assert_eq!(
+            listed,
+            [
+                "turn-speed_kn=8-rudder_deg=-35",
+                "turn-speed_kn=8-rudder_deg=35"
+            ]
+        );
+        assert!(note.contains("names under plots:"), "{note}");
+    }
+
+    #[test]
+    fn an_older_results_file_plots_the_default_rule_of_its_parameters() {
+        let (a, _, note) = plotted_of(&sweep_results(&[], None), "c");
+        let (b, _, _) = plotted_of(&sweep_results(&[0, 4, 5], None), "d");
+        // lowest (4, -35), highest (12, 35), middle (8, -35), speed highest (12, -35)
+        assert_eq!(
+            a,
+            [
+                "turn-speed_kn=4-rudder_deg=-35",
+                "turn-speed_kn=8-rudder_deg=-35",
+                "turn-speed_kn=12-rudder_deg=-35",
+                "turn-speed_kn=12-rudder_deg=35"
+            ]
+        );
+        assert_eq!(a, b, "chosen by the parameters, not by the verdicts");
+        assert!(note.contains("does not record"), "{note}");
     }
 
     #[test]

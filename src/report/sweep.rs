@@ -1,7 +1,6 @@
-//! Swept manoeuvres: which parameters were swept, which few cases represent the sweep in the
-//! trace plots, and the sweep figures: each required metric against the primary swept value
-//! (speed when it is swept, else a deflection, else the first), one series per combination of
-//! the other swept values (at most [`MAX_SERIES`]), with the requirement limit and the failing
+//! Swept manoeuvres: which parameters were swept, and the sweep figures: each required metric
+//! against the primary swept value (speed when it is swept, else a deflection, else the
+//! first), one series per combination of the other swept values (at most [`MAX_SERIES`]), with the requirement limit and the failing
 //! points marked.
 
 use std::cmp::Ordering;
@@ -12,7 +11,6 @@ use super::digest::{CaseDigest, ManoeuvreDigest, PlottedRequirement};
 use super::figures::{Figure, SWEEP_H, diamonds, render, span};
 use super::record::{CaseRecord, axis_label, param_label, param_text, split_unit};
 use crate::campaign::limit::Unit;
-use crate::campaign::record::CaseStatus;
 use crate::campaign::requirement::Status;
 use crate::plot::{LimitLine, LineChart, LineStyle, PALETTE, Series};
 
@@ -27,51 +25,6 @@ pub fn case_label(case: &CaseRecord, swept: &[String]) -> String {
     } else {
         parts.join(", ")
     }
-}
-
-/// How close a case comes to failing: an error is worst, then a required verdict not reached
-/// or without margin, then the smallest margin relative to its limit.
-fn severity_score(case: &CaseDigest) -> f64 {
-    if case.status == CaseStatus::Error {
-        return f64::NEG_INFINITY;
-    }
-    case.verdicts
-        .iter()
-        .filter(|v| !v.advisory)
-        .map(|v| match (v.margin, v.limit) {
-            (Some(m), Some(l)) => m / l.abs().max(1e-9),
-            (Some(m), None) => m,
-            _ => f64::MIN,
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
-/// At most `max` cases that represent a sweep: the one closest to failing (or failed worst),
-/// the first and last of the sweep and the middle one, then the next closest to failing; their
-/// case indices, in case order.
-pub fn representatives(m: &ManoeuvreDigest, max: usize) -> Vec<usize> {
-    let cases = &m.cases;
-    if cases.len() <= max {
-        return cases.iter().map(|c| c.index).collect();
-    }
-    let mut by_score: Vec<usize> = (0..cases.len()).collect();
-    by_score.sort_by(|&a, &b| {
-        severity_score(&cases[a])
-            .total_cmp(&severity_score(&cases[b]))
-            .then(a.cmp(&b))
-    });
-    let n = cases.len();
-    let mut picked: Vec<usize> = Vec::with_capacity(max);
-    for i in [by_score[0], 0, n - 1, n / 2].into_iter().chain(by_score) {
-        if picked.len() == max {
-            break;
-        }
-        if !picked.contains(&i) {
-            picked.push(i);
-        }
-    }
-    picked.sort_unstable();
-    picked.into_iter().map(|i| cases[i].index).collect()
 }
 
 fn cmp_values(a: &Value, b: &Value) -> Ordering {
@@ -326,22 +279,6 @@ mod tests {
             "speed 4 kn, rudder -10 deg"
         );
         assert_eq!(fixed_params(&m, &m.swept_keys()), ["depth_m = 100"]);
-    }
-
-    #[test]
-    fn representatives_keep_the_worst_and_the_ends() {
-        let cs: Vec<CaseRecord> = (0..10)
-            .map(|i| {
-                case(
-                    i,
-                    i as f64,
-                    0.0,
-                    if i == 6 { -3.0 } else { 10.0 + i as f64 },
-                )
-            })
-            .collect();
-        assert_eq!(representatives(&digest(&cs), 4), [0, 5, 6, 9]);
-        assert_eq!(representatives(&digest(&cs[..3]), 4).len(), 3);
     }
 
     #[test]
