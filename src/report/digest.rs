@@ -1,8 +1,9 @@
 //! What the report keeps of the case records after one pass over `results.json`: the totals
 //! of the cover and, per manoeuvre, the few numbers a sweep plot and the choice of plotted
 //! cases need ([`CaseDigest`]: status, the parameters that differ from the manoeuvre's first
-//! case, value / margin / limit per verdict) and the case rows a section lists (those that did
-//! not pass). A few hundred bytes per case instead of the record's several kB; everything
+//! case, value / margin / limit per verdict), the case rows a section lists (those that did
+//! not pass) and those it names under its figures when they are not plotted (failed, a metric
+//! not reached, errored or ended early). A few hundred bytes per case instead of the record's several kB; everything
 //! else of a record is rendered when a later pass reads it again.
 
 use serde::Serialize;
@@ -88,7 +89,7 @@ impl CaseRow {
     }
 }
 
-/// A verdict as a sweep plot and the choice of representative cases see it.
+/// A verdict as a sweep plot sees it.
 #[derive(Debug, Clone, Copy)]
 pub struct VerdictPoint {
     /// Index into [`ManoeuvreDigest::plotted`].
