@@ -290,6 +290,21 @@ mod tests {
     }
 
     #[test]
+    fn every_metric_a_kind_computes_is_classified() {
+        // A run that ended early makes each metric a bound, exact or not reached by this
+        // table; a name a family adds without a row would be read as not reached unseen.
+        for info in Manoeuvre::REGISTRY {
+            for n in metric_names(info.kind) {
+                assert!(
+                    crate::metrics::growth(&n).is_some(),
+                    "{}: metric `{n}` has no row in metrics::bound::GROWTH",
+                    info.kind
+                );
+            }
+        }
+    }
+
+    #[test]
     fn a_name_that_is_not_a_kind_has_no_metrics_instead_of_another_kinds() {
         assert!(metric_names("depth_chnage").is_empty());
         assert!(!metric_names("straight_line").is_empty());

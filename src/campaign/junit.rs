@@ -181,7 +181,14 @@ fn details(v: &Verdict) -> String {
     if let Some(source) = &v.source {
         let _ = write!(text, ", source: {source}");
     }
-    let value = v.value.map_or_else(|| "no value".to_string(), quantity);
+    // a bound of a run that ended early reads `≥ 50 m` (and its margin `≤ -10 m`)
+    let bounded = |x: f64, b: Option<crate::metrics::EarlyValue>| match b {
+        Some(b) => format!("{} {}", b.symbol(), quantity(x)),
+        None => quantity(x),
+    };
+    let value = v
+        .value
+        .map_or_else(|| "no value".to_string(), |x| bounded(x, v.bound));
     let _ = write!(
         text,
         "\nmetric {}: {value}\nlimit {}",
@@ -194,7 +201,7 @@ fn details(v: &Verdict) -> String {
         }
     }
     if let Some(m) = v.margin {
-        let _ = write!(text, "\nmargin {}", quantity(m));
+        let _ = write!(text, "\nmargin {}", bounded(m, v.margin_bound()));
     }
     if let Some(note) = &v.note {
         let _ = write!(text, "\nnote: {note}");
@@ -216,6 +223,30 @@ mod tests {
         ))
         .expect("spec");
         evaluate(&Requirement::from_spec(&spec).expect("valid"), value, &ctx)
+    }
+
+    #[test]
+    fn a_bound_of_a_run_that_ended_early_fails_with_its_symbol_and_why() {
+        use crate::campaign::record::CaseOutcome;
+        use crate::campaign::requirement::judge_early_end;
+        let ship = Context {
+            length_m: 62.0,
+            approach_speed_mps: 5.0,
+        };
+        let mut v = [verdict("<= 310 m", "required", Some(350.0), ship)];
+        v[0].metric = "max_depth_m".into();
+        judge_early_end(&mut v, &CaseOutcome::DepthLimit { t: 30.04 }, false);
+        match verdict_case("C1", "jam", &v[0], 1.0).outcome {
+            JunitOutcome::Failed { message, text } => {
+                assert!(
+                    message.contains("value ≥ 350 m, depth limit at 30.04 s"),
+                    "{message}"
+                );
+                assert!(text.contains("metric max_depth_m: ≥ 350 m"), "{text}");
+                assert!(text.contains("margin ≤ -40 m"), "{text}");
+            }
+            o => panic!("{o:?}"),
+        }
     }
 
     #[test]

@@ -8,11 +8,13 @@
 //! went through `serde_json::Value`); [`super::results::Results`] keeps that canonical form, so
 //! a record read and written again gives the same bytes.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
 use super::requirement::{Status, Verdict};
-use crate::metrics::Metrics;
+use crate::metrics::{EarlyValue, Metrics};
 use crate::physics::integrator::Counters;
 use crate::physics::simulate::Outcome;
 
@@ -36,6 +38,12 @@ pub struct CaseRecord {
     pub outcome: CaseOutcome,
     #[serde(default)]
     pub metrics: Metrics,
+    /// For a run that ended early (surfaced, depth limit, diverged), the reached numeric metrics
+    /// that are not exact: `lower` (the full run's value is at least it), `upper` (at most) or
+    /// `not_reached` (the value so far says nothing of it); [`crate::metrics::bound`]. Absent
+    /// for a completed run and for a casualty that surfaced (its metrics are final).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub bounds: BTreeMap<String, EarlyValue>,
     #[serde(default)]
     pub verdicts: Vec<Verdict>,
     #[serde(default)]
@@ -99,6 +107,19 @@ impl CaseOutcome {
                 | CaseOutcome::Diverged { .. }
                 | CaseOutcome::BudgetExceeded { .. }
         )
+    }
+
+    /// `surfaced at 485.7 s`: an early end as the bounds and "not reached" values it made say
+    /// it; `None` for a run that completed or could not run.
+    pub fn early_end(&self) -> Option<String> {
+        let (what, t) = match self {
+            CaseOutcome::Surfaced { t } => ("surfaced", t),
+            CaseOutcome::DepthLimit { t } => ("depth limit", t),
+            CaseOutcome::Diverged { t, .. } => ("diverged", t),
+            CaseOutcome::BudgetExceeded { t, .. } => ("budget exceeded", t),
+            CaseOutcome::Completed | CaseOutcome::Error { .. } => return None,
+        };
+        Some(format!("{what} at {} s", people(*t)))
     }
 
     /// One line for people, e.g. `surfaced at t = 272.9 s` (times to 4 significant digits).
@@ -176,6 +197,21 @@ impl CaseRecord {
     /// A numeric metric (`None`: not reached, absent or not a number).
     pub fn metric(&self, key: &str) -> Option<f64> {
         self.metrics.number(key)
+    }
+
+    /// What the numeric metric `key` is when the run ended early: a bound, or not reached
+    /// (its number is then not the metric's value); `None`: exact.
+    pub fn metric_bound(&self, key: &str) -> Option<EarlyValue> {
+        self.bounds.get(key).copied()
+    }
+
+    /// The early end that made the case's metrics bounds, as a note says it: `depth limit
+    /// at 30.04 s`; `None` for a run whose metrics are exact.
+    pub fn ended_early(&self) -> Option<String> {
+        if self.bounds.is_empty() {
+            return None;
+        }
+        self.outcome.early_end()
     }
 
     /// A list metric (empty when absent or not a list).

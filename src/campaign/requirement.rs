@@ -22,6 +22,8 @@ use serde::{Deserialize, Serialize};
 use serde_saphyr::Spanned;
 
 use super::limit::{Bound, Context, Limit, Unit, format_number};
+use super::record::CaseOutcome;
+use crate::metrics::{EarlyValue, early_value};
 
 /// One entry of a campaign's `requirements` list, exactly as written.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -234,6 +236,15 @@ pub struct Verdict {
     /// Why there is no value or no limit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
+    /// When the run ended early: `lower` (the full run's value is at least `value`) or `upper`
+    /// (at most); absent when `value` is exact. The margin is then a bound too
+    /// ([`Verdict::margin_bound`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bound: Option<EarlyValue>,
+    /// The early end (surfaced, depth limit, diverged, budget) that made `value` a bound or
+    /// not reached; absent for a completed run and for an exact value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ended: Option<CaseOutcome>,
 }
 
 /// Judges `metric_value` (in the metric's unit; `None`: not reached) against `req` for the
@@ -252,6 +263,8 @@ pub fn evaluate(req: &Requirement, metric_value: Option<f64>, ctx: &Context) -> 
         severity: req.severity,
         source: req.source.clone(),
         note: None,
+        bound: None,
+        ended: None,
     };
     let bound = match req.limit.evaluate(ctx) {
         Ok(b) => b,
@@ -280,7 +293,138 @@ pub fn evaluate(req: &Requirement, metric_value: Option<f64>, ctx: &Context) -> 
     v
 }
 
+/// What a bound on a value decides of a limit: every value the bound allows passes, none does,
+/// or some do and some do not.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Decision {
+    Pass,
+    Fail,
+    Undecided,
+}
+
+/// What `limit` says of a metric whose value is `x` or more (`bound` lower) or `x` or less
+/// (upper): a criterion passes on a bound only if every value the bound allows passes (a
+/// lower bound on `>= L` at or above L), fails when none does (a lower bound above `<= L`).
+pub fn decide(limit: &Bound, x: f64, bound: EarlyValue) -> Decision {
+    // The admitted values are a ray towards the bound's open side.
+    let (opens_up, opens_down) = match *limit {
+        Bound::AtLeast { .. } | Bound::Above { .. } => (true, false),
+        Bound::AtMost { .. } | Bound::Below { .. } => (false, true),
+        Bound::Between { .. } => (false, false),
+    };
+    let beyond = |towards_up: bool| match *limit {
+        // whether no admitted value lies on the side of x the bound allows
+        Bound::AtMost { value } => towards_up && x > value,
+        Bound::Below { value } => towards_up && x >= value,
+        Bound::AtLeast { value } => !towards_up && x < value,
+        Bound::Above { value } => !towards_up && x <= value,
+        Bound::Between { low, high } => (towards_up && x > high) || (!towards_up && x < low),
+    };
+    let up = match bound {
+        EarlyValue::Lower => true,
+        EarlyValue::Upper => false,
+        EarlyValue::NotReached => return Decision::Undecided,
+    };
+    if !x.is_finite() {
+        Decision::Undecided
+    } else if beyond(up) {
+        Decision::Fail
+    } else if limit.admits(x) && ((up && opens_up) || (!up && opens_down)) {
+        Decision::Pass
+    } else {
+        Decision::Undecided
+    }
+}
+
+/// Re-judges `verdicts` of a case whose run ended as `outcome` before its end time: each value
+/// becomes what [`early_value`] says of its metric. An exact value (an event that happened) is
+/// left as judged; a bound keeps its value, marks it `bound` and passes only if every value it
+/// allows passes ([`decide`]; undecided is `not_reached`); any other value is withdrawn (not
+/// reached). A completed run and a case that could not run are left alone. `final_on_surfacing`:
+/// the casualty rule, under which a surfaced boat goes no deeper and its metrics are final.
+pub fn judge_early_end(verdicts: &mut [Verdict], outcome: &CaseOutcome, final_on_surfacing: bool) {
+    if final_on_surfacing && matches!(outcome, CaseOutcome::Surfaced { .. }) {
+        return;
+    }
+    let Some(ended) = outcome.early_end() else {
+        return;
+    };
+    for v in verdicts {
+        if v.status == Status::InvalidLimit {
+            continue;
+        }
+        let early = match v.value {
+            Some(_) => early_value(&v.metric),
+            None => Some(EarlyValue::NotReached),
+        };
+        let (Some(early), Some(limit)) = (early, v.limit) else {
+            continue;
+        };
+        v.ended = Some(outcome.clone());
+        let x = match (early, v.value) {
+            (EarlyValue::Lower | EarlyValue::Upper, Some(x)) => x,
+            _ => {
+                v.value = None;
+                v.margin = None;
+                v.status = Status::NotReached;
+                v.note = Some(format!("not reached: {ended}"));
+                continue;
+            }
+        };
+        v.bound = Some(early);
+        if matches!(limit, Bound::Between { .. }) {
+            // the distance to the nearer end of a range says nothing of the full run's
+            v.margin = None;
+        }
+        let shown = format!("{} {}", early.symbol(), v.with_unit(x));
+        let limit_text = match v.unit {
+            Unit::Dimensionless => limit.to_string(),
+            u => format!("{limit} {u}"),
+        };
+        (v.status, v.note) = match decide(&limit, x, early) {
+            Decision::Pass => (Status::Pass, Some(format!("{shown}, {ended}: passes"))),
+            Decision::Fail => (
+                Status::Fail,
+                Some(format!(
+                    "{shown}, {ended}: misses {limit_text} whatever the rest of the run"
+                )),
+            ),
+            Decision::Undecided => (
+                Status::NotReached,
+                Some(format!(
+                    "{shown}, {ended}: the run ended before the value was final, so {limit_text} is not decided"
+                )),
+            ),
+        };
+    }
+}
+
 impl Verdict {
+    /// `412.3 m`: a number in the verdict's unit.
+    fn with_unit(&self, x: f64) -> String {
+        match self.unit {
+            Unit::Dimensionless => format_number(x),
+            u => format!("{} {u}", format_number(x)),
+        }
+    }
+
+    /// `depth limit at 30.04 s`: the early end that made the value a bound or not reached.
+    pub fn ended_text(&self) -> Option<String> {
+        self.ended.as_ref()?.early_end()
+    }
+
+    /// What the margin is when the value is a bound: `lower` or `upper` (the margin of a lower
+    /// bound on `<= L`, L - x, is the most the full run's margin can be: an upper bound).
+    pub fn margin_bound(&self) -> Option<EarlyValue> {
+        let bound = self.bound?;
+        match (self.limit?, bound) {
+            (Bound::Between { .. }, _) | (_, EarlyValue::NotReached) => None,
+            (Bound::AtLeast { .. } | Bound::Above { .. }, b) => Some(b),
+            (_, EarlyValue::Lower) => Some(EarlyValue::Upper),
+            (_, EarlyValue::Upper) => Some(EarlyValue::Lower),
+        }
+    }
+
     /// Whether this verdict makes the campaign fail: a required requirement not passed, or a
     /// limit that does not evaluate.
     pub fn fails_campaign(&self) -> bool {
@@ -305,14 +449,30 @@ impl Verdict {
             None => format!("limit {}", self.limit_text),
         };
         let mut parts = Vec::new();
-        match self.value {
-            Some(x) => parts.push(format!("value {}", with_unit(x))),
-            None if self.status == Status::NotReached => parts.push("not reached".to_string()),
-            None => parts.push("no value".to_string()),
+        let ended = self.ended_text();
+        let before =
+            |b: Option<EarlyValue>| b.map(|b| format!("{} ", b.symbol())).unwrap_or_default();
+        match (self.value, &ended) {
+            (Some(x), Some(e)) if self.bound.is_some() => {
+                parts.push(format!("value {}{}, {e}", before(self.bound), with_unit(x)))
+            }
+            (Some(x), _) => parts.push(format!("value {}", with_unit(x))),
+            (None, Some(e)) => parts.push(format!("not reached: {e}")),
+            (None, None) if self.status == Status::NotReached => {
+                parts.push("not reached".to_string())
+            }
+            (None, None) => parts.push("no value".to_string()),
         }
         parts.push(limit);
         if let Some(m) = self.margin {
-            parts.push(format!("margin {}", with_unit(m)));
+            parts.push(format!(
+                "margin {}{}",
+                before(self.margin_bound()),
+                with_unit(m)
+            ));
+        }
+        if self.bound.is_some() && self.status == Status::NotReached {
+            parts.push("not decided before the run ended".to_string());
         }
         if self.status == Status::InvalidLimit
             && let Some(note) = &self.note
@@ -481,6 +641,118 @@ mod tests {
         let v = evaluate(&advisory, Some(11.0), &SHIP);
         assert_eq!(v.status, Status::Fail);
         assert!(!v.fails_campaign());
+    }
+
+    #[test]
+    fn a_bound_passes_only_if_every_value_it_allows_passes() {
+        use Decision::{Fail, Pass, Undecided};
+        use EarlyValue::{Lower, Upper};
+        let at_most = Bound::AtMost { value: 40.0 };
+        let at_least = Bound::AtLeast { value: 10.0 };
+        let range = Bound::Between {
+            low: 10.0,
+            high: 20.0,
+        };
+        // at least x: fails on `<= 40` above 40, else undecided; passes `>= 10` at 10 or above
+        assert_eq!(decide(&at_most, 50.0, Lower), Fail);
+        assert_eq!(decide(&at_most, 30.0, Lower), Undecided);
+        assert_eq!(decide(&at_least, 10.0, Lower), Pass);
+        assert_eq!(decide(&at_least, 5.0, Lower), Undecided);
+        // at most x: the mirror image
+        assert_eq!(decide(&at_least, 5.0, Upper), Fail);
+        assert_eq!(decide(&at_least, 15.0, Upper), Undecided);
+        assert_eq!(decide(&at_most, 30.0, Upper), Pass);
+        assert_eq!(decide(&at_most, 50.0, Upper), Undecided);
+        // a strict limit met with equality is missed by every value beyond it
+        assert_eq!(decide(&Bound::Below { value: 40.0 }, 40.0, Lower), Fail);
+        assert_eq!(decide(&Bound::Above { value: 10.0 }, 10.0, Upper), Fail);
+        // a range is never passed on a bound, failed only from beyond its ends
+        assert_eq!(decide(&range, 15.0, Lower), Undecided);
+        assert_eq!(decide(&range, 25.0, Lower), Fail);
+        assert_eq!(decide(&range, 5.0, Upper), Fail);
+        assert_eq!(decide(&at_most, f64::NAN, Lower), Undecided);
+    }
+
+    fn early(metric: &str, limit: &str, value: f64, outcome: &CaseOutcome) -> Verdict {
+        let mut v = [evaluate(&req(metric, limit), Some(value), &SHIP)];
+        judge_early_end(&mut v, outcome, false);
+        v[0].clone()
+    }
+
+    #[test]
+    fn a_run_that_ended_early_is_judged_on_bounds() {
+        let surfaced = CaseOutcome::Surfaced { t: 485.7 };
+        // a deepest point that passed `<= 300 m` on the shortened run is undecided
+        let v = early("max_depth_m", "<= 300 m", 140.0, &surfaced);
+        assert_eq!(
+            (v.status, v.bound),
+            (Status::NotReached, Some(EarlyValue::Lower))
+        );
+        assert_eq!(v.value, Some(140.0));
+        assert_eq!(v.ended, Some(surfaced.clone()));
+        assert!(v.fails_campaign());
+        let note = v.note.as_deref().unwrap();
+        assert!(note.starts_with("≥ 140 m, surfaced at 485.7 s"), "{note}");
+        assert!(note.contains("<= 300 m is not decided"), "{note}");
+        assert_eq!(v.margin_bound(), Some(EarlyValue::Upper));
+        assert_eq!(
+            v.summary(),
+            "value ≥ 140 m, surfaced at 485.7 s, limit <= 300 m (<= 300 m), margin ≤ 160 m, \
+             not decided before the run ended"
+        );
+        // one past the limit already fails whatever the rest of the run
+        let v = early("max_depth_m", "<= 100 m", 140.0, &surfaced);
+        assert_eq!(v.status, Status::Fail);
+        assert!(v.note.unwrap().contains("misses <= 100 m whatever"));
+        // a lower bound on `>= L` at or above L passes
+        let v = early("max_depth_m", ">= 100 m", 140.0, &surfaced);
+        assert_eq!(v.status, Status::Pass);
+        assert!(!v.fails_campaign());
+        // a minimum is an upper bound
+        let v = early("min_depth_m", ">= 10 m", 5.0, &surfaced);
+        assert_eq!((v.status, v.bound), (Status::Fail, Some(EarlyValue::Upper)));
+        // a value that is neither is withdrawn: not reached, and why
+        let v = early("final_depth_m", "<= 300 m", 140.0, &surfaced);
+        assert_eq!(
+            (v.status, v.value, v.margin, v.bound),
+            (Status::NotReached, None, None, None)
+        );
+        assert_eq!(v.note.as_deref(), Some("not reached: surfaced at 485.7 s"));
+        assert_eq!(
+            v.summary(),
+            "not reached: surfaced at 485.7 s, limit <= 300 m (<= 300 m)"
+        );
+        // an event that happened before the end is exact: judged as on a completed run
+        let exact = evaluate(&req("first_overshoot_deg", "<= 10 deg"), Some(4.0), &SHIP);
+        let v = early("first_overshoot_deg", "<= 10 deg", 4.0, &surfaced);
+        assert_eq!(v, exact);
+    }
+
+    #[test]
+    fn completed_runs_and_surfaced_casualties_keep_their_verdicts() {
+        let r = req("max_depth_m", "<= 300 m");
+        let judged = evaluate(&r, Some(140.0), &SHIP);
+        for (outcome, final_on_surfacing) in [
+            (CaseOutcome::Completed, false),
+            (CaseOutcome::Surfaced { t: 485.7 }, true),
+        ] {
+            let mut v = [judged.clone()];
+            judge_early_end(&mut v, &outcome, final_on_surfacing);
+            assert_eq!(v[0], judged, "{outcome:?}");
+        }
+        // a casualty at the depth limit is not final: a bound
+        let mut v = [judged.clone()];
+        judge_early_end(&mut v, &CaseOutcome::DepthLimit { t: 30.0 }, true);
+        assert_eq!(v[0].bound, Some(EarlyValue::Lower));
+        let json = serde_json::to_value(&v[0]).unwrap();
+        assert_eq!(json["bound"], "lower");
+        assert_eq!(
+            json["ended"],
+            serde_json::json!({"kind": "depth_limit", "t": 30.0})
+        );
+        // a completed run's verdict has neither key
+        let json = serde_json::to_value(&judged).unwrap();
+        assert!(json.get("bound").is_none() && json.get("ended").is_none());
     }
 
     #[test]

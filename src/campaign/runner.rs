@@ -29,7 +29,7 @@ use super::plan::{Campaign, Case};
 pub use super::record::CaseOutcome;
 use super::record::CaseRecord;
 use super::reference::{LocalisationReport, ReferencePlan, reference_samples};
-use super::requirement::{Severity, Status, Verdict, evaluate};
+use super::requirement::{Severity, Status, Verdict, evaluate, judge_early_end};
 use super::spec::TraceMode;
 use super::uncertainty::plan::UncertaintyPlan;
 use super::uncertainty::record::{
@@ -173,6 +173,7 @@ pub fn run_case_with(
             message: String::new(),
         },
         metrics: Metrics::default(),
+        bounds: BTreeMap::new(),
         verdicts: Vec::new(),
         counters: Counters::default(),
         trim: None,
@@ -246,10 +247,8 @@ pub fn run_case_with(
         result.localisation = localisation;
     }
     result.outcome = summary.outcome.clone().into();
-    result.verdicts = judge(campaign, case, &result.metrics, errored);
-    if plan.kind == crate::manoeuvre::Casualty::KIND {
-        casualty_limits(&mut result.verdicts, &summary.outcome);
-    }
+    result.verdicts = judge_run(campaign, case, &result.metrics, &summary.outcome, errored);
+    result.bounds = early_bounds(campaign, case, &result.metrics, &result.outcome);
     stages.metrics_s = t_metrics.elapsed().as_secs_f64();
     let mut sample_error = None;
     let mut sample_trace_failure = None;
@@ -433,10 +432,7 @@ fn run_sample(
     let metrics = case_metrics(vessel.length(), &ran.metric_hints, &samples, &ran.summary);
     let outcome = &ran.summary.outcome;
     let errored = matches!(outcome, Outcome::Diverged { .. });
-    let mut verdicts = judge(campaign, case, &metrics, errored);
-    if campaign.manoeuvres[case.manoeuvre].kind == crate::manoeuvre::Casualty::KIND {
-        casualty_limits(&mut verdicts, outcome);
-    }
+    let verdicts = judge_run(campaign, case, &metrics, outcome, errored);
     let mut failure = errored.then(|| CaseOutcome::from(outcome.clone()).describe());
     let mut sums = None;
     if let Some(dir) = trace_dir {
@@ -631,6 +627,41 @@ pub fn casualty_limits(verdicts: &mut [Verdict], outcome: &Outcome) {
     }
 }
 
+/// The verdicts of a case whose run ended as `outcome`: judged on the metrics, then on what a
+/// run that ended early can say of them ([`judge_early_end`]: bounds and values not reached;
+/// a surfaced casualty's metrics are final), then by the casualty's limit rule.
+fn judge_run(
+    campaign: &Campaign,
+    case: &Case,
+    metrics: &Metrics,
+    outcome: &Outcome,
+    errored: bool,
+) -> Vec<Verdict> {
+    let casualty = campaign.manoeuvres[case.manoeuvre].kind == crate::manoeuvre::Casualty::KIND;
+    let mut verdicts = judge(campaign, case, metrics, errored);
+    judge_early_end(&mut verdicts, &outcome.clone().into(), casualty);
+    if casualty {
+        casualty_limits(&mut verdicts, outcome);
+    }
+    verdicts
+}
+
+/// The metrics of a case that ended early that are bounds or not reached (empty when it
+/// completed, or is a casualty that surfaced: its metrics are final).
+fn early_bounds(
+    campaign: &Campaign,
+    case: &Case,
+    metrics: &Metrics,
+    outcome: &CaseOutcome,
+) -> BTreeMap<String, crate::metrics::EarlyValue> {
+    let casualty = campaign.manoeuvres[case.manoeuvre].kind == crate::manoeuvre::Casualty::KIND;
+    match outcome {
+        CaseOutcome::Completed | CaseOutcome::Error { .. } => Default::default(),
+        CaseOutcome::Surfaced { .. } if casualty => Default::default(),
+        _ => crate::metrics::early_values(metrics).into_iter().collect(),
+    }
+}
+
 fn judge(campaign: &Campaign, case: &Case, metrics: &Metrics, errored: bool) -> Vec<Verdict> {
     let ctx =
         super::requirement_checks::case_context(campaign.vessel.vessel.length(), &case.params);
@@ -666,6 +697,8 @@ mod casualty_limit_tests {
             severity,
             source: None,
             note: None,
+            bound: None,
+            ended: None,
         }
     }
 

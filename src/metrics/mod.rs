@@ -33,6 +33,7 @@
 //! sample and its neighbours ([`Series::refine`]).
 
 pub mod analytic;
+pub mod bound;
 pub mod closed_loop;
 pub mod excursion;
 pub mod extrema;
@@ -50,6 +51,7 @@ pub use analytic::{
     analytic, depth_rate_per_stern_plane, horizontal_stability, stern_plane_reversal_speed,
     vertical_stability,
 };
+pub use bound::{EarlyValue, Growth, early_value, early_values, growth};
 pub use closed_loop::{ClosedLoopParams, closed_loop};
 pub use excursion::{AccelerationParams, FailureParams, acceleration, failure};
 pub use extrema::{Quantity, at_time, extrema, peak_metrics, peaks, value_at};
