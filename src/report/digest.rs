@@ -24,6 +24,8 @@ pub struct CaseRow {
     pub status: String,
     pub class: String,
     pub verdicts: String,
+    /// The run ended early and left metrics that are bounds or not reached.
+    pub bounds: bool,
     pub shown: bool,
     /// Relative links to the case's trace files that exist in the output folder (`trace.csv`,
     /// `trace.mcap`), so the folder can be zipped with the report.
@@ -82,6 +84,7 @@ impl CaseRow {
                     c.verdicts.len()
                 )
             },
+            bounds: !c.bounds.is_empty(),
             shown: false,
             traces: Vec::new(),
         }
@@ -99,6 +102,8 @@ pub struct VerdictPoint {
     pub limit: Option<f64>,
     pub status: Status,
     pub advisory: bool,
+    /// `value` is a lower or upper bound (the case's run ended early).
+    pub bound: Option<crate::metrics::EarlyValue>,
 }
 
 /// One case of a manoeuvre, in brief.
@@ -214,6 +219,7 @@ impl ManoeuvreDigest {
                 limit: v.limit_values().last().copied(),
                 status: v.status,
                 advisory: v.advisory(),
+                bound: v.bound,
             });
         }
         let status = c.status();

@@ -114,6 +114,11 @@ pub struct RequirementRow {
     pub class: String,
     pub severity: String,
     pub note: String,
+    /// `lower`, `upper` (a bound of a run that ended early) or `not_reached` (a value it
+    /// withdrew); empty for an exact value. [`VerdictView::bound_class`]
+    pub bound: String,
+    /// The early end behind a bound or a withdrawn value: `surfaced at 485.7 s`.
+    pub ended: String,
 }
 
 /// One manoeuvre.
@@ -341,14 +346,16 @@ pub fn requirement_rows(c: &CaseRecord) -> Vec<RequirementRow> {
                 // As written in campaigns (it copies as it is); the table's CSS breaks it.
                 metric: v.metric.clone(),
                 limit,
-                value: v.with_unit(v.value),
+                value: v.value_text(),
                 value_sort: sort(v.value),
-                margin: v.with_unit(v.margin),
+                margin: v.margin_text(),
                 margin_sort: sort(v.margin),
                 status: v.status_text(),
                 class: v.class().into(),
                 severity: v.severity_text(),
                 note: v.note.clone().unwrap_or_default(),
+                bound: v.bound_class().to_string(),
+                ended: v.ended_text().unwrap_or_default(),
             });
         }
     }

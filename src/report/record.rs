@@ -10,6 +10,7 @@ use crate::campaign::limit::{Bound, Unit};
 pub use crate::campaign::record::CaseRecord;
 use crate::campaign::record::CaseStatus;
 use crate::campaign::requirement::{Severity, Status, Verdict};
+use crate::metrics::EarlyValue;
 use crate::output::read_trace_csv;
 use crate::physics::sample::Sample;
 
@@ -27,6 +28,14 @@ pub trait VerdictView {
     fn status_text(&self) -> String;
     /// `required` or `advisory`.
     fn severity_text(&self) -> String;
+    /// The value as the tables show it: `≥ 140 m` for a bound of a run that ended early,
+    /// `not reached` for a value it withdrew, else [`VerdictView::with_unit`].
+    fn value_text(&self) -> String;
+    /// The margin likewise: `≤ 160 m` when the value is a bound.
+    fn margin_text(&self) -> String;
+    /// `lower` or `upper` for a bound (the CSS class `bound-...` of its cell), `not_reached`
+    /// for a value a run that ended early withdrew, empty for an exact value.
+    fn bound_class(&self) -> &'static str;
 }
 
 impl VerdictView for Verdict {
@@ -70,6 +79,29 @@ impl VerdictView for Verdict {
 
     fn severity_text(&self) -> String {
         json_text(&self.severity)
+    }
+
+    fn value_text(&self) -> String {
+        match (self.bound, self.value) {
+            (Some(b), Some(x)) => format!("{} {}", b.symbol(), self.with_unit(Some(x))),
+            (_, None) if self.ended.is_some() => "not reached".to_string(),
+            (_, x) => self.with_unit(x),
+        }
+    }
+
+    fn margin_text(&self) -> String {
+        match (self.margin_bound(), self.margin) {
+            (Some(b), Some(m)) => format!("{} {}", b.symbol(), self.with_unit(Some(m))),
+            (_, m) => self.with_unit(m),
+        }
+    }
+
+    fn bound_class(&self) -> &'static str {
+        match (self.bound, &self.ended) {
+            (Some(b), _) => b.as_str(),
+            (None, Some(_)) => EarlyValue::NotReached.as_str(),
+            (None, None) => "",
+        }
     }
 }
 
@@ -225,6 +257,42 @@ mod tests {
         assert_eq!(
             param_label("plane", &serde_json::json!("vertical")),
             "plane vertical"
+        );
+    }
+
+    #[test]
+    fn a_bound_reads_with_its_symbol_and_a_withdrawn_value_as_not_reached() {
+        use crate::campaign::record::CaseOutcome;
+        use crate::campaign::requirement::judge_early_end;
+        let v = serde_json::json!({"index": 0, "id": "c1", "manoeuvre": "m",
+            "outcome": {"kind": "surfaced", "t": 485.7},
+            "verdicts": [
+                {"id": "R1", "metric": "max_depth_m", "unit": "m", "value": 140.0,
+                    "limit": {"op": "<=", "value": 300.0}, "limit_text": "<= 300 m",
+                    "margin": 160.0, "status": "pass", "severity": "required"},
+                {"id": "R2", "metric": "final_depth_m", "unit": "m", "value": 12.0,
+                    "limit": {"op": "<=", "value": 300.0}, "limit_text": "<= 300 m",
+                    "margin": 288.0, "status": "pass", "severity": "required"},
+                {"id": "R3", "metric": "advance_m", "unit": "m", "value": 12.0,
+                    "limit": {"op": "<=", "value": 300.0}, "limit_text": "<= 300 m",
+                    "margin": 288.0, "status": "pass", "severity": "required"}]});
+        let mut c: CaseRecord = serde_json::from_value(v).unwrap();
+        judge_early_end(&mut c.verdicts, &CaseOutcome::Surfaced { t: 485.7 }, false);
+        let [deep, last, event] = &c.verdicts[..] else {
+            panic!()
+        };
+        assert_eq!(
+            (deep.value_text(), deep.margin_text(), deep.bound_class()),
+            ("≥ 140 m".to_string(), "≤ 160 m".to_string(), "lower")
+        );
+        assert_eq!(deep.class(), "not-reached");
+        assert_eq!(
+            (last.value_text(), last.margin_text(), last.bound_class()),
+            ("not reached".to_string(), "-".to_string(), "not_reached")
+        );
+        assert_eq!(
+            (event.value_text(), event.bound_class()),
+            ("12 m".to_string(), "")
         );
     }
 

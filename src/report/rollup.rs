@@ -9,6 +9,7 @@ use serde::Serialize;
 use super::record::{CaseRecord, anchor};
 use crate::campaign::limit::{Unit, format_number};
 use crate::campaign::requirement::{Severity, Status};
+use crate::metrics::EarlyValue;
 
 /// One requirement's totals over the cases.
 #[derive(Debug, Clone, Default)]
@@ -23,14 +24,24 @@ struct Tally {
     failed: usize,
     /// The smallest margin of any case, and of a case that did not meet the requirement, with
     /// the case (id, index).
-    tightest: Option<(f64, String, usize)>,
-    worst_failing: Option<(f64, String, usize)>,
+    tightest: Option<Tight>,
+    worst_failing: Option<Tight>,
     /// The first case that did not meet it without a margin: its id, index and why (`not
     /// reached` or `no value`).
     unvalued_failure: Option<(String, usize, &'static str)>,
     order: usize,
     /// The anchor of the requirement's manoeuvre section (an id belongs to one manoeuvre).
     section: String,
+}
+
+/// A margin and its case (id, index), with what the margin is when the case's run ended
+/// early (a bound, and the early end), [`crate::campaign::requirement::Verdict::margin_bound`].
+#[derive(Debug, Clone)]
+struct Tight {
+    margin: f64,
+    case: String,
+    index: usize,
+    bound: Option<(EarlyValue, String)>,
 }
 
 /// The roll-up as it is gathered.
@@ -51,8 +62,12 @@ pub struct RollupRow {
     pub failed: String,
     pub failed_count: usize,
     pub total: usize,
-    /// The worst margin with its unit, `-` when no case had one.
+    /// The worst margin with its unit, `-` when no case had one; a bound of a run that ended
+    /// early reads `≤ -10 m, depth limit at 30.04 s`.
     pub worst_margin: String,
+    /// `lower` or `upper` when the worst margin is a bound (the CSS class `bound-...`), else
+    /// empty.
+    pub worst_bound: String,
     pub worst_margin_sort: String,
     /// The case of the worst margin (or the first failing case without one).
     pub worst_case: String,
@@ -88,9 +103,11 @@ impl Rollup {
 
             let failed = v.status != Status::Pass;
             let margin = v.margin.filter(|m| m.is_finite());
+            // an undecided bound (not reached) has a margin that is not the case's
+            let unvalued = margin.is_none() || v.status == Status::NotReached;
             if failed {
                 t.failed += 1;
-                if margin.is_none() && t.unvalued_failure.is_none() {
+                if unvalued && t.unvalued_failure.is_none() {
                     let why = if v.status == Status::NotReached {
                         "not reached"
                     } else {
@@ -100,7 +117,12 @@ impl Rollup {
                 }
             }
             if let Some(m) = margin {
-                let case = (m, c.id.clone(), c.index);
+                let case = Tight {
+                    margin: m,
+                    case: c.id.clone(),
+                    index: c.index,
+                    bound: v.margin_bound().zip(v.ended_text()),
+                };
                 lower(&mut t.tightest, &case);
                 if failed {
                     lower(&mut t.worst_failing, &case);
@@ -169,8 +191,13 @@ pub struct Worst {
 pub enum WorstMargin {
     /// A case did not meet it and has no margin: `not reached` or `no value`, with the case.
     Unvalued { why: &'static str, case: String },
-    /// The margin [the requirement's unit] and its case.
-    Margin { margin: f64, case: String },
+    /// The margin [the requirement's unit] and its case; `bound`: what the margin is when the
+    /// case's run ended early, with the early end.
+    Margin {
+        margin: f64,
+        case: String,
+        bound: Option<(EarlyValue, String)>,
+    },
     /// No case had a margin.
     None,
 }
@@ -181,9 +208,10 @@ fn worst_of(t: &Tally) -> WorstMargin {
             why,
             case: id.clone(),
         },
-        (None, Some((m, id, _)), _) | (None, None, Some((m, id, _))) => WorstMargin::Margin {
-            margin: *m,
-            case: id.clone(),
+        (None, Some(w), _) | (None, None, Some(w)) => WorstMargin::Margin {
+            margin: w.margin,
+            case: w.case.clone(),
+            bound: w.bound.clone(),
         },
         (None, None, None) => WorstMargin::None,
     }
@@ -197,13 +225,31 @@ fn row(t: &Tally) -> RollupRow {
     };
     // The worst case ([`worst_of`]).
     let margin = |m: f64| (with_unit(m), format!("{m:e}"));
-    let (worst_margin, worst_margin_sort, worst_case) = match worst_of(t) {
-        WorstMargin::Unvalued { why, case } => (why.to_string(), format!("{:e}", f64::MIN), case),
-        WorstMargin::Margin { margin: m, case } => {
+    let (worst_margin, worst_margin_sort, worst_case, worst_bound) = match worst_of(t) {
+        WorstMargin::Unvalued { why, case } => (
+            why.to_string(),
+            format!("{:e}", f64::MIN),
+            case,
+            String::new(),
+        ),
+        WorstMargin::Margin {
+            margin: m,
+            case,
+            bound: None,
+        } => {
             let (text, sort) = margin(m);
-            (text, sort, case)
+            (text, sort, case, String::new())
         }
-        WorstMargin::None => ("-".to_string(), String::new(), String::new()),
+        WorstMargin::Margin {
+            margin: m,
+            case,
+            bound: Some((b, ended)),
+        } => {
+            let (text, sort) = margin(m);
+            let text = format!("{} {text}, {ended}", b.symbol());
+            (text, sort, case, b.as_str().to_string())
+        }
+        WorstMargin::None => ("-".to_string(), String::new(), String::new(), String::new()),
     };
     RollupRow {
         id: t.id.clone(),
@@ -215,6 +261,7 @@ fn row(t: &Tally) -> RollupRow {
         failed_count: t.failed,
         total: t.total,
         worst_margin,
+        worst_bound,
         worst_margin_sort,
         worst_case,
         section: t.section.clone(),
@@ -228,10 +275,10 @@ fn row(t: &Tally) -> RollupRow {
 }
 
 /// Keeps in `slot` the case with the smaller margin (the earlier case on a tie).
-fn lower(slot: &mut Option<(f64, String, usize)>, case: &(f64, String, usize)) {
+fn lower(slot: &mut Option<Tight>, case: &Tight) {
     let replace = match slot {
         None => true,
-        Some((m, _, index)) => case.0 < *m || (case.0 == *m && case.2 < *index),
+        Some(t) => case.margin < t.margin || (case.margin == t.margin && case.index < t.index),
     };
     if replace {
         *slot = Some(case.clone());
@@ -263,6 +310,38 @@ mod tests {
             "kind": "turning_circle", "params": {}, "outcome": {"kind": "completed"},
             "verdicts": verdicts}))
         .unwrap()
+    }
+
+    #[test]
+    fn a_bound_margin_is_marked_and_an_undecided_bound_is_not_a_margin() {
+        use crate::campaign::record::CaseOutcome;
+        use crate::campaign::requirement::judge_early_end;
+        let ended = |i: usize, value: f64, limit: f64| {
+            let mut c = case(i, "jam", &[("R-DEEP", Some(limit - value), "required")]);
+            c.verdicts[0].metric = "max_depth_m".into();
+            c.verdicts[0].value = Some(value);
+            c.verdicts[0].limit = Some(crate::campaign::limit::Bound::AtMost { value: limit });
+            c.outcome = CaseOutcome::DepthLimit { t: 30.04 };
+            judge_early_end(&mut c.verdicts, &c.outcome, false);
+            c
+        };
+        let mut r = Rollup::default();
+        // one past the limit for sure, one that completed with a larger shortfall
+        r.add(&ended(0, 110.0, 100.0));
+        r.add(&case(1, "jam", &[("R-DEEP", Some(-5.0), "required")]));
+        let row = &r.rows()[0];
+        assert_eq!(row.worst_margin, "≤ -10 m, depth limit at 30.04 s");
+        assert_eq!(row.worst_bound, "upper");
+        assert_eq!(row.worst_case, "c0");
+        // an undecided bound (at least 90 m on `<= 100 m`) is not reached, not a margin of 10 m
+        let mut r = Rollup::default();
+        r.add(&ended(0, 90.0, 100.0));
+        let row = &r.rows()[0];
+        assert_eq!(
+            (row.worst_margin.as_str(), row.failed.as_str()),
+            ("not reached", "1 / 1")
+        );
+        assert_eq!(row.worst_bound, "");
     }
 
     #[test]

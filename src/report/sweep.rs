@@ -14,6 +14,7 @@ use super::record::{CaseRecord, axis_label, param_label, param_text, split_unit}
 use crate::campaign::limit::Unit;
 use crate::campaign::record::CaseStatus;
 use crate::campaign::requirement::Status;
+use crate::metrics::EarlyValue;
 use crate::plot::{LimitLine, LineChart, LineStyle, PALETTE, Series};
 
 /// The legend text of a case in a sweep: its swept values, or its id when nothing is swept.
@@ -96,6 +97,9 @@ struct Point {
     failed: bool,
     /// The limit of the case, when it evaluated.
     limit: Option<f64>,
+    /// `value` is a bound (the run ended early): drawn as an open triangle pointing the way
+    /// the full run's value may lie, and never joined by the sweep line.
+    bound: Option<EarlyValue>,
 }
 
 /// The sweep figures of a manoeuvre's cases: one per requirement.
@@ -155,6 +159,7 @@ pub fn sweep_figures(m: &ManoeuvreDigest, swept: &[String]) -> Vec<Result<Figure
                                 value: v.value.unwrap_or(f64::NAN),
                                 failed: v.status != Status::Pass,
                                 limit: v.limit,
+                                bound: v.bound,
                             })
                         })
                         .collect();
@@ -221,7 +226,11 @@ fn sweep_figure(
     let (y0, y1) = span(all().flat_map(|p| [p.value, p.limit.unwrap_or(f64::NAN)]));
     let half = (0.01 * (x1 - x0).max(1e-9), 0.02 * (y1 - y0).max(1e-9));
     for (k, (name, r)) in names.iter().zip(rows).enumerate() {
-        let line: Vec<(f64, f64)> = r.iter().map(|p| (p.x, p.value)).collect();
+        // A bound is not a value of the curve: the line breaks there (as at a gap).
+        let line: Vec<(f64, f64)> = r
+            .iter()
+            .map(|p| (p.x, if p.bound.is_some() { f64::NAN } else { p.value }))
+            .collect();
         let marks: Vec<(f64, f64)> = line.iter().copied().filter(|p| p.1.is_finite()).collect();
         // Past the palette (black is kept for the failures), series are dashed.
         let style = if k >= PALETTE.len() - 1 {
@@ -245,6 +254,21 @@ fn sweep_figure(
     if !failed.is_empty() {
         let big = (2.0 * half.0, 2.0 * half.1);
         chart = chart.with_series(Series::new("failed", diamonds(&failed, big)).with_colour(6));
+    }
+    let mut bounds = 0;
+    for (b, name) in [
+        (EarlyValue::Lower, "at least (the run ended early)"),
+        (EarlyValue::Upper, "at most (the run ended early)"),
+    ] {
+        let at: Vec<(f64, f64)> = all()
+            .filter(|p| p.bound == Some(b) && p.value.is_finite())
+            .map(|p| (p.x, p.value))
+            .collect();
+        if !at.is_empty() {
+            bounds += at.len();
+            let size = (2.5 * half.0, 2.5 * half.1);
+            chart = chart.with_series(Series::new(name, triangles(&at, size, b)).with_colour(6));
+        }
     }
     let limits: Vec<(f64, f64)> = all().filter_map(|p| p.limit.map(|l| (p.x, l))).collect();
     let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
@@ -276,6 +300,12 @@ fn sweep_figure(
     if all().any(|p| p.failed) {
         caption.push_str("; black diamonds: failed or not reached");
     }
+    if bounds > 0 {
+        caption.push_str(&format!(
+            "; {bounds} open triangle(s): the value of a run that ended early (surfaced, depth \
+             limit), a bound pointing the way the full run's value lies, not joined by the line"
+        ));
+    }
     let missing = all().filter(|p| !p.value.is_finite()).count();
     if missing > 0 {
         caption.push_str(&format!(
@@ -284,6 +314,29 @@ fn sweep_figure(
     }
     caption.push('.');
     render(&chart, SWEEP_H, caption)
+}
+
+/// Open triangles at `at`, `half` wide and tall (x, y), pointing up for a lower bound (the
+/// value lies at or above the point) and down for an upper one; each closed, with its
+/// centroid on the point, and separated by a NaN (as [`diamonds`] are).
+fn triangles(at: &[(f64, f64)], half: (f64, f64), bound: EarlyValue) -> Vec<(f64, f64)> {
+    let up = if bound == EarlyValue::Upper {
+        -1.0
+    } else {
+        1.0
+    };
+    let mut out = Vec::with_capacity(at.len() * 5);
+    for &(x, y) in at {
+        let base = y - up * 0.5 * half.1;
+        out.extend([
+            (x - half.0, base),
+            (x, y + up * half.1),
+            (x + half.0, base),
+            (x - half.0, base),
+            (f64::NAN, f64::NAN),
+        ]);
+    }
+    out
 }
 
 /// The fixed (not swept) parameters of a manoeuvre, as `key = value` text.
@@ -342,6 +395,54 @@ mod tests {
             .collect();
         assert_eq!(representatives(&digest(&cs), 4), [0, 5, 6, 9]);
         assert_eq!(representatives(&digest(&cs[..3]), 4).len(), 3);
+    }
+
+    #[test]
+    fn triangles_point_the_bound_s_way_with_their_centroid_on_the_point() {
+        for (b, up) in [(EarlyValue::Lower, true), (EarlyValue::Upper, false)] {
+            let t = triangles(&[(2.0, 5.0)], (1.0, 2.0), b);
+            assert_eq!((t.len(), t[0]), (5, t[3]));
+            assert!(t[4].0.is_nan());
+            let (cx, cy) = (
+                (t[0].0 + t[1].0 + t[2].0) / 3.0,
+                (t[0].1 + t[1].1 + t[2].1) / 3.0,
+            );
+            assert!((cx - 2.0).abs() < 1e-12 && (cy - 5.0).abs() < 1e-12);
+            assert_eq!(t[1].1 > 5.0, up, "{b:?}: the apex points the bound's way");
+        }
+    }
+
+    #[test]
+    fn a_bound_gets_a_triangle_and_no_line_through_it() {
+        let mut cs = vec![
+            case(0, 4.0, 0.0, 5.0),
+            case(1, 8.0, 0.0, 4.0),
+            case(2, 12.0, 0.0, 3.0),
+        ];
+        cs[1].verdicts[0].bound = Some(EarlyValue::Lower);
+        let m = digest(&cs);
+        let f = sweep_figures(&m, &m.swept_keys()).remove(0).unwrap();
+        assert!(
+            f.svg.contains("at least (the run ended early)"),
+            "{}",
+            f.svg
+        );
+        assert!(f.caption.contains("1 open triangle(s)"), "{}", f.caption);
+        // without the bound the three points are one line; with it, none joins them
+        let joined = |svg: &str| {
+            svg.split("<polyline")
+                .filter(|p| p.contains("stroke=\"#0072B2\""))
+                .any(|p| {
+                    p.split("points=\"").nth(1).is_some_and(|q| {
+                        q.split('"').next().unwrap().split_whitespace().count() == 3
+                    })
+                })
+        };
+        assert!(!joined(&f.svg));
+        cs[1].verdicts[0].bound = None;
+        let m = digest(&cs);
+        let f = sweep_figures(&m, &m.swept_keys()).remove(0).unwrap();
+        assert!(joined(&f.svg), "the test sees the line when there is one");
     }
 
     #[test]
