@@ -27,6 +27,7 @@ pub mod evaluate;
 pub mod files;
 pub mod junit;
 pub mod limit;
+pub mod outcome;
 pub mod plan;
 pub mod record;
 pub mod reference;

@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use serde_saphyr::Spanned;
 
 use super::limit::{Bound, Context, Limit, Unit, format_number};
-use super::record::CaseOutcome;
+use super::outcome::CaseOutcome;
 use crate::metrics::{EarlyValue, early_value};
 
 /// One entry of a campaign's `requirements` list, exactly as written.
