@@ -29,6 +29,7 @@ pub mod files;
 pub mod junit;
 pub mod limit;
 mod ordered_map;
+pub mod outcome;
 pub mod plan;
 pub mod plots;
 pub mod record;
