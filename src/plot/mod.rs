@@ -2,18 +2,35 @@
 //! figures and the HTML report.
 //!
 //! A [`LineChart`] is plain data (title, axis labels with units, [`Series`], optional
-//! [`LimitLine`]s, equal axis scaling for tracks); [`LineChart::to_svg`] renders it with
-//! plotters' SVG backend into a `String`. Long series should go through [`decimate`] first: a
-//! figure needs a few points per pixel column, not one per solver sample.
+//! [`LimitLine`]s, [`Band`]s, [`Annotation`]s at data points and [`Dimension`] lines, equal
+//! axis scaling for tracks); [`LineChart::to_svg`] renders it into a `String`: plotters' SVG
+//! backend draws the frame, grid, ticks and axis labels; the curves, lines and all text inside
+//! the figure are written here with fractional pixel coordinates (plotters rounds to whole
+//! pixels, which draws a slow signal as a staircase). Long series should go through
+//! [`decimate`] first: a figure needs a few points per pixel column, not one per solver sample.
+//!
+//! Text never covers data: the legend is a key row between the title and the plot area (or a
+//! corner box, when asked for and that corner is free of ink); line labels, annotations and
+//! dimension values go where no drawn line passes, else into the key row. Two solid series
+//! that coincide over most of their length (a port and a starboard run of the same depth) get
+//! different dash patterns, so that both stay visible.
 //!
 //! Text layout (title fitting, tick-label widths, legend size) uses DejaVu Sans, embedded in the
 //! library (`assets/DejaVuSans.ttf`), so nothing depends on fonts installed on the machine. The
 //! SVG asks the viewer for `DejaVu Sans` and falls back to its `sans-serif`, which is no wider.
 
+mod axis;
+mod clip;
+mod coincide;
 mod decimate;
+mod ink;
+mod labels;
 mod render;
+mod stroke;
+mod text;
 
 pub use decimate::decimate;
+pub use render::svg_height;
 
 /// How a series is stroked.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -23,6 +40,11 @@ pub enum LineStyle {
     Solid,
     /// Dashes (e.g. a reference drawn over a solid result).
     Dashed,
+    /// Dots (reference lines such as a check angle, drawn under the curves that reach it).
+    Dotted,
+    /// A faint, wide, translucent stroke drawn behind every other series: the same quantity of
+    /// the baseline design, for comparison (its legend entry is shown once per name).
+    Faint,
 }
 
 /// One named curve.
@@ -62,14 +84,26 @@ impl Series {
     }
 }
 
+/// What a [`LimitLine`] stands for, which decides its stroke.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LimitKind {
+    /// A requirement or run limit: red, dashed.
+    #[default]
+    Limit,
+    /// An event in time (a failure, a counter action): dark grey, dotted.
+    Event,
+}
+
 /// A labelled horizontal (constant y) or vertical (constant x) line, e.g. a tolerance or a
 /// command change. It is included in the axis range.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct LimitLine {
     /// Position on its axis, in chart units.
     pub value: f64,
-    /// Text drawn along the line.
+    /// Text drawn beside the line.
     pub label: String,
+    /// Limit or event.
+    pub kind: LimitKind,
 }
 
 impl LimitLine {
@@ -78,8 +112,54 @@ impl LimitLine {
         LimitLine {
             value,
             label: label.into(),
+            kind: LimitKind::Limit,
         }
     }
+
+    /// An event marker at `value` (a time, on the x axis).
+    pub fn event(value: f64, label: impl Into<String>) -> Self {
+        LimitLine {
+            value,
+            label: label.into(),
+            kind: LimitKind::Event,
+        }
+    }
+}
+
+/// A labelled horizontal band between two y values (an allowed range, e.g. a depth change
+/// either way from one start depth): a light fill with thin edges, one label. Both
+/// edges are included in the axis range.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Band {
+    /// Lower and upper y, in chart units (either order).
+    pub from: f64,
+    pub to: f64,
+    /// Text drawn once, beside an edge.
+    pub label: String,
+    /// Index into [`PALETTE`] of the fill; `None`: the limit red.
+    pub colour: Option<usize>,
+}
+
+/// A marked data point with a text placed near it where no line passes (a peak value, the
+/// deepest point).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Annotation {
+    /// (x, y) in chart units.
+    pub at: (f64, f64),
+    pub text: String,
+    /// Drawn in the limit red with a filled marker (a value that fails its requirement).
+    pub failing: bool,
+}
+
+/// A dimension line between two points with its value written beside it (advance, transfer,
+/// tactical diameter on a track).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Dimension {
+    /// Ends, in chart units.
+    pub from: (f64, f64),
+    pub to: (f64, f64),
+    /// E.g. `advance 312 m`.
+    pub label: String,
 }
 
 /// A filled polygon under the curves (e.g. a safe band), in chart units, drawn translucent in
@@ -95,9 +175,10 @@ pub struct Area {
 /// Where the legend goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LegendPosition {
-    /// The inside corner covering the fewest data points.
+    /// A key row between the title and the plot area, outside the data.
     #[default]
     Auto,
+    /// A box in that inside corner when no drawn line passes there, else the key row.
     UpperLeft,
     UpperRight,
     LowerLeft,
@@ -121,6 +202,12 @@ pub struct LineChart {
     pub areas: Vec<Area>,
     /// Horizontal lines (constant y).
     pub y_limits: Vec<LimitLine>,
+    /// Horizontal bands (constant y edges), drawn under the curves.
+    pub y_bands: Vec<Band>,
+    /// Marked points with their texts, over the curves.
+    pub annotations: Vec<Annotation>,
+    /// Dimension lines with their values.
+    pub dimensions: Vec<Dimension>,
     /// Vertical lines (constant x).
     pub x_limits: Vec<LimitLine>,
     /// One unit is as long on both axes (x-y tracks).

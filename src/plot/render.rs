@@ -1,54 +1,38 @@
-//! [`LineChart`] to SVG with plotters.
+//! [`LineChart`] to SVG: plotters draws the frame, grid, ticks and axis labels; the curves,
+//! lines, labels and key are written here in fractional pixels, after a layout that keeps every
+//! text off the drawn lines.
 
 use std::fmt::Display;
-use std::sync::OnceLock;
 
-use plotters::coord::ranged1d::Ranged;
-use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::{LegendPosition, LimitLine, LineChart, LineStyle, PALETTE, PlotError};
-
-/// Family name in the SVG and in plotters' font table: the viewer uses DejaVu Sans where it has
-/// it and its sans-serif otherwise; layout is measured with the embedded DejaVu Sans.
-const FONT: &str = "DejaVu Sans, sans-serif";
-static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+use super::axis::{Layout, bounded, extent, fixed, layout, padded};
+use super::clip::clipped_runs;
+use super::coincide;
+use super::ink::{Ink, Rect};
+use super::labels::{
+    Anchor, Entry, KEY_ROW_PX, LABEL_PX, Label, Placer, Sample, candidates, key_layout, label_box,
+    write_key, write_label, write_sample,
+};
+use super::stroke::{self, EVENT_GREY, LIMIT_RED, Stroke, hex};
+use super::text::{FONT, ensure_font, line_box, write_centred};
+use super::{LegendPosition, LimitKind, LineChart, LineStyle, PlotError};
 
 const MIN_SIZE: u32 = 160;
 const TITLE_PX: f64 = 20.0;
-const TICK_PX: f64 = 14.0;
-const DESC_PX: f64 = 15.0;
-const LEGEND_PX: f64 = 14.0;
-const N_TICKS: usize = 8;
-const MARGIN: i32 = 12;
-const LEGEND_MARGIN: i32 = 8;
-const LEGEND_SAMPLE: i32 = 30;
-const LINE_WIDTH: u32 = 2;
-const LIMIT_RGB: RGBColor = RGBColor(150, 0, 0);
-
-/// Dashed lines are drawn as plain polylines whose opacity is one of these marks, and the marks
-/// are then replaced by a `stroke-dasharray` (plotters' own dashed series writes one element per
-/// dash: three to four times the file size, and dashes snapped to whole pixels). No other
-/// element of a chart has these opacities; a test checks that none is left.
-const DASH_MARKS: [(f64, &str, &str); 2] = [
-    (
-        0.996_1,
-        "opacity=\"0.9961\"",
-        "opacity=\"1\" stroke-dasharray=\"7 4\"",
-    ),
-    (
-        0.996_2,
-        "opacity=\"0.9962\"",
-        "opacity=\"1\" stroke-dasharray=\"5 4\"",
-    ),
-];
-const SERIES_DASH: usize = 0;
-const LIMIT_DASH: usize = 1;
-
+pub(super) const TICK_PX: f64 = 14.0;
+pub(super) const DESC_PX: f64 = 15.0;
+pub(super) const N_TICKS: usize = 8;
+pub(super) const MARGIN: i32 = 12;
 /// Opacity of a filled [`super::Area`].
 const AREA_OPACITY: f64 = 0.22;
+/// Opacity of a [`super::Band`]'s fill.
+const BAND_OPACITY: f64 = 0.10;
+/// Radius of an annotation marker [px].
+const MARKER_R: f64 = 3.5;
+/// Length of the end ticks of a dimension line [px].
+const DIM_TICK: f64 = 5.0;
 
 /// The finite vertices of the chart's areas.
 fn area_points(chart: &LineChart) -> impl Iterator<Item = (f64, f64)> + '_ {
@@ -59,396 +43,69 @@ fn area_points(chart: &LineChart) -> impl Iterator<Item = (f64, f64)> + '_ {
         .filter(|p| p.0.is_finite() && p.1.is_finite())
 }
 
-/// Registers the embedded font once; later calls return the first outcome.
-fn ensure_font() -> Result<(), PlotError> {
-    static REGISTERED: OnceLock<bool> = OnceLock::new();
-    let ok = *REGISTERED.get_or_init(|| {
-        plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()
-    });
-    if ok { Ok(()) } else { Err(PlotError::Font) }
-}
-
 fn drawing<E: Display>(e: E) -> PlotError {
     PlotError::Drawing(e.to_string())
 }
 
-/// Pixel size of `text` at `px`.
-fn text_size(text: &str, px: f64) -> Result<(i32, i32), PlotError> {
-    let (w, h) = (FONT, px).into_font().box_size(text).map_err(drawing)?;
-    Ok((w as i32, h as i32))
-}
-
-/// Widest category label [px].
-fn category_width(categories: &[(f64, String)]) -> Result<i32, PlotError> {
-    let mut w = 0;
-    for (_, label) in categories {
-        w = w.max(text_size(label, TICK_PX)?.0);
-    }
-    Ok(w)
-}
-
-/// An axis: its range (in drawing order), tick positions and tick-label decimals.
-#[derive(Debug, Clone)]
-struct Axis {
-    lo: f64,
-    hi: f64,
-    decimals: usize,
-    ticks: Vec<f64>,
-}
-
-impl Axis {
-    fn new(lo: f64, hi: f64) -> Axis {
-        let ticks = RangedCoordf64::from(lo..hi).key_points(N_TICKS);
-        let step = ticks
-            .windows(2)
-            .map(|w| (w[1] - w[0]).abs())
-            .fold(f64::INFINITY, f64::min);
-        let step = if step.is_finite() {
-            step
-        } else {
-            (hi - lo).abs()
-        };
-        let decimals = (0..=12)
-            .find(|&d| {
-                ticks.iter().all(|&v| {
-                    let s = 10f64.powi(d as i32);
-                    ((v * s).round() / s - v).abs() <= step * 1e-6
-                })
-            })
-            .unwrap_or(12);
-        Axis {
-            lo,
-            hi,
-            decimals,
-            ticks,
-        }
-    }
-
-    fn label(&self, v: f64) -> String {
-        let s = format!("{:.*}", self.decimals, v);
-        // No "-0.0": a tick that rounds to zero is zero.
-        if s.trim_start_matches('-')
-            .chars()
-            .all(|c| c == '0' || c == '.')
-        {
-            s.trim_start_matches('-').to_string()
-        } else {
-            s
-        }
-    }
-
-    /// Widest and tallest tick label [px].
-    fn label_extent(&self) -> Result<(i32, i32), PlotError> {
-        let mut ext = (0, 0);
-        for &t in &self.ticks {
-            let (w, h) = text_size(&self.label(t), TICK_PX)?;
-            ext = (ext.0.max(w), ext.1.max(h));
-        }
-        Ok(ext)
-    }
-}
-
-/// Data extent of finite values, with a fallback.
-fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
-    values
-        .filter(|v| v.is_finite())
-        .fold(None, |acc, v| match acc {
-            None => Some((v, v)),
-            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
-        })
-}
-
-/// A drawable range from a data extent: padded by 3 %, never empty or absurdly thin.
-fn padded(ext: Option<(f64, f64)>) -> (f64, f64) {
-    let (lo, hi) = ext.unwrap_or((0.0, 1.0));
-    let mag = lo.abs().max(hi.abs());
-    let min_span = if mag > 0.0 { mag * 1e-6 } else { 1e-9 };
-    if hi - lo < min_span {
-        let c = 0.5 * (lo + hi);
-        let half = if mag > 0.0 { mag * 0.01 } else { 1.0 };
-        return (c - half, c + half);
-    }
-    let pad = 0.03 * (hi - lo);
-    (lo - pad, hi + pad)
-}
-
-/// Largest magnitude drawn: beyond it plotters' tick search does not end (an infinite span).
-const MAX_MAGNITUDE: f64 = 1e300;
-
-/// `range` limited to +-[`MAX_MAGNITUDE`], so that its span is finite; values beyond are
-/// clipped at the frame like any out-of-range point.
-fn bounded(range: (f64, f64)) -> (f64, f64) {
-    let (lo, hi) = (
-        range.0.clamp(-MAX_MAGNITUDE, MAX_MAGNITUDE),
-        range.1.clamp(-MAX_MAGNITUDE, MAX_MAGNITUDE),
-    );
-    if lo < hi {
-        (lo, hi)
-    } else {
-        padded(Some((lo, hi)))
-    }
-}
-
-/// A fixed range as given (ordered, finite, not empty), else `None`.
-fn fixed(range: Option<(f64, f64)>) -> Option<(f64, f64)> {
-    let (a, b) = range?;
-    (a.is_finite() && b.is_finite() && a != b).then(|| (a.min(b), a.max(b)))
-}
-
-/// Widens the shorter side so that a data unit has the same length in x and y.
-fn equalise(x: (f64, f64), y: (f64, f64), plot_w: i32, plot_h: i32) -> ((f64, f64), (f64, f64)) {
-    let (pw, ph) = (f64::from(plot_w.max(1)), f64::from(plot_h.max(1)));
-    let scale = ((x.1 - x.0) / pw).max((y.1 - y.0) / ph);
-    let widen = |r: (f64, f64), px: f64| {
-        let c = 0.5 * (r.0 + r.1);
-        (c - 0.5 * scale * px, c + 0.5 * scale * px)
-    };
-    (widen(x, pw), widen(y, ph))
-}
-
-/// The pieces of the finite, in-range parts of a polyline (Liang-Barsky clipping per segment).
-fn clipped_runs(points: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
-    let inside = |p: (f64, f64)| p.0 >= x.0 && p.0 <= x.1 && p.1 >= y.0 && p.1 <= y.1;
-    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
-    let mut current: Vec<(f64, f64)> = Vec::new();
-    let mut prev: Option<(f64, f64)> = None;
-    let flush = |current: &mut Vec<(f64, f64)>, runs: &mut Vec<Vec<(f64, f64)>>| {
-        if !current.is_empty() {
-            runs.push(std::mem::take(current));
-        }
-    };
-    for &p in points {
-        if !(p.0.is_finite() && p.1.is_finite()) {
-            flush(&mut current, &mut runs);
-            prev = None;
-            continue;
-        }
-        match prev {
-            None => {
-                if inside(p) {
-                    current.push(p);
-                }
-            }
-            Some(a) => match clip_segment(a, p, x, y) {
-                None => flush(&mut current, &mut runs),
-                Some((c0, c1)) => {
-                    if current.last() != Some(&c0) {
-                        flush(&mut current, &mut runs);
-                        current.push(c0);
-                    }
-                    current.push(c1);
-                    if c1 != p {
-                        flush(&mut current, &mut runs);
-                    }
-                }
-            },
-        }
-        prev = Some(p);
-    }
-    flush(&mut current, &mut runs);
-    runs
-}
-
-type Pt = (f64, f64);
-
-fn clip_segment(a: Pt, b: Pt, x: (f64, f64), y: (f64, f64)) -> Option<(Pt, Pt)> {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [
-        (-dx, a.0 - x.0),
-        (dx, x.1 - a.0),
-        (-dy, a.1 - y.0),
-        (dy, y.1 - a.1),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let r = q / p;
-            if p < 0.0 {
-                t0 = t0.max(r);
-            } else {
-                t1 = t1.min(r);
-            }
-            if t0 > t1 {
-                return None;
-            }
-        }
-    }
-    let at = |t: f64| {
-        if t == 0.0 {
-            a
-        } else if t == 1.0 {
-            b
-        } else {
-            (a.0 + t * dx, a.1 + t * dy)
-        }
-    };
-    Some((at(t0), at(t1)))
-}
-
-/// The full layout of a chart: ranges and label-area sizes.
-struct Layout {
-    x: Axis,
-    y: Axis,
-    y_area: i32,
-    x_area: i32,
-    margin_right: i32,
-}
-
-fn layout(
-    chart: &LineChart,
-    x_range: (f64, f64),
-    y_range: (f64, f64),
-    area: (i32, i32),
-) -> Result<Layout, PlotError> {
-    let (_, desc_h) = text_size("Ag", DESC_PX)?;
-    let mut x = Axis::new(x_range.0, x_range.1);
-    let mut y = Axis::new(y_range.0, y_range.1);
-    let mut y_area = 0;
-    // The tick labels depend on the ranges and, with equal axes, the ranges on the space the
-    // labels leave: iterate to a fixed point (two or three rounds).
-    for _ in 0..4 {
-        let yw = if chart.y_categories.is_empty() {
-            y.label_extent()?.0
-        } else {
-            category_width(&chart.y_categories)?
-        };
-        let (xw, xh) = x.label_extent()?;
-        let new_y_area = yw + desc_h + 22;
-        let x_area = xh + desc_h + 22;
-        let margin_right = MARGIN.max(xw / 2 + 4);
-        let stable = new_y_area == y_area;
-        y_area = new_y_area;
-        if stable || !chart.equal_axes {
-            return Ok(Layout {
-                x,
-                y,
-                y_area,
-                x_area,
-                margin_right,
-            });
-        }
-        let plot_w = area.0 - MARGIN - margin_right - y_area;
-        let plot_h = area.1 - 2 * MARGIN - x_area;
-        let (xr, yr) = equalise(x_range, y_range, plot_w, plot_h);
-        let (xr, yr) = (bounded(xr), bounded(yr));
-        x = Axis::new(xr.0, xr.1);
-        y = Axis::new(yr.0, yr.1);
-    }
-    let (xw, xh) = x.label_extent()?;
-    Ok(Layout {
-        x,
-        y,
-        y_area,
-        x_area: xh + desc_h + 22,
-        margin_right: MARGIN.max(xw / 2 + 4),
-    })
-}
-
-fn colour(index: usize) -> RGBColor {
-    let (r, g, b) = PALETTE[index % PALETTE.len()];
-    RGBColor(r, g, b)
-}
-
-/// Legend box size [px], as plotters lays it out.
-fn legend_size(names: &[&str]) -> Result<(i32, i32), PlotError> {
-    let (_, line_h) = text_size("Ag", LEGEND_PX)?;
-    let mut w = 0;
-    for n in names {
-        w = w.max(text_size(n, LEGEND_PX)?.0);
-    }
-    let h = (f64::from(line_h) * 1.25 * names.len() as f64).ceil() as i32;
-    Ok((w + LEGEND_SAMPLE + 2 * LEGEND_MARGIN, h + 2 * LEGEND_MARGIN))
-}
-
-/// Where the curves run, as points in plotting-area pixels (origin top left) about every 4 px
-/// along each series, so that legend and labels can go where they hide the least.
-struct Occupancy(Vec<(f64, f64)>);
-
-impl Occupancy {
-    fn new(chart: &LineChart, frame: &Frame) -> Occupancy {
-        let mut pts = Vec::new();
-        for s in &chart.series {
-            for w in s.points.windows(2) {
-                let (a, b) = (frame.to_px(w[0]), frame.to_px(w[1]));
-                if !(a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite()) {
-                    continue;
-                }
-                let len = (b.0 - a.0).hypot(b.1 - a.1);
-                let steps = ((len / 4.0).ceil() as usize).clamp(1, 200);
-                pts.extend((0..steps).map(|k| {
-                    let t = k as f64 / steps as f64;
-                    (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
-                }));
-            }
-            if let Some(&last) = s.points.last() {
-                pts.push(frame.to_px(last));
-            }
-        }
-        Occupancy(pts)
-    }
-
-    /// Marks a pixel box as taken (a grid of samples dense enough to outweigh any curve).
-    fn block(&mut self, at: (f64, f64), size: (f64, f64)) {
-        let (nx, ny) = (
-            (size.0 / 2.0).ceil() as usize,
-            (size.1 / 2.0).ceil() as usize,
-        );
-        for i in 0..=nx {
-            for j in 0..=ny {
-                self.0.push((at.0 + 2.0 * i as f64, at.1 + 2.0 * j as f64));
-            }
-        }
-    }
-
-    /// Samples inside the pixel box with top-left corner `at` and size `size`.
-    fn count(&self, at: (f64, f64), size: (f64, f64)) -> usize {
-        self.0
-            .iter()
-            .filter(|p| p.0 >= at.0 && p.0 <= at.0 + size.0 && p.1 >= at.1 && p.1 <= at.1 + size.1)
-            .count()
-    }
-
-    /// The candidate (top-left corners) covering the fewest samples; the first on ties.
-    fn best(&self, candidates: &[(f64, f64)], size: (f64, f64)) -> usize {
-        (0..candidates.len())
-            .min_by_key(|&i| self.count(candidates[i], size))
-            .unwrap_or(0)
-    }
-}
-
-/// Top-left corner [px] of a legend box of `size` at `corner`, as plotters places it.
-fn corner_at(corner: LegendPosition, plot: (f64, f64), size: (f64, f64)) -> (f64, f64) {
-    let right = plot.0 - size.0 - 5.0;
-    let bottom = plot.1 - size.1 - 5.0;
-    match corner {
-        LegendPosition::UpperLeft => (5.0, 5.0),
-        LegendPosition::LowerLeft => (5.0, bottom),
-        LegendPosition::LowerRight => (right, bottom),
-        _ => (right, 5.0),
-    }
-}
-
-/// The inside corner whose legend box covers the fewest samples of the curves.
-fn auto_corner(occ: &Occupancy, plot: (f64, f64), size: (f64, f64)) -> LegendPosition {
-    let corners = [
-        LegendPosition::UpperRight,
-        LegendPosition::UpperLeft,
-        LegendPosition::LowerRight,
-        LegendPosition::LowerLeft,
-    ];
-    let at = corners.map(|c| corner_at(c, plot, size));
-    corners[occ.best(&at, size)]
-}
-
 impl LineChart {
-    /// Renders the chart as a standalone SVG document of `width` x `height` pixels (defined
-    /// here, beside the drawing, so that the chart types of `plot` do not import the renderer).
+    /// Renders the chart as a standalone SVG document `width` pixels wide and `height` pixels
+    /// high plus the height of its key row (the legend and the labels that found no free spot
+    /// inside the plot), so that the plot keeps its size (defined here, beside the drawing, so
+    /// that the chart types of `plot` do not import the renderer). [`svg_height`] reads the
+    /// height back.
     pub fn to_svg(&self, width: u32, height: u32) -> Result<String, PlotError> {
         to_svg(self, width, height)
     }
+}
+
+/// The height [px] of an SVG document written by [`LineChart::to_svg`].
+pub fn svg_height(svg: &str) -> Option<u32> {
+    let tag = &svg[..svg.find('>')?];
+    let at = tag.find(" height=\"")? + 9;
+    tag[at..].split('"').next()?.parse().ok()
+}
+
+/// The plotting frame: its data ranges and where it lies in the figure [px].
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    x: (f64, f64),
+    y: (f64, f64),
+    px: Rect,
+    invert_y: bool,
+}
+
+impl Frame {
+    /// Data to figure pixels, unrounded.
+    fn to_px(&self, p: (f64, f64)) -> (f64, f64) {
+        let fx = (p.0 - self.x.0) / (self.x.1 - self.x.0);
+        let fy = (p.1 - self.y.0) / (self.y.1 - self.y.0);
+        let fy = if self.invert_y { fy } else { 1.0 - fy };
+        (self.px.x + fx * self.px.w, self.px.y + fy * self.px.h)
+    }
+
+    fn contains_y(&self, v: f64) -> bool {
+        v.is_finite() && v >= self.y.0.min(self.y.1) && v <= self.y.0.max(self.y.1)
+    }
+
+    fn contains_x(&self, v: f64) -> bool {
+        v.is_finite() && v >= self.x.0.min(self.x.1) && v <= self.x.0.max(self.x.1)
+    }
+}
+
+/// One laid-out chart: the frame, the pixel runs of the series, the labels' boxes (`None`: in
+/// the key row), the key entries and where the legend goes.
+struct Placed {
+    lay: Layout,
+    top: f64,
+    /// Height of the figure [px]: the height asked for and the key row's.
+    height: u32,
+    frame: Frame,
+    runs: Vec<Vec<Vec<(f64, f64)>>>,
+    boxes: Vec<Option<Rect>>,
+    key: Vec<Entry>,
+    key_at: Vec<(f64, f64)>,
+    /// The legend box inside the frame, when it went into a corner.
+    corner: Option<Rect>,
 }
 
 fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotError> {
@@ -461,42 +118,51 @@ fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotErro
     }
     ensure_font()?;
 
+    let band_ys = chart.y_bands.iter().flat_map(|b| [b.from, b.to]);
     let xs = chart
         .series
         .iter()
         .flat_map(|s| s.points.iter().filter(|p| p.1.is_finite()).map(|p| p.0))
         .chain(chart.x_limits.iter().map(|l| l.value))
-        .chain(area_points(chart).map(|p| p.0));
+        .chain(area_points(chart).map(|p| p.0))
+        .chain(chart.dimensions.iter().flat_map(|d| [d.from.0, d.to.0]))
+        .chain(chart.annotations.iter().map(|a| a.at.0));
     let ys = chart
         .series
         .iter()
         .flat_map(|s| s.points.iter().filter(|p| p.0.is_finite()).map(|p| p.1))
         .chain(chart.y_limits.iter().map(|l| l.value))
-        .chain(area_points(chart).map(|p| p.1));
+        .chain(area_points(chart).map(|p| p.1))
+        .chain(band_ys)
+        .chain(chart.dimensions.iter().flat_map(|d| [d.from.1, d.to.1]))
+        .chain(chart.annotations.iter().map(|a| a.at.1));
     let x_range = bounded(fixed(chart.x_range).unwrap_or_else(|| padded(extent(xs))));
     let y_range = bounded(fixed(chart.y_range).unwrap_or_else(|| padded(extent(ys))));
 
     // Title: shrink until it fits the width.
     let mut title_px = TITLE_PX;
-    while title_px > 10.0 && text_size(&chart.title, title_px)?.0 > width as i32 - 2 * MARGIN {
+    while title_px > 10.0
+        && line_box(&chart.title, title_px)?.0 > f64::from(width) - 2.0 * f64::from(MARGIN)
+    {
         title_px -= 1.0;
     }
+    let title_h = if chart.title.is_empty() {
+        0.0
+    } else {
+        (line_box(&chart.title, title_px)?.1 + 10.0).ceil()
+    };
+
+    let placed = place(chart, (x_range, y_range), (width, height), title_h)?;
+    let frame = placed.frame;
 
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (width, placed.height)).into_drawing_area();
         root.fill(&WHITE).map_err(drawing)?;
-        let area = if chart.title.is_empty() {
-            root.clone()
-        } else {
-            root.titled(&chart.title, (FONT, title_px))
-                .map_err(drawing)?
-        };
-        let (aw, ah) = area.dim_in_pixel();
-        let lay = layout(chart, x_range, y_range, (aw as i32, ah as i32))?;
+        let area = root.margin(placed.top as i32, 0, 0, 0);
+        let lay = &placed.lay;
         let (xr, yr) = (lay.x.lo..lay.x.hi, lay.y.lo..lay.y.hi);
         let yr = if chart.invert_y { yr.end..yr.start } else { yr };
-
         let mut ctx = ChartBuilder::on(&area)
             .margin_top(MARGIN)
             .margin_bottom(MARGIN)
@@ -506,7 +172,6 @@ fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotErro
             .y_label_area_size(lay.y_area)
             .build_cartesian_2d(xr, yr)
             .map_err(drawing)?;
-
         let x_fmt = |v: &f64| lay.x.label(*v);
         let y_fmt = |v: &f64| lay.y.label(*v);
         let categorical = !chart.y_categories.is_empty();
@@ -524,11 +189,10 @@ fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotErro
             .max_light_lines(4)
             .draw()
             .map_err(drawing)?;
-
         // Category labels left of the plotting area, each centred on its own y.
         let tick_font = (FONT, TICK_PX).into_font().color(&BLACK);
         for (y, label) in &chart.y_categories {
-            if !(y.is_finite() && *y >= lay.y.lo.min(lay.y.hi) && *y <= lay.y.lo.max(lay.y.hi)) {
+            if !frame.contains_y(*y) {
                 continue;
             }
             let (px, py) = ctx.backend_coord(&(lay.x.lo, *y));
@@ -539,234 +203,513 @@ fn to_svg(chart: &LineChart, width: u32, height: u32) -> Result<String, PlotErro
             ))
             .map_err(drawing)?;
         }
-
-        let plot = ctx.plotting_area().dim_in_pixel();
-        let (plot_w, plot_h) = (plot.0 as i32, plot.1 as i32);
-
-        let frame = Frame {
-            x: (lay.x.lo, lay.x.hi),
-            y: (lay.y.lo, lay.y.hi),
-            size: (f64::from(plot_w), f64::from(plot_h)),
-            invert_y: chart.invert_y,
-        };
-        // Areas under everything, clamped to the frame.
-        for a in &chart.areas {
-            let clamp = |v: f64, (lo, hi): (f64, f64)| v.clamp(lo.min(hi), lo.max(hi));
-            let points: Vec<(f64, f64)> = a
-                .points
-                .iter()
-                .filter(|p| p.0.is_finite() && p.1.is_finite())
-                .map(|p| (clamp(p.0, frame.x), clamp(p.1, frame.y)))
-                .collect();
-            if points.len() >= 3 {
-                let fill = colour(a.colour).mix(AREA_OPACITY).filled();
-                ctx.draw_series(std::iter::once(Polygon::new(points, fill)))
-                    .map_err(drawing)?;
-            }
-        }
-        // Lines under the curves, labels over them.
-        frame.draw_limit_lines(&mut ctx, &chart.y_limits, true)?;
-        frame.draw_limit_lines(&mut ctx, &chart.x_limits, false)?;
-        let (xb, yb) = (frame.x, frame.y);
-
-        for s in &chart.series {
-            let solid = colour(s.colour).stroke_width(LINE_WIDTH);
-            let style = match s.style {
-                LineStyle::Solid => solid,
-                LineStyle::Dashed => colour(s.colour)
-                    .mix(DASH_MARKS[SERIES_DASH].0)
-                    .stroke_width(LINE_WIDTH),
-            };
-            if !s.name.is_empty() {
-                // The legend entry rides on an empty series, so that it exists once whatever
-                // the number of pieces (none for a series without finite points).
-                ctx.draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
-                    .map_err(drawing)?
-                    .label(s.name.as_str())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + LEGEND_SAMPLE - 8, y)], style)
-                    });
-            }
-            for run in clipped_runs(&s.points, xb, yb) {
-                if run.len() == 1 {
-                    ctx.draw_series(std::iter::once(Circle::new(run[0], 2, solid.filled())))
-                } else {
-                    ctx.draw_series(LineSeries::new(run, style))
-                }
-                .map_err(drawing)?;
-            }
-        }
-
-        let mut occ = Occupancy::new(chart, &frame);
-        let names: Vec<&str> = chart
-            .series
-            .iter()
-            .filter(|s| !s.name.is_empty())
-            .map(|s| s.name.as_str())
-            .collect();
-        let legend = if names.is_empty() {
-            None
-        } else {
-            let (w, h) = legend_size(&names)?;
-            let size = (f64::from(w), f64::from(h));
-            let corner = match chart.legend {
-                LegendPosition::Hidden => None,
-                LegendPosition::Auto => Some(auto_corner(&occ, frame.size, size)),
-                fixed => Some(fixed),
-            };
-            corner.map(|c| {
-                // Keep the limit labels off the legend.
-                occ.block(corner_at(c, frame.size, size), size);
-                match c {
-                    LegendPosition::UpperLeft => SeriesLabelPosition::UpperLeft,
-                    LegendPosition::LowerLeft => SeriesLabelPosition::LowerLeft,
-                    LegendPosition::LowerRight => SeriesLabelPosition::LowerRight,
-                    _ => SeriesLabelPosition::UpperRight,
-                }
-            })
-        };
-
-        let limit_font = (FONT, TICK_PX).into_font().color(&LIMIT_RGB);
-        frame.draw_limit_labels(&mut ctx, &chart.y_limits, true, &occ, &limit_font)?;
-        frame.draw_limit_labels(&mut ctx, &chart.x_limits, false, &occ, &limit_font)?;
-
-        if let Some(pos) = legend {
-            ctx.configure_series_labels()
-                .position(pos)
-                .margin(LEGEND_MARGIN)
-                .legend_area_size(LEGEND_SAMPLE)
-                .label_font((FONT, LEGEND_PX))
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(160, 160, 160))
-                .draw()
-                .map_err(drawing)?;
-        }
         root.present().map_err(drawing)?;
     }
-    for (_, mark, dashed) in DASH_MARKS {
-        svg = svg.replace(mark, dashed);
+    let body = draw(chart, &placed)?;
+    let mut head = svg.trim_end().trim_end_matches("</svg>").to_string();
+    if !chart.title.is_empty() {
+        write_centred(
+            &mut head,
+            (0.5 * f64::from(width), 5.0),
+            &chart.title,
+            title_px,
+        );
     }
-    Ok(svg)
+    head.push_str(&body);
+    head.push_str("</svg>\n");
+    Ok(head)
 }
 
-type Ctx<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-
-/// The plotting frame: its data ranges and pixel size.
-struct Frame {
-    x: (f64, f64),
-    y: (f64, f64),
-    /// Plotting-area size [px].
-    size: (f64, f64),
-    invert_y: bool,
+/// The predicted plotting frame of a layout with the plot area's top at `top` [px]: as
+/// plotters' chart builder splits the area (margins, then the label areas).
+fn frame_of(chart: &LineChart, lay: &Layout, top: f64, (w, h): (u32, u32)) -> Frame {
+    let x0 = f64::from(MARGIN + lay.y_area);
+    let x1 = f64::from(w as i32 - lay.margin_right);
+    let y0 = top + f64::from(MARGIN);
+    let y1 = f64::from(h as i32 - MARGIN - lay.x_area);
+    Frame {
+        x: (lay.x.lo, lay.x.hi),
+        y: (lay.y.lo, lay.y.hi),
+        px: Rect::new(x0, y0, x1 - x0, y1 - y0),
+        invert_y: chart.invert_y,
+    }
 }
 
-impl Frame {
-    /// Data units per pixel on (x, y).
-    fn per_px(&self) -> (f64, f64) {
-        (
-            (self.x.1 - self.x.0) / self.size.0.max(1.0),
-            (self.y.1 - self.y.0) / self.size.1.max(1.0),
-        )
-    }
-
-    /// Data to plotting-area pixels (origin top left).
-    fn to_px(&self, p: (f64, f64)) -> (f64, f64) {
-        let (ux, uy) = self.per_px();
-        let py = if self.invert_y {
-            (p.1 - self.y.0) / uy
-        } else {
-            (self.y.1 - p.1) / uy
-        };
-        ((p.0 - self.x.0) / ux, py)
-    }
-
-    /// Plotting-area pixels to data.
-    fn to_data(&self, p: (f64, f64)) -> (f64, f64) {
-        let (ux, uy) = self.per_px();
-        let y = if self.invert_y {
-            self.y.0 + p.1 * uy
-        } else {
-            self.y.1 - p.1 * uy
-        };
-        (self.x.0 + p.0 * ux, y)
-    }
-
-    /// Draws the limit lines that fall inside the frame: horizontal ones (constant y) or
-    /// vertical ones (constant x).
-    fn draw_limit_lines(
-        &self,
-        ctx: &mut Ctx<'_, '_>,
-        limits: &[LimitLine],
-        horizontal: bool,
-    ) -> Result<(), PlotError> {
-        let style = LIMIT_RGB.mix(DASH_MARKS[LIMIT_DASH].0).stroke_width(1);
-        for l in self.visible(limits, horizontal) {
-            let line = if horizontal {
-                vec![(self.x.0, l.value), (self.x.1, l.value)]
+/// The labels of the chart, in drawing order: limit lines, bands, dimensions, annotations.
+fn labels(chart: &LineChart, frame: &Frame) -> Vec<Label> {
+    let mut out = Vec::new();
+    for (horizontal, limits) in [(true, &chart.y_limits), (false, &chart.x_limits)] {
+        for l in limits.iter().filter(|l| !l.label.is_empty()) {
+            let visible = if horizontal {
+                frame.contains_y(l.value)
             } else {
-                vec![(l.value, self.y.0), (l.value, self.y.1)]
+                frame.contains_x(l.value)
             };
-            ctx.draw_series(LineSeries::new(line, style))
-                .map_err(drawing)?;
-        }
-        Ok(())
-    }
-
-    fn visible<'l>(
-        &self,
-        limits: &'l [LimitLine],
-        horizontal: bool,
-    ) -> impl Iterator<Item = &'l LimitLine> {
-        let (lo, hi) = if horizontal { self.y } else { self.x };
-        limits
-            .iter()
-            .filter(move |l| l.value.is_finite() && l.value >= lo && l.value <= hi)
-    }
-
-    /// Draws the labels of the limit lines on a light box, beside their line where they hide
-    /// the fewest curve samples: a horizontal line's label above or below it at the right or
-    /// left end, a vertical line's label right or left of it at the top or bottom.
-    fn draw_limit_labels(
-        &self,
-        ctx: &mut Ctx<'_, '_>,
-        limits: &[LimitLine],
-        horizontal: bool,
-        occ: &Occupancy,
-        font: &TextStyle<'_>,
-    ) -> Result<(), PlotError> {
-        let (pw, ph) = self.size;
-        for l in self.visible(limits, horizontal) {
-            if l.label.is_empty() {
+            if !visible {
                 continue;
             }
-            let (w, h) = text_size(&l.label, TICK_PX)?;
-            let size = (f64::from(w + 4), f64::from(h + 2));
-            let (lx, ly) = self.to_px((l.value, l.value));
-            let candidates = if horizontal {
-                let (above, below) = (ly - size.1 - 2.0, ly + 2.0);
-                let (right, left) = (pw - size.0 - 4.0, 4.0);
-                [(right, above), (left, above), (right, below), (left, below)]
-            } else {
-                let (right, left) = (lx + 2.0, lx - size.0 - 2.0);
-                let (top, bottom) = (2.0, ph - size.1 - 2.0);
-                [(right, top), (right, bottom), (left, top), (left, bottom)]
+            let p = frame.to_px((l.value, l.value));
+            let (colour, stroke) = match l.kind {
+                LimitKind::Limit => (LIMIT_RED, Stroke::limit()),
+                LimitKind::Event => (EVENT_GREY, Stroke::event()),
             };
-            let at = candidates[occ.best(&candidates, size)];
-            ctx.draw_series(std::iter::once(Rectangle::new(
-                [
-                    self.to_data(at),
-                    self.to_data((at.0 + size.0, at.1 + size.1)),
-                ],
-                WHITE.mix(0.8).filled(),
-            )))
-            .map_err(drawing)?;
-            ctx.draw_series(std::iter::once(Text::new(
-                l.label.clone(),
-                self.to_data((at.0 + 2.0, at.1 + 1.0)),
-                font.clone().pos(Pos::new(HPos::Left, VPos::Top)),
-            )))
-            .map_err(drawing)?;
+            out.push(Label {
+                text: l.label.clone(),
+                colour: colour.into(),
+                anchor: if horizontal {
+                    Anchor::Horizontal(p.1)
+                } else {
+                    Anchor::Vertical(p.0)
+                },
+                sample: Sample::Line(stroke),
+            });
         }
-        Ok(())
+    }
+    for b in chart.y_bands.iter().filter(|b| !b.label.is_empty()) {
+        let (a, c) = (frame.to_px((0.0, b.from)).1, frame.to_px((0.0, b.to)).1);
+        let colour = b.colour.map_or(LIMIT_RED.to_string(), hex);
+        out.push(Label {
+            text: b.label.clone(),
+            colour: if b.colour.is_some() {
+                "#000000".into()
+            } else {
+                LIMIT_RED.into()
+            },
+            anchor: Anchor::Band(a, c),
+            sample: Sample::Fill(colour, 2.0 * BAND_OPACITY),
+        });
+    }
+    for d in chart.dimensions.iter().filter(|d| !d.label.is_empty()) {
+        out.push(Label {
+            text: d.label.clone(),
+            colour: EVENT_GREY.into(),
+            anchor: Anchor::Segment(frame.to_px(d.from), frame.to_px(d.to)),
+            sample: Sample::Line(Stroke::dimension()),
+        });
+    }
+    for a in chart.annotations.iter().filter(|a| !a.text.is_empty()) {
+        let (fill, colour) = marker_colours(a.failing);
+        out.push(Label {
+            text: a.text.clone(),
+            colour: colour.into(),
+            anchor: Anchor::Point(frame.to_px(a.at)),
+            sample: Sample::Marker(fill.into(), colour.into()),
+        });
+    }
+    out
+}
+
+/// Fill and stroke of an annotation marker.
+fn marker_colours(failing: bool) -> (&'static str, &'static str) {
+    if failing {
+        (LIMIT_RED, LIMIT_RED)
+    } else {
+        ("#FFFFFF", "#000000")
+    }
+}
+
+/// The legend entries: one per named series, the first of equal name and stroke.
+fn legend_entries(chart: &LineChart, levels: &[usize]) -> Vec<Entry> {
+    let mut out: Vec<Entry> = Vec::new();
+    for (s, level) in chart.series.iter().zip(levels) {
+        if s.name.is_empty() {
+            continue;
+        }
+        let e = Entry {
+            text: s.name.clone(),
+            sample: Sample::Line(Stroke::series(s.style, s.colour, *level)),
+        };
+        let same_faint = |o: &Entry| {
+            o.text == e.text
+                && matches!((&o.sample, &e.sample), (Sample::Line(a), Sample::Line(b)) if a.class == "faint" && b.class == "faint")
+        };
+        if !out.iter().any(|o| *o == e || same_faint(o)) {
+            out.push(e);
+        }
+    }
+    out
+}
+
+/// The pixel runs of every series inside the frame.
+fn series_runs(chart: &LineChart, frame: &Frame) -> Vec<Vec<Vec<(f64, f64)>>> {
+    chart
+        .series
+        .iter()
+        .map(|s| {
+            clipped_runs(&s.points, frame.x, frame.y)
+                .into_iter()
+                .map(|run| {
+                    // Clipping is exact in chart units, but a segment between values near the
+                    // largest float overflows on the way: keep the frame's pixels.
+                    let r = frame.px;
+                    let (x0, x1) = (r.x.min(r.x + r.w), r.x.max(r.x + r.w));
+                    let (y0, y1) = (r.y.min(r.y + r.h), r.y.max(r.y + r.h));
+                    run.into_iter()
+                        .map(|p| frame.to_px(p))
+                        .filter(|p| !(p.0.is_nan() || p.1.is_nan()))
+                        .map(|p| (p.0.clamp(x0, x1), p.1.clamp(y0, y1)))
+                        .collect::<Vec<_>>()
+                })
+                .filter(|run: &Vec<(f64, f64)>| !run.is_empty())
+                .collect()
+        })
+        .collect()
+}
+
+/// The ink of everything drawn inside the frame: series, limit and event lines, band edges,
+/// dimension lines and markers.
+fn ink_of(chart: &LineChart, frame: &Frame, runs: &[Vec<Vec<(f64, f64)>>]) -> Ink {
+    let mut ink = Ink::new(frame.px);
+    for (s, runs) in chart.series.iter().zip(runs) {
+        let halo = Stroke::series(s.style, s.colour, 0).halo();
+        for run in runs {
+            ink.polyline(run, halo.max(3.0));
+        }
+    }
+    for (a, b) in limit_segments(chart, frame) {
+        ink.segment(a, b, Stroke::limit().halo());
+    }
+    for d in &chart.dimensions {
+        for seg in dimension_segments(frame, d) {
+            ink.polyline(&seg, Stroke::dimension().halo());
+        }
+    }
+    for a in &chart.annotations {
+        let p = frame.to_px(a.at);
+        ink.segment(p, p, MARKER_R + 1.5);
+    }
+    ink.finish();
+    ink
+}
+
+/// The pixel segments of the visible limit and event lines and band edges.
+fn limit_segments(chart: &LineChart, frame: &Frame) -> Vec<((f64, f64), (f64, f64))> {
+    let r = frame.px;
+    let mut out = Vec::new();
+    let hline = |y: f64| ((r.x, y), (r.x + r.w, y));
+    for l in chart.y_limits.iter().filter(|l| frame.contains_y(l.value)) {
+        out.push(hline(frame.to_px((0.0, l.value)).1));
+    }
+    for l in chart.x_limits.iter().filter(|l| frame.contains_x(l.value)) {
+        let x = frame.to_px((l.value, 0.0)).0;
+        out.push(((x, r.y), (x, r.y + r.h)));
+    }
+    for b in &chart.y_bands {
+        for v in [b.from, b.to].into_iter().filter(|v| frame.contains_y(*v)) {
+            out.push(hline(frame.to_px((0.0, v)).1));
+        }
+    }
+    out
+}
+
+/// The pixel polylines of a dimension line: the line and its two end ticks.
+fn dimension_segments(frame: &Frame, d: &super::Dimension) -> Vec<Vec<(f64, f64)>> {
+    let (a, b) = (frame.to_px(d.from), frame.to_px(d.to));
+    if !(a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite()) {
+        return Vec::new();
+    }
+    let len = (b.0 - a.0).hypot(b.1 - a.1).max(1e-9);
+    let n = (-(b.1 - a.1) / len * DIM_TICK, (b.0 - a.0) / len * DIM_TICK);
+    let tick = |p: (f64, f64)| vec![(p.0 - n.0, p.1 - n.1), (p.0 + n.0, p.1 + n.1)];
+    vec![vec![a, b], tick(a), tick(b)]
+}
+
+/// The legend box [px] in `corner` of the frame, for `entries`.
+fn corner_box(corner: LegendPosition, entries: &[Entry], frame: &Rect) -> Result<Rect, PlotError> {
+    let mut w: f64 = 0.0;
+    for e in entries {
+        w = w.max(line_box(&e.text, LABEL_PX)?.0);
+    }
+    let (w, h) = (
+        w + super::labels::SAMPLE_PX + 5.0 + 12.0,
+        entries.len() as f64 * KEY_ROW_PX + 6.0,
+    );
+    let inner = frame.grown(-5.0);
+    let (left, right) = (inner.x, inner.x + inner.w - w);
+    let (top, bottom) = (inner.y, inner.y + inner.h - h);
+    Ok(match corner {
+        LegendPosition::UpperLeft => Rect::new(left, top, w, h),
+        LegendPosition::LowerLeft => Rect::new(left, bottom, w, h),
+        LegendPosition::LowerRight => Rect::new(right, bottom, w, h),
+        _ => Rect::new(right, top, w, h),
+    })
+}
+
+/// Lays the chart out: labels where no line passes, the rest into the key row; the key row
+/// pushes the plot down (the figure grows by its height), so this repeats until no further
+/// label has to move to the key row (each round moves at least one, so it ends).
+fn place(
+    chart: &LineChart,
+    ranges: ((f64, f64), (f64, f64)),
+    size: (u32, u32),
+    title_h: f64,
+) -> Result<Placed, PlotError> {
+    let legend = legend_entries(chart, &vec![0; chart.series.len()]);
+    let corner_wanted = matches!(
+        chart.legend,
+        LegendPosition::UpperLeft
+            | LegendPosition::UpperRight
+            | LegendPosition::LowerLeft
+            | LegendPosition::LowerRight
+    );
+    let mut legend_in_key = !legend.is_empty() && chart.legend == LegendPosition::Auto;
+    let mut in_key: Vec<bool> = Vec::new();
+    let key_right = f64::from(size.0) - f64::from(MARGIN);
+    loop {
+        // Frame and labels of this round.
+        let mut key: Vec<Entry> = Vec::new();
+        let pre_lay = layout(
+            chart,
+            ranges.0,
+            ranges.1,
+            (size.0 as i32, size.1 as i32 - title_h as i32),
+        )?;
+        let pre_frame = frame_of(chart, &pre_lay, title_h, size);
+        let labels0 = labels(chart, &pre_frame);
+        in_key.resize(labels0.len(), false);
+        if legend_in_key {
+            key.extend(legend.iter().cloned());
+        }
+        key.extend(
+            labels0
+                .iter()
+                .zip(&in_key)
+                .filter(|(_, k)| **k)
+                .map(|(l, _)| Entry {
+                    text: l.text.clone(),
+                    sample: l.sample.clone(),
+                }),
+        );
+        let (key_at, rows) = key_layout(&key, f64::from(MARGIN), key_right)?;
+        let key_h = if rows == 0 {
+            0.0
+        } else {
+            rows as f64 * KEY_ROW_PX + 4.0
+        };
+        // The key row adds to the figure's height: the plot keeps its size, so the labels
+        // that fitted keep fitting.
+        let top = title_h + key_h;
+        let total = (size.0, size.1 + key_h as u32);
+        let avail = (size.0 as i32, size.1 as i32 - title_h as i32);
+        let lay = layout(chart, ranges.0, ranges.1, avail)?;
+        let frame = frame_of(chart, &lay, top, total);
+        let labels = labels(chart, &frame);
+        let runs = series_runs(chart, &frame);
+        let ink = ink_of(chart, &frame, &runs);
+        let mut placer = Placer {
+            ink: &ink,
+            taken: Vec::new(),
+        };
+        let mut corner = None;
+        let mut moved = false;
+        if corner_wanted && !legend.is_empty() && !legend_in_key {
+            let r = corner_box(chart.legend, &legend, &frame.px)?;
+            match placer.place(&[r]) {
+                Some(r) => corner = Some(r),
+                None => {
+                    legend_in_key = true;
+                    moved = true;
+                }
+            }
+        }
+        let mut boxes = Vec::with_capacity(labels.len());
+        for (i, l) in labels.iter().enumerate() {
+            if in_key[i] {
+                boxes.push(None);
+                continue;
+            }
+            let size = label_box(&l.text)?;
+            let b = placer.place(&candidates(l.anchor, size, &frame.px));
+            if b.is_none() {
+                in_key[i] = true;
+                moved = true;
+            }
+            boxes.push(b);
+        }
+        if !moved {
+            return Ok(Placed {
+                lay,
+                top,
+                height: total.1,
+                frame,
+                runs,
+                boxes,
+                key,
+                key_at,
+                corner,
+            });
+        }
+    }
+}
+
+/// The SVG elements drawn over plotters' frame: areas, bands, faint series, limit lines,
+/// dimensions, series, markers, labels and the key.
+fn draw(chart: &LineChart, p: &Placed) -> Result<String, PlotError> {
+    let frame = &p.frame;
+    let mut out = String::new();
+    // Areas under everything, clamped to the frame.
+    for a in &chart.areas {
+        let clamp = |v: f64, (lo, hi): (f64, f64)| v.clamp(lo.min(hi), lo.max(hi));
+        let points: Vec<(f64, f64)> = a
+            .points
+            .iter()
+            .filter(|q| q.0.is_finite() && q.1.is_finite())
+            .map(|q| frame.to_px((clamp(q.0, frame.x), clamp(q.1, frame.y))))
+            .collect();
+        if points.len() >= 3 {
+            stroke::polygon(&mut out, &points, &hex(a.colour), AREA_OPACITY);
+        }
+    }
+    let r = frame.px;
+    for b in &chart.y_bands {
+        let clamp = |v: f64| v.clamp(frame.y.0.min(frame.y.1), frame.y.0.max(frame.y.1));
+        let (ya, yb) = (
+            frame.to_px((0.0, clamp(b.from))).1,
+            frame.to_px((0.0, clamp(b.to))).1,
+        );
+        let colour = b.colour.map_or(LIMIT_RED.to_string(), hex);
+        stroke::polygon(
+            &mut out,
+            &[(r.x, ya), (r.x + r.w, ya), (r.x + r.w, yb), (r.x, yb)],
+            &colour,
+            BAND_OPACITY,
+        );
+        for v in [b.from, b.to].into_iter().filter(|v| frame.contains_y(*v)) {
+            let y = frame.to_px((0.0, v)).1;
+            let edge = Stroke {
+                colour: colour.clone(),
+                width: 0.8,
+                opacity: 0.7,
+                dash: None,
+                class: "band",
+            };
+            stroke::polyline(&mut out, &[(r.x, y), (r.x + r.w, y)], &edge);
+        }
+    }
+    // Coinciding solid series get dash patterns.
+    let curves: Vec<Option<Vec<Vec<(f64, f64)>>>> = chart
+        .series
+        .iter()
+        .zip(&p.runs)
+        .map(|(s, runs)| {
+            (s.style == LineStyle::Solid && !s.name.is_empty() && !runs.is_empty())
+                .then(|| runs.clone())
+        })
+        .collect();
+    let levels = coincide::levels(&curves);
+    // Faint series first, behind the limit lines and every other series.
+    let order = chart
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.style == LineStyle::Faint)
+        .chain(
+            chart
+                .series
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| s.style != LineStyle::Faint),
+        );
+    let mut limits_drawn = false;
+    for (i, s) in order {
+        if s.style != LineStyle::Faint && !limits_drawn {
+            draw_limits(&mut out, chart, frame);
+            limits_drawn = true;
+        }
+        let st = Stroke::series(s.style, s.colour, levels[i]);
+        for run in &p.runs[i] {
+            if run.len() == 1 {
+                stroke::circle(&mut out, run[0], 2.0, &st.colour, &st.colour, "series");
+            } else {
+                stroke::polyline(&mut out, run, &st);
+            }
+        }
+    }
+    if !limits_drawn {
+        draw_limits(&mut out, chart, frame);
+    }
+    for a in &chart.annotations {
+        let (fill, colour) = marker_colours(a.failing);
+        let c = frame.to_px(a.at);
+        // A point outside the frame gets no marker.
+        if Rect::new(c.0, c.1, 0.0, 0.0).within(&r.grown(1.0)) {
+            stroke::circle(&mut out, c, MARKER_R, fill, colour, "marker");
+        }
+    }
+    let labels = labels(chart, frame);
+    for (l, b) in labels.iter().zip(&p.boxes) {
+        if let Some(b) = b {
+            write_label(&mut out, *b, &l.text, &l.colour);
+        }
+    }
+    // The key, with the strokes the series were drawn with.
+    let legend = legend_entries(chart, &levels);
+    let key: Vec<Entry> = p
+        .key
+        .iter()
+        .map(|e| {
+            legend
+                .iter()
+                .find(|l| l.text == e.text && matches!(e.sample, Sample::Line(_)))
+                .cloned()
+                .unwrap_or_else(|| e.clone())
+        })
+        .collect();
+    let rows_h = if key.is_empty() {
+        0.0
+    } else {
+        p.key_at.iter().map(|a| a.1).fold(0.0, f64::max) + KEY_ROW_PX + 4.0
+    };
+    write_key(&mut out, &key, &p.key_at, p.top - rows_h + 2.0);
+    if let Some(b) = p.corner {
+        stroke::backdrop(&mut out, b, 0.85, true);
+        for (k, e) in legend.iter().enumerate() {
+            let y = b.y + 3.0 + k as f64 * KEY_ROW_PX;
+            let (_, th) = line_box(&e.text, LABEL_PX)?;
+            let mid = y + 0.5 * KEY_ROW_PX;
+            write_sample(&mut out, &e.sample, (b.x + 6.0, mid));
+            super::text::write_text(
+                &mut out,
+                (b.x + 6.0 + super::labels::SAMPLE_PX + 5.0, mid - 0.5 * th),
+                &e.text,
+                LABEL_PX,
+                "#000000",
+                "key-text",
+            );
+        }
+    }
+    Ok(out)
+}
+
+/// The limit and event lines that fall inside the frame.
+fn draw_limits(out: &mut String, chart: &LineChart, frame: &Frame) {
+    let r = frame.px;
+    for (horizontal, limits) in [(true, &chart.y_limits), (false, &chart.x_limits)] {
+        for l in limits {
+            let visible = if horizontal {
+                frame.contains_y(l.value)
+            } else {
+                frame.contains_x(l.value)
+            };
+            if !visible {
+                continue;
+            }
+            let p = frame.to_px((l.value, l.value));
+            let line = if horizontal {
+                [(r.x, p.1), (r.x + r.w, p.1)]
+            } else {
+                [(p.0, r.y), (p.0, r.y + r.h)]
+            };
+            let st = match l.kind {
+                LimitKind::Limit => Stroke::limit(),
+                LimitKind::Event => Stroke::event(),
+            };
+            stroke::polyline(out, &line, &st);
+        }
+    }
+    for d in &chart.dimensions {
+        for seg in dimension_segments(frame, d) {
+            stroke::polyline(out, &seg, &Stroke::dimension());
+        }
     }
 }

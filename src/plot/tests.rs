@@ -1,4 +1,5 @@
 use super::*;
+use super::{ink, stroke, text};
 
 fn sine(n: usize) -> Vec<(f64, f64)> {
     (0..n)
@@ -139,11 +140,12 @@ fn limit_lines_and_fixed_ranges() {
     assert_well_formed(&svg);
     // Limits widen the automatic range, so all are drawn.
     assert!(svg.contains("limit 12 m") && svg.contains("step") && svg.contains("far right"));
-    assert_eq!(
-        count(&svg, "stroke-dasharray=\"5 4\""),
-        3,
-        "three limit lines"
-    );
+    assert_eq!(polylines(&svg, "limit").len(), 3, "three limit lines");
+    let written: Vec<String> = text_boxes(&svg).into_iter().map(|t| t.0).collect();
+    for label in ["limit 12 m", "step", "far right"] {
+        assert!(written.iter().any(|t| t == label), "{label}: {written:?}");
+    }
+    assert!(overlaps(&svg).is_empty(), "{:?}", overlaps(&svg));
     assert!(!svg.contains("0.996"), "a dash mark was left");
     // A fixed range leaves out limits beyond it and clips the curves to the frame.
     c.x_range = Some((150.0, 100.0));
@@ -292,42 +294,6 @@ fn decimate_keeps_gaps() {
     assert_eq!(d.iter().filter(|p| p.1.is_nan()).count(), 1);
 }
 
-/// x of the legend box (the only rect drawn at opacity 0.85).
-fn legend_x(svg: &str) -> f64 {
-    let line = svg
-        .lines()
-        .find(|l| l.starts_with("<rect") && l.contains("opacity=\"0.85\""))
-        .expect("a legend box");
-    line.split("x=\"")
-        .nth(1)
-        .and_then(|s| s.split('"').next())
-        .and_then(|s| s.parse().ok())
-        .expect("x")
-}
-
-#[test]
-fn auto_legend_avoids_the_curves() {
-    // Rising to the upper right: the legend goes to the upper left.
-    let rising: Vec<_> = (0..=100)
-        .map(|i| (f64::from(i), f64::from(i * i)))
-        .collect();
-    let c = LineChart::new("rising", "t [s]", "y [m]").with_series(Series::new("y", rising));
-    assert!(legend_x(&c.to_svg(600, 400).expect("renders")) < 300.0);
-    // Falling from the upper left: upper right is free.
-    let falling: Vec<_> = (0..=100)
-        .map(|i| (f64::from(i), f64::from((100 - i) * (100 - i))))
-        .collect();
-    let c = LineChart::new("falling", "t [s]", "y [m]").with_series(Series::new("y", falling));
-    assert!(legend_x(&c.to_svg(600, 400).expect("renders")) > 300.0);
-    // A fixed corner is obeyed; Hidden draws none.
-    let mut c = c;
-    c.legend = LegendPosition::LowerLeft;
-    assert!(legend_x(&c.to_svg(600, 400).expect("renders")) < 300.0);
-    c.legend = LegendPosition::Hidden;
-    let svg = c.to_svg(600, 400).expect("renders");
-    assert!(!svg.contains("opacity=\"0.85\""));
-}
-
 #[test]
 fn extreme_values_neither_panic_nor_hang() {
     for v in [f64::MAX, -f64::MAX, 1e300, 1e-300, 5e-324] {
@@ -397,4 +363,318 @@ fn y_categories_name_their_rows_left_of_the_frame_in_order() {
     for tick in ["1.5", "2.0", "2.5", "3.0", "3.5"] {
         assert!(text_at(&svg, tick).is_none(), "numeric y tick {tick}");
     }
+}
+
+/// The value of attribute `name` in the tag text `tag`.
+fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
+    let start = tag.find(&format!(" {name}=\""))? + name.len() + 3;
+    tag[start..].split('"').next()
+}
+
+/// The polylines of `class` (`series`, `faint`, `limit`, `event`, `dim`, `key`), as pixel
+/// points, with their tags.
+fn polylines<'a>(svg: &'a str, class: &str) -> Vec<(&'a str, Vec<(f64, f64)>)> {
+    svg.lines()
+        .filter(|l| l.starts_with("<polyline") && attr(l, "class") == Some(class))
+        .map(|l| {
+            let pts = attr(l, "points")
+                .unwrap_or("")
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').expect("x,y");
+                    (x.parse().expect("x"), y.parse().expect("y"))
+                })
+                .collect();
+            (l, pts)
+        })
+        .collect()
+}
+
+/// The texts this module writes (labels, key entries, the title) with their boxes [px],
+/// measured with the embedded font as a browser lays out DejaVu Sans: (text, class, box).
+fn text_boxes(svg: &str) -> Vec<(String, String, ink::Rect)> {
+    svg.lines()
+        .filter(|l| l.starts_with("<text") && attr(l, "class").is_some())
+        .map(|l| {
+            let body = l.split_once('>').unwrap().1.trim_end_matches("</text>");
+            let body = body
+                .replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&quot;", "\"")
+                .replace("&amp;", "&");
+            let num = |n: &str| attr(l, n).unwrap().parse::<f64>().unwrap();
+            let (x, y, px) = (num("x"), num("y"), num("font-size"));
+            let (w, h) = text::line_box(&body, px).unwrap();
+            let x = if attr(l, "text-anchor") == Some("middle") {
+                x - 0.5 * w
+            } else {
+                x
+            };
+            let class = attr(l, "class").unwrap().to_string();
+            (body, class, ink::Rect::new(x, y - 0.93 * px, w, h))
+        })
+        .collect()
+}
+
+/// Whether the segment a-b crosses or touches the box.
+fn segment_hits(a: (f64, f64), b: (f64, f64), r: &ink::Rect) -> bool {
+    let n = 64;
+    (0..=n).any(|k| {
+        let t = f64::from(k) / f64::from(n);
+        let p = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+        p.0 >= r.x && p.0 <= r.x + r.w && p.1 >= r.y && p.1 <= r.y + r.h
+    })
+}
+
+/// Every text box that a drawn line (series, faint, limit, event or dimension line) crosses.
+fn overlaps(svg: &str) -> Vec<String> {
+    let mut lines = Vec::new();
+    for class in ["series", "faint", "limit", "band", "event", "dim"] {
+        lines.extend(polylines(svg, class).into_iter().map(|(_, p)| p));
+    }
+    let mut out = Vec::new();
+    for (text, class, r) in text_boxes(svg) {
+        for pts in &lines {
+            if pts.windows(2).any(|w| segment_hits(w[0], w[1], &r)) {
+                out.push(format!("{class} `{text}` at {r:?}"));
+                break;
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn series_paths_carry_fractional_coordinates_so_slow_signals_do_not_step() {
+    // A 2 unit rise over 600 samples on a 0-100 axis: about 4 px of a 230 px plot. Rounded to
+    // whole pixels it would take at most 6 distinct heights.
+    let ramp: Vec<_> = (0..600)
+        .map(|i| (f64::from(i), f64::from(i) / 300.0))
+        .collect();
+    let mut c = LineChart::new("slow", "t [s]", "y [m]").with_series(Series::new("ramp", ramp));
+    c.y_range = Some((0.0, 100.0));
+    let svg = c.to_svg(700, 300).expect("renders");
+    assert_well_formed(&svg);
+    let (_, pts) = polylines(&svg, "series").remove(0);
+    let mut ys: Vec<i64> = pts.iter().map(|p| (p.1 * 10.0).round() as i64).collect();
+    ys.dedup();
+    assert!(ys.len() > 30, "{} distinct heights", ys.len());
+    assert!(
+        pts.iter().any(|p| p.1.fract().abs() > 0.05),
+        "whole pixels only"
+    );
+    // Consecutive points never jump by a whole pixel on this slow rise.
+    assert!(pts.windows(2).all(|w| (w[1].1 - w[0].1).abs() < 0.5));
+}
+
+#[test]
+fn the_legend_is_a_key_row_above_the_data_and_a_corner_only_when_it_is_free() {
+    // Noise that fills the whole frame: no inside corner is free.
+    let noise: Vec<_> = (0..400)
+        .map(|i| (f64::from(i), if i % 2 == 0 { 1.0 } else { -1.0 }))
+        .collect();
+    let mut c = LineChart::new("noise", "t [s]", "y [m]")
+        .with_series(Series::new("noise", noise))
+        .with_series(Series::new("zero", vec![(0.0, 0.0), (399.0, 0.0)]).with_colour(1));
+    for legend in [
+        LegendPosition::Auto,
+        LegendPosition::UpperRight,
+        LegendPosition::LowerLeft,
+    ] {
+        c.legend = legend;
+        let svg = c.to_svg(600, 400).expect("renders");
+        assert_well_formed(&svg);
+        let top = polylines(&svg, "series")
+            .iter()
+            .flat_map(|(_, p)| p.iter().map(|q| q.1))
+            .fold(f64::MAX, f64::min);
+        let keys: Vec<_> = text_boxes(&svg)
+            .into_iter()
+            .filter(|t| t.1 == "key-text")
+            .collect();
+        assert_eq!(keys.len(), 2, "{legend:?}");
+        for (text, _, r) in &keys {
+            assert!(
+                r.y + r.h < top,
+                "{legend:?}: `{text}` at {r:?}, data from y = {top}"
+            );
+        }
+        assert!(overlaps(&svg).is_empty(), "{:?}", overlaps(&svg));
+    }
+    // Rising to the upper right: the upper left corner is free, and a box goes there.
+    let rising: Vec<_> = (0..=100)
+        .map(|i| (f64::from(i), f64::from(i * i)))
+        .collect();
+    let mut c = LineChart::new("rising", "t [s]", "y [m]").with_series(Series::new("y", rising));
+    c.legend = LegendPosition::UpperLeft;
+    let svg = c.to_svg(600, 400).expect("renders");
+    let boxed = svg
+        .lines()
+        .find(|l| {
+            l.starts_with("<rect") && l.contains("class=\"backdrop\"") && l.contains("stroke=")
+        })
+        .expect("a legend box");
+    let x: f64 = attr(boxed, "x").unwrap().parse().unwrap();
+    assert!(x < 300.0, "{boxed}");
+    assert!(overlaps(&svg).is_empty(), "{:?}", overlaps(&svg));
+    // Hidden draws none.
+    c.legend = LegendPosition::Hidden;
+    let svg = c.to_svg(600, 400).expect("renders");
+    assert!(!svg.contains("key-text") && !svg.contains("stroke=\"#A0A0A0\""));
+}
+
+#[test]
+fn coinciding_series_get_different_dash_patterns() {
+    let depth: Vec<_> = (0..300)
+        .map(|i| (f64::from(i), 150.0 + 20.0 * (f64::from(i) * 0.02).sin()))
+        .collect();
+    // A mirror run 0.2 m off (well under a pixel) and a third run 30 m away.
+    let mirror: Vec<_> = depth.iter().map(|&(t, z)| (t, z + 0.2)).collect();
+    let apart: Vec<_> = depth.iter().map(|&(t, z)| (t, z + 30.0)).collect();
+    let c = LineChart::new("depth", "t [s]", "z0 [m]")
+        .with_series(Series::new("port", depth.clone()))
+        .with_series(Series::new("starboard", mirror.clone()).with_colour(1))
+        .with_series(Series::new("other", apart).with_colour(2))
+        .with_series(Series::new("third on top", depth).with_colour(3));
+    let svg = c.to_svg(700, 300).expect("renders");
+    let dash = |colour: usize| -> Vec<Option<String>> {
+        let c = format!("stroke=\"{}\"", stroke::hex(colour));
+        svg.lines()
+            .filter(|l| l.starts_with("<polyline") && l.contains(&c))
+            .map(|l| attr(l, "stroke-dasharray").map(str::to_string))
+            .collect()
+    };
+    // Each: the curve and its key sample, with the same pattern.
+    assert_eq!(dash(0), vec![None, None]);
+    assert_eq!(dash(2), vec![None, None]);
+    let second = dash(1);
+    assert!(second[0].is_some() && second[0] == second[1], "{second:?}");
+    let third = dash(3);
+    assert!(third[0].is_some() && third[0] == third[1], "{third:?}");
+    assert_ne!(
+        second[0], third[0],
+        "three coinciding curves need three patterns"
+    );
+    // Apart, nothing is dashed.
+    let c = LineChart::new("depth", "t [s]", "z0 [m]")
+        .with_series(Series::new("a", vec![(0.0, 0.0), (1.0, 1.0)]))
+        .with_series(Series::new("b", vec![(0.0, 1.0), (1.0, 0.0)]).with_colour(1));
+    let svg = c.to_svg(700, 300).expect("renders");
+    assert!(!svg.contains("stroke-dasharray"));
+}
+
+#[test]
+fn faint_baseline_is_drawn_first_and_named_once() {
+    let now: Vec<_> = (0..100).map(|i| (f64::from(i), f64::from(i))).collect();
+    let base: Vec<_> = (0..100)
+        .map(|i| (f64::from(i), 1.1 * f64::from(i)))
+        .collect();
+    let base2: Vec<_> = (0..100)
+        .map(|i| (f64::from(i), 0.5 * f64::from(i)))
+        .collect();
+    let mut c = LineChart::new("now and baseline", "t [s]", "y [m]")
+        .with_series(Series::new("now", now))
+        .with_series(Series::new("baseline", base).with_style(LineStyle::Faint))
+        .with_series(
+            Series::new("baseline", base2)
+                .with_style(LineStyle::Faint)
+                .with_colour(1),
+        );
+    c.y_limits.push(LimitLine::new(50.0, "limit 50 m"));
+    let svg = c.to_svg(600, 300).expect("renders");
+    assert_well_formed(&svg);
+    let pos = |needle: &str| svg.find(needle).unwrap_or_else(|| panic!("no {needle}"));
+    let faint = pos("class=\"faint\"");
+    assert!(
+        faint < pos("class=\"series\""),
+        "faint drawn after a series"
+    );
+    assert!(
+        faint < pos("class=\"limit\""),
+        "faint drawn after a limit line"
+    );
+    let faint_line = svg.lines().find(|l| l.contains("class=\"faint\"")).unwrap();
+    assert_eq!(attr(faint_line, "opacity"), Some("0.3"));
+    assert_eq!(polylines(&svg, "faint").len(), 2);
+    let keys: Vec<String> = text_boxes(&svg)
+        .into_iter()
+        .filter(|t| t.1 == "key-text")
+        .map(|t| t.0)
+        .collect();
+    assert_eq!(keys, vec!["now".to_string(), "baseline".to_string()]);
+}
+
+#[test]
+fn labels_annotations_and_dimensions_stay_off_every_drawn_line() {
+    // A busy chart: two sines, limit lines crossing them, events, a band, marked peaks and a
+    // dimension line.
+    let a = sine(600);
+    let b: Vec<_> = a.iter().map(|&(t, y)| (t, 0.6 * y + 3.0)).collect();
+    let mut c = LineChart::new("busy", "t [s]", "y [m]")
+        .with_series(Series::new("a", a.clone()))
+        .with_series(Series::new("b", b).with_colour(1));
+    c.y_limits.push(LimitLine::new(8.0, "REQ-1 <= 8 m"));
+    c.y_limits.push(LimitLine::new(0.0, "REQ-2 zero crossing"));
+    c.x_limits.push(LimitLine::event(31.4, "jam 31.4 s"));
+    c.x_limits.push(LimitLine::event(120.0, "counter 120 s"));
+    c.y_bands.push(Band {
+        from: -4.0,
+        to: 4.0,
+        label: "REQ-3 +-4 m from 0 m".into(),
+        colour: Some(2),
+    });
+    for p in [a[31], a[94], a[157], a[220]] {
+        c.annotations.push(Annotation {
+            at: p,
+            text: format!("peak {:.1} m", p.1),
+            failing: p.1 > 9.0,
+        });
+    }
+    c.dimensions.push(Dimension {
+        from: (31.4, -10.0),
+        to: (157.0, -10.0),
+        label: "period 125.6 s".into(),
+    });
+    let svg = c.to_svg(700, 300).expect("renders");
+    assert_well_formed(&svg);
+    for needle in [
+        "REQ-1",
+        "REQ-2",
+        "jam 31.4 s",
+        "counter 120 s",
+        "REQ-3",
+        "period 125.6 s",
+    ] {
+        assert!(svg.contains(needle), "{needle} missing");
+    }
+    assert_eq!(count(&svg, "class=\"marker\""), 4);
+    assert!(
+        svg.contains(&format!("fill=\"{}\"", stroke::LIMIT_RED)),
+        "a failing peak in red"
+    );
+    let hits = overlaps(&svg);
+    assert!(hits.is_empty(), "{hits:#?}");
+}
+
+#[test]
+fn a_label_with_no_free_spot_goes_to_the_key_row() {
+    // A dense up-and-down signal covers the whole frame: the limit label cannot sit inside.
+    let dense: Vec<_> = (0..600)
+        .map(|i| (f64::from(i), if i % 2 == 0 { 10.0 } else { -10.0 }))
+        .collect();
+    let mut c = LineChart::new("dense", "t [s]", "y [m]").with_series(Series::new("d", dense));
+    c.y_limits.push(LimitLine::new(5.0, "REQ-9 <= 5 m"));
+    let svg = c.to_svg(600, 300).expect("renders");
+    let texts = text_boxes(&svg);
+    let (_, class, _) = texts
+        .iter()
+        .find(|t| t.0 == "REQ-9 <= 5 m")
+        .expect("the label is written");
+    assert_eq!(class, "key-text");
+    assert_eq!(
+        polylines(&svg, "key").len(),
+        2,
+        "a series sample and a limit sample"
+    );
+    assert!(overlaps(&svg).is_empty());
 }
