@@ -8,14 +8,15 @@ use serde::Serialize;
 
 use super::record::CaseRecord;
 use crate::physics::sample::Sample;
-use crate::plot::{LineChart, decimate};
+use crate::plot::{LineChart, LineStyle, Series, decimate, svg_height};
 
 /// Points per plotted series: a few per pixel column of a figure.
 pub const MAX_POINTS: usize = 600;
-/// Figure width [px] (the print column is about 700 px; figures scale down to it).
-pub const WIDTH: u32 = 760;
-/// Height of a time-series figure [px].
-pub const TIME_H: u32 = 290;
+/// Figure width [px]: the A4 print column (186 mm at 96 px per inch is 703 px), so that print
+/// shows the figure at its own scale; on screen the CSS stretches it to the column.
+pub const WIDTH: u32 = 700;
+/// Height of a time-series figure [px] (its key row included).
+pub const TIME_H: u32 = 300;
 /// Height of a track figure [px].
 pub const TRACK_H: u32 = 620;
 /// Height of a sweep figure [px].
@@ -30,11 +31,12 @@ pub struct Figure {
     pub height: u32,
 }
 
-/// Renders `chart` at [`WIDTH`] x `height`.
+/// Renders `chart` at [`WIDTH`] x `height` (and its key row).
 pub fn render(chart: &LineChart, height: u32, caption: String) -> Result<Figure, String> {
     let svg = chart
         .to_svg(WIDTH, height)
         .map_err(|e| format!("figure `{}`: {e}", chart.title))?;
+    let height = svg_height(&svg).unwrap_or(height);
     Ok(Figure {
         title: chart.title.clone(),
         caption,
@@ -55,6 +57,27 @@ pub struct Shown<'a> {
     pub label: String,
     /// Palette index.
     pub colour: usize,
+    /// The same case's trace in the baseline run (`--baseline`), drawn faintly behind.
+    pub baseline: Option<Vec<Sample>>,
+}
+
+/// Legend text of a baseline curve.
+pub const BASELINE: &str = "baseline";
+
+impl Shown<'_> {
+    /// The faint baseline curve of `f` against time, in the case's colour, when there is a
+    /// baseline trace.
+    pub fn faint(&self, f: impl Fn(&Sample) -> f64) -> Option<Series> {
+        let b = self.baseline.as_ref().filter(|b| !b.is_empty())?;
+        Some(faint_series(pts(b, f), self.colour))
+    }
+}
+
+/// A faint baseline series of `points`.
+pub fn faint_series(points: Vec<(f64, f64)>, colour: usize) -> Series {
+    Series::new(BASELINE, points)
+        .with_style(LineStyle::Faint)
+        .with_colour(colour)
 }
 
 /// `f` over the trace, decimated.

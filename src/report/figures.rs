@@ -14,9 +14,13 @@
 //! Each kind declares its family ([`crate::manoeuvre::Kind::figure_family`]); a case whose kind
 //! is not registered gets a note instead of figures.
 //!
-//! Depth plots show the case's surface and depth limits; a requirement on a plotted quantity
-//! (depth change, pitch, heel, overshoot) is drawn as a limit line. Angles are shown in degrees
-//! (the traces are read in SI units).
+//! Depth plots show the case's surface and depth limits; a requirement on a depth change from
+//! the start is one band per start depth, one on another plotted quantity (depth, pitch, heel,
+//! overshoot) a limit line. Depth after a failure also marks the failure, the counter action and
+//! the later scripted actions in time, and labels each case's deepest point. Angles are shown in
+//! degrees (the traces are read in SI units). With a baseline trace ([`Shown::baseline`]) every
+//! trace figure draws the baseline case's curve faintly behind (the ballast totals excepted:
+//! their channels are named per trace).
 
 use super::record::{CaseRecord, VerdictView, num};
 use super::track::{Hull, track_figure};
@@ -29,9 +33,12 @@ use crate::plot::{LimitLine, LineChart, LineStyle, Series};
 pub use super::figure::{
     Figure, MAX_POINTS, SWEEP_H, Shown, TIME_H, TRACK_H, WIDTH, diamonds, pts, render, span,
 };
+use marks::{deepest_points, depth_bands, event_lines};
+
+mod marks;
 
 /// Most limit lines drawn on one figure.
-const MAX_LIMIT_LINES: usize = 6;
+const MAX_LIMIT_LINES: usize = 4;
 
 /// The manoeuvre family that decides the figures: the figure family each kind declares.
 pub use crate::manoeuvre::FigureFamily as Family;
@@ -67,7 +74,7 @@ pub fn trace_figures(shown: &[Shown<'_>], hull: Hull) -> (Vec<Figure>, Vec<Strin
     match family {
         Family::Turning => {
             add(track_figure(shown, hull, true));
-            add(depth_figure(shown));
+            add(depth_figure(shown, false));
             add(roll_figure(shown));
         }
         Family::ZigzagHorizontal => {
@@ -80,7 +87,7 @@ pub fn trace_figures(shown: &[Shown<'_>], hull: Hull) -> (Vec<Figure>, Vec<Strin
             for s in shown {
                 add(zigzag_figure(s, true));
             }
-            add(depth_figure(shown));
+            add(depth_figure(shown, false));
         }
         Family::Horizontal => {
             add(track_figure(shown, hull, false));
@@ -111,7 +118,7 @@ pub fn trace_figures(shown: &[Shown<'_>], hull: Hull) -> (Vec<Figure>, Vec<Strin
             ));
         }
         Family::Failure | Family::Vertical => {
-            add(depth_figure(shown));
+            add(depth_figure(shown, family == Family::Failure));
             add(time_figure(
                 shown,
                 "pitch",
@@ -245,6 +252,7 @@ fn time_figure(
 ) -> Result<Figure, String> {
     let mut chart = LineChart::new(title(shown, what), "t [s]", y_label);
     for s in shown {
+        chart.series.extend(s.faint(&f));
         chart = chart
             .with_series(Series::new(s.label.clone(), pts(&s.samples, &f)).with_colour(s.colour));
     }
@@ -271,49 +279,55 @@ fn capital(s: &str) -> String {
         .unwrap_or_default()
 }
 
-/// Depth z0 (down) with the surface and depth limits of the cases and the depth requirements.
-fn depth_figure(shown: &[Shown<'_>]) -> Result<Figure, String> {
+/// Depth z0 (down) with the surface and depth limits of the cases and the depth requirements:
+/// a depth change from the start as one band per start depth, an absolute depth as a line.
+/// `failure`: the events of the casualty marked in time and each case's deepest point labelled.
+fn depth_figure(shown: &[Shown<'_>], failure: bool) -> Result<Figure, String> {
     let mut chart = LineChart::new(title(shown, "depth"), "t [s]", "z0 [m]");
     chart.invert_y = true;
     for s in shown {
+        chart.series.extend(s.faint(|x| x.z0));
         chart = chart.with_series(
             Series::new(s.label.clone(), pts(&s.samples, |x| x.z0)).with_colour(s.colour),
         );
     }
-    let starts: Vec<f64> = shown.iter().map(|s| s.samples[0].z0).collect();
-    let many = starts.iter().any(|z| (z - starts[0]).abs() > 1e-6);
-    let from = |s: &Shown<'_>| {
-        if many {
-            format!(" (from {} m)", num(s.samples[0].z0))
-        } else {
-            String::new()
-        }
-    };
-    let mut lines = limit_lines(shown, &["max_depth_change_m"], |s, lim| {
-        let z = s.samples[0].z0;
-        vec![(z + lim, from(s)), (z - lim, from(s))]
+    chart.y_bands = depth_bands(shown);
+    let mut lines = limit_lines(shown, &["max_depth_m", "min_depth_m"], |_, lim| {
+        vec![(lim, String::new())]
     });
-    lines.extend(limit_lines(shown, &["max_depth_excursion_m"], |s, lim| {
-        vec![(s.samples[0].z0 + lim, from(s))]
-    }));
-    lines.extend(limit_lines(
-        shown,
-        &["max_depth_m", "min_depth_m"],
-        |_, lim| vec![(lim, String::new())],
-    ));
     for (key, what) in [
         ("surface_limit_m", "surface limit"),
         ("depth_limit_m", "depth limit"),
     ] {
-        if let Some(z) = shown.iter().find_map(|s| s.case.param(key)) {
+        if let Some(z) = shown.iter().find_map(|s| s.case.param(key))
+            && lines.len() < MAX_LIMIT_LINES
+        {
             lines.push(LimitLine::new(z, format!("{what} {} m", num(z))));
         }
     }
     let mut text = format!("{} Depth grows downwards.", caption(shown, "depth"));
+    if !chart.y_bands.is_empty() {
+        text.push_str(" Shaded: the allowed depth change from each start depth.");
+    }
     if !lines.is_empty() {
         text.push_str(
             " Red dashed: the run's surface and depth limits and the depth requirements.",
         );
+    }
+    if failure {
+        chart.x_limits = event_lines(shown);
+        chart.annotations = deepest_points(shown);
+        if !chart.x_limits.is_empty() {
+            text.push_str(" Grey dotted: the failure and the actions after it.");
+        }
+        if !chart.annotations.is_empty() {
+            text.push_str(
+                " Circles: each case's deepest point (red when a depth requirement failed).",
+            );
+        }
+    }
+    if shown.iter().any(|s| s.baseline.is_some()) {
+        text.push_str(" Faint: the baseline run.");
     }
     chart.y_limits = lines;
     render(&chart, TIME_H, text)
@@ -344,12 +358,16 @@ fn planes_figure(shown: &[Shown<'_>]) -> Result<Figure, String> {
                 format!("{p} {}", s.label)
             }
         };
+        chart.series.extend(s.faint(|x| x.ds.to_degrees()));
         chart = chart.with_series(
             Series::new(name("delta_s"), pts(&s.samples, |x| x.ds.to_degrees()))
                 .with_colour(s.colour),
         );
         if bow {
             let colour = if single { 1 } else { s.colour };
+            if let Some(f) = s.faint(|x| x.delta_b.to_degrees()) {
+                chart.series.push(f.with_colour(colour));
+            }
             chart = chart.with_series(
                 Series::new(name("delta_b"), pts(&s.samples, |x| x.delta_b.to_degrees()))
                     .with_colour(colour)
@@ -379,6 +397,9 @@ fn stern_planes_figure(s: &Shown<'_>) -> Result<Figure, String> {
         "deflection [deg]",
     );
     for k in 0..4 {
+        if let Some(f) = s.faint(|x| x.delta[k].to_degrees()) {
+            chart.series.push(f.with_colour(k));
+        }
         chart = chart.with_series(
             Series::new(
                 format!("delta{}", k + 1),
@@ -396,7 +417,11 @@ fn stern_planes_figure(s: &Shown<'_>) -> Result<Figure, String> {
 
 /// Heading change (solid) and rudder (dashed) for horizontal manoeuvres.
 fn heading_figure(shown: &[Shown<'_>]) -> Result<Figure, String> {
-    let mut chart = LineChart::new(title(shown, "heading and rudder"), "t [s]", "[deg]");
+    let mut chart = LineChart::new(
+        title(shown, "heading and rudder"),
+        "t [s]",
+        "heading change / rudder [deg]",
+    );
     let single = shown.len() == 1;
     for s in shown {
         let psi0 = s.samples[0].psi;
@@ -407,6 +432,14 @@ fn heading_figure(shown: &[Shown<'_>]) -> Result<Figure, String> {
                 format!("{p} {}", s.label)
             }
         };
+        chart
+            .series
+            .extend(s.faint(|x| (x.psi - psi0).to_degrees()));
+        if let Some(f) = s.faint(|x| x.dr.to_degrees()) {
+            chart
+                .series
+                .push(f.with_colour(if single { 1 } else { s.colour }));
+        }
         chart = chart.with_series(
             Series::new(
                 name("psi - psi0"),
@@ -491,6 +524,7 @@ mod tests {
             channels: Vec::new(),
             label: String::new(),
             colour: 0,
+            baseline: None,
         };
         let (figures, notes) = trace_figures(&[shown], Hull::default());
         assert!(figures.is_empty());
@@ -512,5 +546,148 @@ mod tests {
             };
             assert_eq!(family_of(&case), Ok(m.figure_family()), "{kind}");
         }
+    }
+
+    /// A starboard turn of radius `radius` [m] from the origin heading north, at 0.5 s steps
+    /// for `secs`, diving slowly and pitching a little; `scale` varies every channel.
+    fn turn(radius: f64, secs: f64, scale: f64) -> Vec<Sample> {
+        let w = 0.02 * scale;
+        (0..=(2.0 * secs) as usize)
+            .map(|i| {
+                let t = 0.5 * i as f64;
+                let a = w * t;
+                Sample {
+                    t,
+                    x0: radius * a.sin(),
+                    y0: radius * (1.0 - a.cos()),
+                    z0: 150.0 + 0.1 * scale * t,
+                    psi: a,
+                    theta: 0.01 * scale * (0.05 * t).sin(),
+                    phi: 0.02 * scale,
+                    r: w,
+                    dr: 0.3 * scale,
+                    ds: 0.1 * scale * (0.1 * t).sin(),
+                    delta_b: 0.05 * scale,
+                    delta: [0.1 * scale; 4],
+                    speed: 4.0 * scale,
+                    n: 100.0 * scale,
+                    torque: 1e4 * scale,
+                    ..Sample::default()
+                }
+            })
+            .collect()
+    }
+
+    fn case_of(kind: &str, params: serde_json::Value) -> CaseRecord {
+        CaseRecord {
+            id: format!("{kind}-1"),
+            manoeuvre: kind.into(),
+            kind: kind.into(),
+            params: params.as_object().cloned().unwrap_or_default(),
+            ..CaseRecord::default()
+        }
+    }
+
+    #[test]
+    fn every_trace_figure_draws_the_baseline_faintly_behind() {
+        let cases = [
+            case_of(
+                "turning_circle",
+                serde_json::json!({"speed_kn": 8, "rudder_deg": 20}),
+            ),
+            case_of(
+                "zigzag",
+                serde_json::json!({"speed_kn": 8, "plane": "horizontal", "deflection_deg": 20, "switch_deg": 20}),
+            ),
+            case_of(
+                "step_response",
+                serde_json::json!({"speed_kn": 5, "plane": "rudder", "steps": [[0, 10]]}),
+            ),
+            case_of(
+                "hydroplane_failure",
+                serde_json::json!({"speed_kn": 5, "jammed_plane": 3, "jam_deg": 35, "counter_after_s": 11, "neutral_after_s": 40}),
+            ),
+            case_of(
+                "acceleration",
+                serde_json::json!({"speed_kn": 5, "rpm": 120}),
+            ),
+        ];
+        for case in &cases {
+            let with = Shown {
+                case,
+                samples: turn(100.0, 200.0, 1.0),
+                channels: Vec::new(),
+                label: "now".into(),
+                colour: 0,
+                baseline: Some(turn(100.0, 200.0, 1.2)),
+            };
+            let (figures, notes) = trace_figures(std::slice::from_ref(&with), Hull::default());
+            assert!(notes.is_empty(), "{}: {notes:?}", case.kind);
+            assert!(figures.len() >= 2, "{}", case.kind);
+            for f in &figures {
+                let faint = f.svg.find("class=\"faint\"");
+                let series = f.svg.find("class=\"series\"");
+                assert!(
+                    faint.is_some(),
+                    "{}: no baseline in `{}`",
+                    case.kind,
+                    f.title
+                );
+                assert!(faint < series, "{}: baseline over `{}`", case.kind, f.title);
+                assert!(f.svg.contains(">baseline</text>"), "{}", f.title);
+            }
+            let without = Shown {
+                baseline: None,
+                ..with
+            };
+            let (figures, _) = trace_figures(&[without], Hull::default());
+            assert!(figures.iter().all(|f| !f.svg.contains("class=\"faint\"")));
+        }
+    }
+
+    #[test]
+    fn a_turning_circle_track_has_dimension_lines_with_the_case_metrics() {
+        let mut case = case_of(
+            "turning_circle",
+            serde_json::json!({"speed_kn": 8, "rudder_deg": 20}),
+        );
+        for (k, v) in [
+            ("advance_m", 100.0),
+            ("transfer_m", 100.0),
+            ("tactical_diameter_m", 200.0),
+            ("time_to_90_s", 78.5),
+            ("tactical_diameter_L", 3.226),
+        ] {
+            case.metrics.insert(k, v);
+        }
+        let shown = Shown {
+            case: &case,
+            samples: turn(100.0, 400.0, 1.0),
+            channels: Vec::new(),
+            label: "now".into(),
+            colour: 0,
+            baseline: None,
+        };
+        let f = track_figure(&[shown], Hull::default(), true).expect("a track");
+        let dims = f
+            .svg
+            .lines()
+            .filter(|l| l.contains("class=\"dim\""))
+            .count();
+        assert_eq!(dims, 3 * 3, "three lines with two end ticks each");
+        for label in [
+            "advance 100 m",
+            "transfer 100 m",
+            "tactical diameter 200 m (3.226 L)",
+        ] {
+            assert!(f.svg.contains(&format!(">{label}</text>")), "{label}");
+        }
+        // Sparse hulls: at the order, 90 deg and 180 deg only.
+        let hull = f
+            .svg
+            .lines()
+            .filter(|l| l.contains("stroke-dasharray=\"2 3\"") && l.contains("class=\"series\""))
+            .count();
+        assert_eq!(hull, 3, "three hull outlines");
     }
 }

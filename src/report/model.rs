@@ -367,6 +367,7 @@ fn section(dir: &Path, m: &ManoeuvreDigest, picked: &[&CaseRecord], hull: Hull) 
                 samples,
                 label: case_label(c, &swept),
                 colour: shown.len(),
+                baseline: None,
             }),
             Err(e) => notes.push(e),
         }

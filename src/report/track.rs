@@ -1,16 +1,19 @@
-//! The horizontal track: x0 (north) up, y0 (east) across, equal axes, the hull outline drawn
-//! every [`HULL_EVERY_S`] at the vessel's position and heading, and for turning circles the
-//! 90 deg and 180 deg points (advance / transfer, tactical diameter) marked with the limits of
-//! the requirements on them drawn in: an advance limit across the original course, a transfer
-//! or tactical-diameter limit along it on the side of the turn.
+//! The horizontal track: x0 (north) up, y0 (east) across, equal axes, a few hull outlines at the
+//! vessel's position and heading (every [`HULL_EVERY_S`], or for turning circles at the order
+//! and at 90 deg and 180 deg of heading change), and for turning circles the 90 deg and 180 deg
+//! points marked, dimension lines for advance, transfer and tactical diameter with their values,
+//! and the limits of the requirements on them drawn in: an advance limit across the original
+//! course, a transfer or tactical-diameter limit along it on the side of the turn. A baseline
+//! trace is drawn faintly behind.
 
-use super::figure::{Figure, MAX_POINTS, Shown, TRACK_H, diamonds, render, span};
+use super::figure::{Figure, MAX_POINTS, Shown, TRACK_H, diamonds, faint_series, render, span};
 use super::record::{VerdictView, num};
 use crate::metrics::MetricValue;
-use crate::plot::{LimitLine, LineChart, LineStyle, Series, decimate};
+use crate::physics::sample::Sample;
+use crate::plot::{Dimension, LimitLine, LineChart, LineStyle, Series, decimate};
 
-/// Time between two hull outlines on a track [s].
-pub const HULL_EVERY_S: f64 = 20.0;
+/// Time between two hull outlines on a track other than a turning circle [s].
+pub const HULL_EVERY_S: f64 = 60.0;
 
 /// The plan-view hull drawn on tracks.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,13 +96,91 @@ pub fn hulls(shown: &Shown<'_>, hull: Hull, every: f64) -> Vec<(f64, f64)> {
 }
 
 /// The first sample whose heading change from the start reaches `deg` (either side).
-fn at_heading_change(shown: &Shown<'_>, deg: f64) -> Option<(f64, f64)> {
+fn sample_at_heading_change<'s>(shown: &'s Shown<'_>, deg: f64) -> Option<&'s Sample> {
     let psi0 = shown.samples.first()?.psi;
     shown
         .samples
         .iter()
         .find(|s| (s.psi - psi0).abs() >= deg.to_radians())
-        .map(|s| (s.y0, s.x0))
+}
+
+/// That sample's position as a chart point (east, north).
+fn at_heading_change(shown: &Shown<'_>, deg: f64) -> Option<(f64, f64)> {
+    sample_at_heading_change(shown, deg).map(|s| (s.y0, s.x0))
+}
+
+/// Hull outlines of a turning circle: at the start and at 90 deg and 180 deg of heading
+/// change, separated by gaps.
+fn turning_hulls(shown: &Shown<'_>, hull: Hull) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let at = shown.samples.first().into_iter().chain(
+        [90.0, 180.0]
+            .into_iter()
+            .filter_map(|d| sample_at_heading_change(shown, d)),
+    );
+    for s in at {
+        out.extend(hull.placed(s.x0, s.y0, s.psi));
+        out.push((f64::NAN, f64::NAN));
+    }
+    out
+}
+
+/// The dimension lines of a turning circle, in the original-course frame of the rudder order
+/// (the first sample at or after the order time, which is the time of the 90 deg point less
+/// `time_to_90_s`): advance along the course up to the 90 deg point, transfer across to it,
+/// tactical diameter across to the 180 deg point, each labelled with its metric (and in ship
+/// lengths when recorded). `who` prefixes the labels when several cases are shown.
+fn turning_dimensions(s: &Shown<'_>, who: &str) -> Vec<Dimension> {
+    let c = s.case;
+    let (Some(p90), Some(adv), Some(tr)) = (
+        sample_at_heading_change(s, 90.0),
+        c.metric("advance_m"),
+        c.metric("transfer_m"),
+    ) else {
+        return Vec::new();
+    };
+    let t_order = c
+        .metric("time_to_90_s")
+        .map_or(s.samples[0].t, |t| p90.t - t);
+    let Some(o) = s.samples.iter().find(|x| x.t >= t_order - 1e-9) else {
+        return Vec::new();
+    };
+    let side = turn_side(s);
+    let (sn, cs) = o.psi.sin_cos();
+    // Course c and side n in (north, east); a point `a` along and `b` across, as (east, north).
+    let at = |a: f64, b: f64| (o.y0 + a * sn + b * side * cs, o.x0 + a * cs - b * side * sn);
+    let with_l = |m: f64, key: &str| match c.metric(key) {
+        Some(l) => format!("{} m ({} L)", num(m), num(l)),
+        None => format!("{} m", num(m)),
+    };
+    let mut out = vec![
+        Dimension {
+            from: at(0.0, tr),
+            to: at(adv, tr),
+            label: format!("{who}advance {}", with_l(adv, "advance_L")),
+        },
+        Dimension {
+            from: at(adv, 0.0),
+            to: at(adv, tr),
+            label: format!("{who}transfer {} m", num(tr)),
+        },
+    ];
+    if let (Some(p180), Some(td)) = (
+        sample_at_heading_change(s, 180.0),
+        c.metric("tactical_diameter_m"),
+    ) {
+        // How far along the original course the 180 deg point lies.
+        let along = (p180.x0 - o.x0) * cs + (p180.y0 - o.y0) * sn;
+        out.push(Dimension {
+            from: at(along, 0.0),
+            to: at(along, td),
+            label: format!(
+                "{who}tactical diameter {}",
+                with_l(td, "tactical_diameter_L")
+            ),
+        });
+    }
+    out
 }
 
 /// +1 for a turn to starboard, -1 to port (from the metric, else from the trace).
@@ -148,18 +229,35 @@ pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Fi
     for s in shown {
         let hull_colour = if single { 6 } else { s.colour };
         let track: Vec<(f64, f64)> = s.samples.iter().map(|p| (p.y0, p.x0)).collect();
+        if let Some(b) = s.baseline.as_ref().filter(|b| !b.is_empty()) {
+            let old: Vec<(f64, f64)> = b.iter().map(|p| (p.y0, p.x0)).collect();
+            chart
+                .series
+                .push(faint_series(decimate(&old, MAX_POINTS), s.colour));
+        }
+        let outlines = if turning {
+            turning_hulls(s, hull)
+        } else {
+            hulls(s, hull, HULL_EVERY_S)
+        };
         chart = chart
             .with_series(
                 Series::new(s.label.clone(), decimate(&track, MAX_POINTS)).with_colour(s.colour),
             )
             .with_series(
-                Series::new("", hulls(s, hull, HULL_EVERY_S))
+                Series::new("", outlines)
                     .with_colour(hull_colour)
-                    .with_style(LineStyle::Dashed),
+                    .with_style(LineStyle::Dotted),
             );
         if !turning {
             continue;
         }
+        let who = if single {
+            String::new()
+        } else {
+            format!("{}: ", s.label)
+        };
+        chart.dimensions.extend(turning_dimensions(s, &who));
         let marks: Vec<(f64, f64)> = [90.0, 180.0]
             .into_iter()
             .filter_map(|d| at_heading_change(s, d))
@@ -181,13 +279,20 @@ pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Fi
         limits |= add_turning_limits(&mut chart, s, hull, extent);
     }
     make_room_for_labels(&mut chart);
-    let mut caption = format!(
-        "Track of the body origin (north up, east across, equal scales) with the hull outline every {} s (during the first full turn).",
-        num(HULL_EVERY_S)
-    );
+    let mut caption = if turning {
+        "Track of the body origin (north up, east across, equal scales) with the hull outline (dotted) at the rudder order and at 90 deg and 180 deg of heading change.".to_string()
+    } else {
+        format!(
+            "Track of the body origin (north up, east across, equal scales) with the hull outline (dotted) every {} s (during the first full turn).",
+            num(HULL_EVERY_S)
+        )
+    };
+    if shown.iter().any(|s| s.baseline.is_some()) {
+        caption.push_str(" Faint: the baseline run.");
+    }
     if turning {
         caption.push_str(
-            " Black diamonds: 90 deg (advance, transfer) and 180 deg (tactical diameter) heading change.",
+            " Black diamonds: 90 deg (advance, transfer) and 180 deg (tactical diameter) heading change; grey dimension lines: advance along the approach course, transfer and tactical diameter across it.",
         );
         if limits {
             caption.push_str(" Red dashed: requirement limits (advance across the approach course, transfer and tactical diameter along it).");

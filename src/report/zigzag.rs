@@ -1,13 +1,14 @@
 //! The zig-zag figure of one case: the zig-zag angle (heading change, or pitch for the
 //! vertical zig-zag) and the order (rudder or stern planes) against time, the check angles,
-//! the peaks after every execute marked, and the overshoot requirements drawn at check angle +
-//! limit on the side of their peak. The run is shown up to a little after the last peak: after
+//! the peaks after every execute marked with their overshoot, and the overshoot requirements
+//! drawn at check angle + limit on the side of their peak. The run is shown up to a little after the last peak: after
 //! its last execute the order stands and the boat keeps turning.
 
-use super::figure::{Figure, Shown, TIME_H, diamonds, pts, render, span};
+use super::figure::{Figure, Shown, TIME_H, faint_series, pts, render, span};
 use super::record::{VerdictView, num};
+use crate::campaign::requirement::Status;
 use crate::physics::sample::Sample;
-use crate::plot::{LimitLine, LineChart, LineStyle, Series};
+use crate::plot::{Annotation, LimitLine, LineChart, LineStyle, Series};
 
 /// The peaks of a zig-zag angle: after execute k (at `executes[k]`) the extreme of
 /// d * angle until the next execute (or the end), d the sign of the angle at the execute
@@ -35,16 +36,32 @@ pub fn zigzag_peaks(t: &[f64], angle: &[f64], executes: &[f64]) -> Vec<(f64, f64
     peaks
 }
 
-/// Zig-zag angle and order of one case, check angles, peaks marked, overshoot limits drawn
-/// on the side of their peak.
+/// Zig-zag angle and order of one case, the check angles drawn under them (dotted, so that an
+/// order plateau at the check angle stays visible), each peak marked with its overshoot beyond
+/// the check angle (red when its requirement fails), overshoot limits drawn on the side of
+/// their peak, and the baseline run's angle and order faintly behind.
 pub fn zigzag_figure(s: &Shown<'_>, vertical: bool) -> Result<Figure, String> {
     let c = s.case;
     let psi0 = s.samples[0].psi;
-    let angle = |x: &Sample| if vertical { x.theta } else { x.psi - psi0 }.to_degrees();
-    let (a_name, o_name, what) = if vertical {
-        ("theta", "delta_s", "pitch and stern planes")
+    let angle_of = move |psi0: f64| {
+        move |x: &Sample| if vertical { x.theta } else { x.psi - psi0 }.to_degrees()
+    };
+    let angle = angle_of(psi0);
+    let order = |x: &Sample| if vertical { x.ds } else { x.dr }.to_degrees();
+    let (a_name, o_name, what, y_label) = if vertical {
+        (
+            "theta",
+            "delta_s",
+            "pitch and stern planes",
+            "pitch theta / stern planes delta_s [deg]",
+        )
     } else {
-        ("psi - psi0", "delta_r", "heading change and rudder")
+        (
+            "psi - psi0",
+            "delta_r",
+            "heading change and rudder",
+            "heading change / rudder delta_r [deg]",
+        )
     };
     let check = c
         .param("switch_deg")
@@ -62,21 +79,8 @@ pub fn zigzag_figure(s: &Shown<'_>, vertical: bool) -> Result<Figure, String> {
     };
     let t1_all = all_t.last().copied().unwrap_or(0.0);
     let samples: Vec<Sample> = s.samples.iter().filter(|x| x.t <= cut).copied().collect();
-    let t: Vec<f64> = samples.iter().map(|x| x.t).collect();
-    let a: Vec<f64> = samples.iter().map(angle).collect();
-    let (t0, t1) = span(t.iter().copied());
-    let (y0, y1) = span(a.iter().copied().chain([check, -check]));
-    let mut chart = LineChart::new(format!("{}: zig-zag {what}", c.id), "t [s]", "[deg]")
-        .with_series(Series::new(a_name, pts(&samples, angle)))
-        .with_series(
-            Series::new(
-                o_name,
-                pts(&samples, |x| {
-                    if vertical { x.ds } else { x.dr }.to_degrees()
-                }),
-            )
-            .with_colour(1),
-        )
+    let (t0, t1) = span(samples.iter().map(|x| x.t));
+    let mut chart = LineChart::new(format!("{}: zig-zag {what}", c.id), "t [s]", y_label)
         .with_series(
             Series::new(
                 format!("check +-{} deg", num(check)),
@@ -89,13 +93,23 @@ pub fn zigzag_figure(s: &Shown<'_>, vertical: bool) -> Result<Figure, String> {
                 ],
             )
             .with_colour(6)
-            .with_style(LineStyle::Dashed),
+            .with_style(LineStyle::Dotted),
         );
-    if !peaks.is_empty() {
-        let half = (0.006 * (t1 - t0), 0.025 * (y1 - y0));
-        chart = chart.with_series(Series::new("peaks", diamonds(&peaks, half)).with_colour(4));
+    if let Some(b) = &s.baseline {
+        let b: Vec<Sample> = b.iter().filter(|x| x.t <= cut).copied().collect();
+        if let Some(first) = b.first() {
+            chart
+                .series
+                .push(faint_series(pts(&b, angle_of(first.psi)), 0));
+            chart.series.push(faint_series(pts(&b, order), 1));
+        }
     }
+    chart = chart
+        .with_series(Series::new(a_name, pts(&samples, angle)))
+        .with_series(Series::new(o_name, pts(&samples, order)).with_colour(1));
+    let overshoots = c.metric_list("overshoots_deg");
     let mut lines = Vec::new();
+    let mut failing: Vec<Option<String>> = vec![None; peaks.len()];
     for v in &c.verdicts {
         let k = match v.metric.as_str() {
             "first_overshoot_deg" => 0,
@@ -105,20 +119,31 @@ pub fn zigzag_figure(s: &Shown<'_>, vertical: bool) -> Result<Figure, String> {
         let (Some(&(_, peak)), Some(&lim)) = (peaks.get(k), v.limit_values().last()) else {
             continue;
         };
+        if v.status == Status::Fail {
+            failing[k] = Some(v.id.clone());
+        }
         let value = peak.signum() * (check + lim);
         lines.push(LimitLine::new(value, format!("{} {}", v.id, v.limit_text)));
     }
     chart.y_limits = lines;
-    let overshoots: Vec<String> = c
-        .metric_list("overshoots_deg")
-        .into_iter()
-        .map(num)
-        .collect();
+    for (k, &(t, peak)) in peaks.iter().enumerate() {
+        let over = overshoots.get(k).copied().unwrap_or(peak.abs() - check);
+        let text = match &failing[k] {
+            Some(id) => format!("{} deg, {id} fails", num(over)),
+            None => format!("{} deg", num(over)),
+        };
+        chart.annotations.push(Annotation {
+            at: (t, peak),
+            text,
+            failing: failing[k].is_some(),
+        });
+    }
+    let listed: Vec<String> = overshoots.into_iter().map(num).collect();
     render(
         &chart,
         TIME_H,
         format!(
-            "{}: {a_name} (blue) and {o_name} (vermillion) against time{}; peaks marked; overshoots beyond the check angle: {} deg. Overshoot limits are drawn at check angle + limit on the side of their peak.",
+            "{}: {a_name} (blue) and {o_name} (vermillion) against time{}, the check angles dotted; each peak marked with its overshoot beyond the check angle (red: its requirement fails); overshoots: {} deg. Overshoot limits are drawn at check angle + limit on the side of their peak.{}",
             s.label,
             if cut.is_finite() && cut < t1_all {
                 format!(
@@ -128,10 +153,15 @@ pub fn zigzag_figure(s: &Shown<'_>, vertical: bool) -> Result<Figure, String> {
             } else {
                 String::new()
             },
-            if overshoots.is_empty() {
+            if listed.is_empty() {
                 "-".to_string()
             } else {
-                overshoots.join(", ")
+                listed.join(", ")
+            },
+            if s.baseline.is_some() {
+                " Faint: the baseline run."
+            } else {
+                ""
             }
         ),
     )
