@@ -1,0 +1,273 @@
+//! The report's figures as a reader meets them: no legend, label or annotation over a plotted
+//! line (checked in headless Chromium from the laid-out SVG geometry), dimension lines on the
+//! turning-circle track, overshoot values at the zig-zag peaks (a failing one named), and a
+//! casualty's depth with its events, its deepest points and one band per start depth.
+//!
+//! The Chromium check needs the Debian package `chromium`; without it the test prints why and
+//! passes (CI installs it).
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{chromium, chromium_bin, root, run_into, scratch, stderr};
+
+/// A small campaign with the figure families the checks sample: two mirror turning circles, a
+/// 20/20 zig-zag whose first overshoot fails a tight limit, and a stern-plane jam from three
+/// start depths.
+const CAMPAIGN: &str = r#"name: figures
+description: figure readability checks
+vessel: VESSEL
+defaults:
+  depth_m: 150
+  duration_s: 300
+  start_trim: neutral
+  surface_limit_m: 10
+  depth_limit_m: 300
+manoeuvres:
+  - name: turn
+    kind: turning_circle
+    sweep: {speed_kn: [8], rudder_deg: [-20, 20]}
+    requirements:
+      - {id: REQ-T1, metric: tactical_diameter_m, limit: "<= 5 L"}
+      - {id: REQ-T2, metric: advance_m, limit: "<= 4.5 L"}
+      - {id: REQ-T3, metric: max_depth_change_m, limit: "<= 50 m"}
+  - name: zz
+    kind: zigzag
+    with: {plane: horizontal, deflection_deg: 20, switch_deg: 20, executes: 4}
+    sweep: {speed_kn: [8]}
+    requirements:
+      - {id: REQ-Z1, metric: first_overshoot_deg, limit: "<= 1 deg"}
+  - name: jam
+    kind: control_system_failure
+    with: {stern_deg: 35, bow_deg: -35, counter_after_s: 11, neutral_after_s: 40, duration_s: 200}
+    sweep: {speed_kn: [8], depth_m: [100, 150, 250]}
+    requirements:
+      - {id: REQ-J1, metric: max_depth_change_m, limit: "<= 40 m"}
+"#;
+
+/// Runs the campaign into `dir/out` and returns the report's HTML and its path.
+fn report(dir: &Path) -> (String, PathBuf) {
+    let vessel = root().join("coefficients/flipper_topolino.yaml");
+    let campaign = dir.join("figures.yaml");
+    std::fs::write(
+        &campaign,
+        CAMPAIGN.replace("VESSEL", vessel.to_str().expect("a UTF-8 path")),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = run_into(&campaign, &out, &[]);
+    let page = out.join("report.html");
+    assert!(page.exists(), "{}", stderr(&o));
+    (std::fs::read_to_string(&page).unwrap(), page)
+}
+
+/// The inline SVG documents of the page whose title contains `title`.
+fn figures<'h>(html: &'h str, title: &str) -> Vec<&'h str> {
+    html.split("<svg ")
+        .skip(1)
+        .map(|rest| &rest[..rest.find("</svg>").unwrap_or(rest.len())])
+        .filter(|svg| {
+            svg.lines()
+                .any(|l| l.contains("class=\"title\"") && l.contains(title))
+        })
+        .collect()
+}
+
+/// The texts of `class` in `svg`.
+fn texts<'s>(svg: &'s str, class: &str) -> Vec<&'s str> {
+    svg.lines()
+        .filter(|l| l.starts_with("<text") && l.contains(&format!("class=\"{class}\"")))
+        .filter_map(|l| Some(l.split_once('>')?.1.trim_end_matches("</text>")))
+        .collect()
+}
+
+/// Elements of `class` in `svg`.
+fn count(svg: &str, tag: &str, class: &str) -> usize {
+    svg.lines()
+        .filter(|l| l.starts_with(&format!("<{tag}")) && l.contains(&format!("class=\"{class}\"")))
+        .count()
+}
+
+#[test]
+fn the_figures_carry_dimension_lines_peak_values_and_casualty_marks() {
+    let dir = scratch("figures-marks");
+    let (html, _) = report(&dir);
+
+    // Turning circle: three dimension lines per case, each with its value in metres.
+    let track = figures(&html, "turn: horizontal track");
+    assert_eq!(track.len(), 1, "one track of the two turns");
+    assert_eq!(
+        count(track[0], "polyline", "dim"),
+        2 * 9,
+        "line and two end ticks each"
+    );
+    let labels = [texts(track[0], "label"), texts(track[0], "key-text")].concat();
+    for what in ["advance", "transfer", "tactical diameter"] {
+        let found: Vec<&&str> = labels.iter().filter(|t| t.contains(what)).collect();
+        assert_eq!(found.len(), 2, "{what}: {labels:?}");
+        assert!(found.iter().all(|t| t.contains(" m")), "{found:?}");
+    }
+
+    // Zig-zag: the axis names its quantities, each peak has its overshoot, the failing first
+    // one names its requirement in red.
+    let zz = figures(&html, "zig-zag heading change and rudder");
+    assert_eq!(zz.len(), 1);
+    assert!(zz[0].contains("heading change / rudder delta_r [deg]"));
+    let markers = count(zz[0], "circle", "marker");
+    assert!(markers >= 3, "{markers} peaks marked");
+    let values = [texts(zz[0], "label"), texts(zz[0], "key-text")].concat();
+    let with_deg = values
+        .iter()
+        .filter(|t| t.ends_with(" deg") || t.contains(" deg,"))
+        .count();
+    assert!(with_deg >= markers, "{values:?}");
+    let failing: Vec<&&str> = values
+        .iter()
+        .filter(|t| t.contains("REQ-Z1 fails"))
+        .collect();
+    assert_eq!(failing.len(), 1, "{values:?}");
+    assert!(
+        zz[0].contains("fill=\"#960000\" stroke=\"#960000\""),
+        "a red marker"
+    );
+    // The check angle is dotted and drawn before (under) the rudder.
+    let check = zz[0]
+        .find("stroke-dasharray=\"2 3\"")
+        .expect("a dotted check angle");
+    let rudder = zz[0]
+        .find("stroke=\"#D55E00\" stroke-width=\"2\" class=\"series\"")
+        .expect("the rudder");
+    assert!(check < rudder);
+
+    // Casualty depth: failure, counter and neutral marked, a deepest point per case, one band
+    // per start depth and only the run limits as lines.
+    let depth = figures(&html, "jam: depth");
+    assert_eq!(depth.len(), 1);
+    let all = [texts(depth[0], "label"), texts(depth[0], "key-text")].concat();
+    for event in ["planes jam 0 s", "counter 11 s", "neutral 40 s"] {
+        assert!(all.iter().any(|t| *t == event), "{event}: {all:?}");
+    }
+    assert_eq!(
+        all.iter().filter(|t| t.contains("deepest")).count(),
+        3,
+        "{all:?}"
+    );
+    assert_eq!(
+        count(depth[0], "polyline", "band"),
+        2 * 3,
+        "the edges of three bands"
+    );
+    assert_eq!(
+        count(depth[0], "polyline", "limit"),
+        2,
+        "the surface and depth limits only"
+    );
+    assert_eq!(
+        all.iter().filter(|t| t.starts_with("REQ-J1")).count(),
+        3,
+        "{all:?}"
+    );
+}
+
+/// Run at load in the report page: for every figure, the boxes of its texts as laid out (in
+/// the SVG's own units) against every segment of its plotted lines (series, baseline, limit,
+/// band edge, event and dimension lines); writes the counts and the overlaps into a `pre`.
+const PROBE: &str = r#"<script>
+(function () {
+  function hits(a, b, r) {
+    var dx = b[0] - a[0], dy = b[1] - a[1], t0 = 0, t1 = 1;
+    var p = [-dx, dx, -dy, dy], q = [a[0] - r.x0, r.x1 - a[0], a[1] - r.y0, r.y1 - a[1]];
+    for (var i = 0; i < 4; i++) {
+      if (p[i] === 0) { if (q[i] < 0) return false; continue; }
+      var t = q[i] / p[i];
+      if (p[i] < 0) { if (t > t1) return false; if (t > t0) t0 = t; }
+      else { if (t < t0) return false; if (t < t1) t1 = t; }
+    }
+    return true;
+  }
+  var out = [], figures = 0, texts = 0, lines = 0, hidden = 0;
+  var classes = ['series', 'faint', 'limit', 'band', 'event', 'dim'];
+  document.querySelectorAll('figure svg').forEach(function (svg) {
+    figures++;
+    var inv = svg.getScreenCTM().inverse();
+    var pt = svg.createSVGPoint();
+    function user(x, y) { pt.x = x; pt.y = y; return pt.matrixTransform(inv); }
+    var title = svg.querySelector('text.title');
+    title = title ? title.textContent : '?';
+    var drawn = [];
+    svg.querySelectorAll('polyline').forEach(function (l) {
+      if (classes.indexOf(l.getAttribute('class')) < 0) return;
+      var pts = [];
+      for (var i = 0; i < l.points.numberOfItems; i++) {
+        var q = l.points.getItem(i); pts.push([q.x, q.y]);
+      }
+      drawn.push(pts); lines++;
+    });
+    svg.querySelectorAll('text').forEach(function (t) {
+      if (!t.textContent.trim()) return;
+      var b = t.getBoundingClientRect();
+      if (b.width === 0 || b.height === 0) { hidden++; return; }
+      texts++;
+      var a = user(b.left, b.top), c = user(b.right, b.bottom);
+      var r = { x0: Math.min(a.x, c.x), y0: Math.min(a.y, c.y),
+                x1: Math.max(a.x, c.x), y1: Math.max(a.y, c.y) };
+      for (var k = 0; k < drawn.length; k++) {
+        var pts = drawn[k], hit = false;
+        for (var i = 1; i < pts.length && !hit; i++) hit = hits(pts[i - 1], pts[i], r);
+        if (hit) {
+          out.push(title + ' | ' + t.textContent.trim() + ' | ' + JSON.stringify(r));
+          break;
+        }
+      }
+    });
+  });
+  var pre = document.createElement('pre');
+  pre.id = 'figure-overlaps';
+  pre.textContent = 'figures ' + figures + ' texts ' + texts + ' lines ' + lines +
+    ' hidden ' + hidden + '\n' + out.join('\n');
+  document.body.appendChild(pre);
+})();
+</script>"#;
+
+#[test]
+fn no_text_box_in_the_figures_overlaps_a_plotted_line() {
+    if chromium_bin().is_none() {
+        println!("SKIPPED: chromium is not installed (apt-get install -y chromium)");
+        return;
+    }
+    let dir = scratch("figures-overlap");
+    let (html, page) = report(&dir);
+    let probe = page.with_file_name("probe.html");
+    std::fs::write(
+        &probe,
+        html.replace("</body>", &format!("{PROBE}\n</body>")),
+    )
+    .unwrap();
+    let o = chromium(&probe, &["--window-size=1280,2000", "--dump-dom"], &dir);
+    let dom = String::from_utf8_lossy(&o.stdout);
+    let start = dom
+        .find("<pre id=\"figure-overlaps\">")
+        .unwrap_or_else(|| panic!("the probe did not run: {}", stderr(&o)));
+    let body = &dom[start..];
+    let body = &body[body.find('>').unwrap() + 1..body.find("</pre>").unwrap()];
+    let mut lines = body.lines();
+    let head: Vec<usize> = lines
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    let (figures, texts, drawn) = (head[0], head[1], head[2]);
+    println!("{body}");
+    // Every figure of the page was measured: sweep, track, depth, heel, zig-zag, pitch, planes.
+    assert!(figures >= 10, "{body}");
+    assert!(texts >= 10 * figures, "{body}");
+    assert!(drawn >= 3 * figures, "{body}");
+    let overlaps: Vec<&str> = lines.filter(|l| !l.trim().is_empty()).collect();
+    assert!(
+        overlaps.is_empty(),
+        "text over a plotted line:\n{}",
+        overlaps.join("\n")
+    );
+}
