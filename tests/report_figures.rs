@@ -146,7 +146,7 @@ fn the_figures_carry_dimension_lines_peak_values_and_casualty_marks() {
     assert_eq!(depth.len(), 1);
     let all = [texts(depth[0], "label"), texts(depth[0], "key-text")].concat();
     for event in ["planes jam 0 s", "counter 11 s", "neutral 40 s"] {
-        assert!(all.iter().any(|t| *t == event), "{event}: {all:?}");
+        assert!(all.contains(&event), "{event}: {all:?}");
     }
     assert_eq!(
         all.iter().filter(|t| t.contains("deepest")).count(),

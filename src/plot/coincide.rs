@@ -15,6 +15,9 @@ const BUCKET: f64 = 8.0;
 
 type Pt = (f64, f64);
 
+/// The pixel runs of one curve.
+pub(super) type Runs = Vec<Vec<Pt>>;
+
 /// The segments of a curve, bucketed by position.
 struct Segments(HashMap<(i64, i64), Vec<(Pt, Pt)>>);
 
@@ -91,7 +94,7 @@ fn share_on(runs: &[Vec<Pt>], other: &Segments) -> f64 {
 /// For each curve (its pixel runs, `None` for one that takes no part), how many coinciding
 /// curves lie under it: 0 when it coincides with no earlier one, else one more than the
 /// deepest earlier curve it coincides with.
-pub(super) fn levels(curves: &[Option<Vec<Vec<Pt>>>]) -> Vec<usize> {
+pub(super) fn levels(curves: &[Option<Runs>]) -> Vec<usize> {
     let mut levels = vec![0; curves.len()];
     let mut index: Vec<Option<Segments>> = Vec::with_capacity(curves.len());
     for (j, c) in curves.iter().enumerate() {

@@ -76,7 +76,7 @@ struct Frame {
 
 impl Frame {
     /// Data to figure pixels, unrounded.
-    fn to_px(&self, p: (f64, f64)) -> (f64, f64) {
+    fn pixel(&self, p: (f64, f64)) -> (f64, f64) {
         let fx = (p.0 - self.x.0) / (self.x.1 - self.x.0);
         let fy = (p.1 - self.y.0) / (self.y.1 - self.y.0);
         let fy = if self.invert_y { fy } else { 1.0 - fy };
@@ -248,7 +248,7 @@ fn labels(chart: &LineChart, frame: &Frame) -> Vec<Label> {
             if !visible {
                 continue;
             }
-            let p = frame.to_px((l.value, l.value));
+            let p = frame.pixel((l.value, l.value));
             let (colour, stroke) = match l.kind {
                 LimitKind::Limit => (LIMIT_RED, Stroke::limit()),
                 LimitKind::Event => (EVENT_GREY, Stroke::event()),
@@ -266,7 +266,7 @@ fn labels(chart: &LineChart, frame: &Frame) -> Vec<Label> {
         }
     }
     for b in chart.y_bands.iter().filter(|b| !b.label.is_empty()) {
-        let (a, c) = (frame.to_px((0.0, b.from)).1, frame.to_px((0.0, b.to)).1);
+        let (a, c) = (frame.pixel((0.0, b.from)).1, frame.pixel((0.0, b.to)).1);
         let colour = b.colour.map_or(LIMIT_RED.to_string(), hex);
         out.push(Label {
             text: b.label.clone(),
@@ -283,7 +283,7 @@ fn labels(chart: &LineChart, frame: &Frame) -> Vec<Label> {
         out.push(Label {
             text: d.label.clone(),
             colour: EVENT_GREY.into(),
-            anchor: Anchor::Segment(frame.to_px(d.from), frame.to_px(d.to)),
+            anchor: Anchor::Segment(frame.pixel(d.from), frame.pixel(d.to)),
             sample: Sample::Line(Stroke::dimension()),
         });
     }
@@ -292,7 +292,7 @@ fn labels(chart: &LineChart, frame: &Frame) -> Vec<Label> {
         out.push(Label {
             text: a.text.clone(),
             colour: colour.into(),
-            anchor: Anchor::Point(frame.to_px(a.at)),
+            anchor: Anchor::Point(frame.pixel(a.at)),
             sample: Sample::Marker(fill.into(), colour.into()),
         });
     }
@@ -345,7 +345,7 @@ fn series_runs(chart: &LineChart, frame: &Frame) -> Vec<Vec<Vec<(f64, f64)>>> {
                     let (x0, x1) = (r.x.min(r.x + r.w), r.x.max(r.x + r.w));
                     let (y0, y1) = (r.y.min(r.y + r.h), r.y.max(r.y + r.h));
                     run.into_iter()
-                        .map(|p| frame.to_px(p))
+                        .map(|p| frame.pixel(p))
                         .filter(|p| !(p.0.is_nan() || p.1.is_nan()))
                         .map(|p| (p.0.clamp(x0, x1), p.1.clamp(y0, y1)))
                         .collect::<Vec<_>>()
@@ -375,7 +375,7 @@ fn ink_of(chart: &LineChart, frame: &Frame, runs: &[Vec<Vec<(f64, f64)>>]) -> In
         }
     }
     for a in &chart.annotations {
-        let p = frame.to_px(a.at);
+        let p = frame.pixel(a.at);
         ink.segment(p, p, MARKER_R + 1.5);
     }
     ink.finish();
@@ -388,15 +388,15 @@ fn limit_segments(chart: &LineChart, frame: &Frame) -> Vec<((f64, f64), (f64, f6
     let mut out = Vec::new();
     let hline = |y: f64| ((r.x, y), (r.x + r.w, y));
     for l in chart.y_limits.iter().filter(|l| frame.contains_y(l.value)) {
-        out.push(hline(frame.to_px((0.0, l.value)).1));
+        out.push(hline(frame.pixel((0.0, l.value)).1));
     }
     for l in chart.x_limits.iter().filter(|l| frame.contains_x(l.value)) {
-        let x = frame.to_px((l.value, 0.0)).0;
+        let x = frame.pixel((l.value, 0.0)).0;
         out.push(((x, r.y), (x, r.y + r.h)));
     }
     for b in &chart.y_bands {
         for v in [b.from, b.to].into_iter().filter(|v| frame.contains_y(*v)) {
-            out.push(hline(frame.to_px((0.0, v)).1));
+            out.push(hline(frame.pixel((0.0, v)).1));
         }
     }
     out
@@ -404,7 +404,7 @@ fn limit_segments(chart: &LineChart, frame: &Frame) -> Vec<((f64, f64), (f64, f6
 
 /// The pixel polylines of a dimension line: the line and its two end ticks.
 fn dimension_segments(frame: &Frame, d: &super::Dimension) -> Vec<Vec<(f64, f64)>> {
-    let (a, b) = (frame.to_px(d.from), frame.to_px(d.to));
+    let (a, b) = (frame.pixel(d.from), frame.pixel(d.to));
     if !(a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite()) {
         return Vec::new();
     }
@@ -554,7 +554,7 @@ fn draw(chart: &LineChart, p: &Placed) -> Result<String, PlotError> {
             .points
             .iter()
             .filter(|q| q.0.is_finite() && q.1.is_finite())
-            .map(|q| frame.to_px((clamp(q.0, frame.x), clamp(q.1, frame.y))))
+            .map(|q| frame.pixel((clamp(q.0, frame.x), clamp(q.1, frame.y))))
             .collect();
         if points.len() >= 3 {
             stroke::polygon(&mut out, &points, &hex(a.colour), AREA_OPACITY);
@@ -564,8 +564,8 @@ fn draw(chart: &LineChart, p: &Placed) -> Result<String, PlotError> {
     for b in &chart.y_bands {
         let clamp = |v: f64| v.clamp(frame.y.0.min(frame.y.1), frame.y.0.max(frame.y.1));
         let (ya, yb) = (
-            frame.to_px((0.0, clamp(b.from))).1,
-            frame.to_px((0.0, clamp(b.to))).1,
+            frame.pixel((0.0, clamp(b.from))).1,
+            frame.pixel((0.0, clamp(b.to))).1,
         );
         let colour = b.colour.map_or(LIMIT_RED.to_string(), hex);
         stroke::polygon(
@@ -575,7 +575,7 @@ fn draw(chart: &LineChart, p: &Placed) -> Result<String, PlotError> {
             BAND_OPACITY,
         );
         for v in [b.from, b.to].into_iter().filter(|v| frame.contains_y(*v)) {
-            let y = frame.to_px((0.0, v)).1;
+            let y = frame.pixel((0.0, v)).1;
             let edge = Stroke {
                 colour: colour.clone(),
                 width: 0.8,
@@ -587,7 +587,7 @@ fn draw(chart: &LineChart, p: &Placed) -> Result<String, PlotError> {
         }
     }
     // Coinciding solid series get dash patterns.
-    let curves: Vec<Option<Vec<Vec<(f64, f64)>>>> = chart
+    let curves: Vec<Option<coincide::Runs>> = chart
         .series
         .iter()
         .zip(&p.runs)
@@ -630,7 +630,7 @@ fn draw(chart: &LineChart, p: &Placed) -> Result<String, PlotError> {
     }
     for a in &chart.annotations {
         let (fill, colour) = marker_colours(a.failing);
-        let c = frame.to_px(a.at);
+        let c = frame.pixel(a.at);
         // A point outside the frame gets no marker.
         if Rect::new(c.0, c.1, 0.0, 0.0).within(&r.grown(1.0)) {
             stroke::circle(&mut out, c, MARKER_R, fill, colour, "marker");
@@ -694,7 +694,7 @@ fn draw_limits(out: &mut String, chart: &LineChart, frame: &Frame) {
             if !visible {
                 continue;
             }
-            let p = frame.to_px((l.value, l.value));
+            let p = frame.pixel((l.value, l.value));
             let line = if horizontal {
                 [(r.x, p.1), (r.x + r.w, p.1)]
             } else {
