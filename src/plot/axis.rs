@@ -6,8 +6,14 @@ use plotters::coord::types::RangedCoordf64;
 
 use super::LineChart;
 use super::PlotError;
-use super::render::{DESC_PX, MARGIN, N_TICKS, TICK_PX};
 use super::text::text_size;
+
+/// Tick-label and axis-description font sizes [px], ticks per axis, and the margin around
+/// the plot [px].
+pub(super) const TICK_PX: f64 = 14.0;
+pub(super) const DESC_PX: f64 = 15.0;
+pub(super) const N_TICKS: usize = 8;
+pub(super) const MARGIN: i32 = 12;
 
 /// Widest category label [px].
 pub(super) fn category_width(categories: &[(f64, String)]) -> Result<i32, PlotError> {

@@ -7,7 +7,9 @@ use std::fmt::Display;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::axis::{Layout, bounded, extent, fixed, layout, padded};
+use super::axis::{
+    DESC_PX, Layout, MARGIN, N_TICKS, TICK_PX, bounded, extent, fixed, layout, padded,
+};
 use super::clip::clipped_runs;
 use super::coincide;
 use super::ink::{Ink, Rect};
@@ -21,10 +23,6 @@ use super::{LegendPosition, LimitKind, LineChart, LineStyle, PlotError};
 
 const MIN_SIZE: u32 = 160;
 const TITLE_PX: f64 = 20.0;
-pub(super) const TICK_PX: f64 = 14.0;
-pub(super) const DESC_PX: f64 = 15.0;
-pub(super) const N_TICKS: usize = 8;
-pub(super) const MARGIN: i32 = 12;
 /// Opacity of a filled [`super::Area`].
 const AREA_OPACITY: f64 = 0.22;
 /// Opacity of a [`super::Band`]'s fill.
