@@ -460,6 +460,7 @@ fn section(
                 samples,
                 label: case_label(c, &swept),
                 colour: shown.len(),
+                baseline: None,
             }),
             Err(e) => notes.push(e),
         }
