@@ -135,6 +135,13 @@ fn a_changed_vessel_file_shows_its_coefficients_and_the_margins_it_moved() {
             &[key.to_string(), people(a), people(b), "-20 %".to_string()]
         );
     }
+    // The trace figures draw the baseline run faintly behind (the same case ids ran in both
+    // folders, with traces), and only with a baseline.
+    let faint = html.matches("class=\"faint\"").count();
+    assert!(faint >= 4, "faint baseline curves: {faint}");
+    assert!(html.contains("Faint: the baseline run."));
+    let plain = std::fs::read_to_string(old.join("report.html")).unwrap();
+    assert_eq!(plain.matches("class=\"faint\"").count(), 0);
     // results.json records every coefficient: the two are all that changed, and no note says
     // that other values may have changed too.
     assert!(!html.contains("may have changed too"));

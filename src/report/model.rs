@@ -312,7 +312,13 @@ pub fn build(
                 .filter(|id| of.iter().all(|c| &c.id != *id))
                 .cloned()
                 .collect();
-            section(dir, m, &of, hull, picked.note(&missing))
+            section(
+                (dir, baseline.map(|(d, ..)| d)),
+                m,
+                &of,
+                hull,
+                picked.note(&missing),
+            )
         })
         .collect();
     let report = Report {
@@ -442,8 +448,11 @@ pub fn requirement_rows(c: &CaseRecord) -> Vec<RequirementRow> {
     rows
 }
 
+/// The section of manoeuvre `m`: its sweep figures, and the trace figures of the `picked`
+/// cases read from `dir`, each with the same case's trace in the baseline folder drawn faintly
+/// behind when there is one (a case the baseline did not run, or ran without traces, has none).
 fn section(
-    dir: &Path,
+    (dir, baseline_dir): (&Path, Option<&Path>),
     m: &ManoeuvreDigest,
     picked: &[&CaseRecord],
     hull: Hull,
@@ -460,7 +469,7 @@ fn section(
                 samples,
                 label: case_label(c, &swept),
                 colour: shown.len(),
-                baseline: None,
+                baseline: baseline_dir.and_then(|b| c.trace(b).ok()),
             }),
             Err(e) => notes.push(e),
         }
