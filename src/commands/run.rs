@@ -350,6 +350,10 @@ pub fn run_campaign(opts: &RunOptions) -> Result<RunReport, CommandError> {
 /// A case taken from its manifest by `--resume`: its parts of the run's files and its timing.
 type Reused = (CaseFiles, Option<CaseTiming>);
 
+/// What `--resume` takes over: the complete cases by index, the cases to run, and the case
+/// journal to append to.
+type Resumed = (BTreeMap<usize, Reused>, Vec<usize>, Journal);
+
 /// A finished case on its way to the run's files: its index, its parts of them, and its line
 /// of the case journal when it wrote no file.
 type Finished = (usize, CaseFiles, Option<Vec<u8>>);
@@ -357,11 +361,7 @@ type Finished = (usize, CaseFiles, Option<Vec<u8>>);
 /// With `--resume`: the complete cases of `cases` in `out` (by index), the cases to run again,
 /// whose folders are removed (case folders of no selected case go too), and the case journal,
 /// rewritten with the complete cases it held.
-fn resumable(
-    out: &Path,
-    campaign: &Campaign,
-    cases: &[usize],
-) -> Result<(BTreeMap<usize, Reused>, Vec<usize>, Journal), CommandError> {
+fn resumable(out: &Path, campaign: &Campaign, cases: &[usize]) -> Result<Resumed, CommandError> {
     let ids: BTreeSet<String> = cases.iter().map(|&i| campaign.case(i).id).collect();
     if let Ok(list) = std::fs::read_dir(out.join("cases")) {
         for e in list.flatten() {
