@@ -54,14 +54,25 @@ impl CaseOutcome {
     /// `surfaced at 485.7 s`: an early end as the bounds and "not reached" values it made say
     /// it; `None` for a run that completed or could not run.
     pub fn early_end(&self) -> Option<String> {
-        let (what, t) = match self {
-            CaseOutcome::Surfaced { t } => ("surfaced", t),
-            CaseOutcome::DepthLimit { t } => ("depth limit", t),
-            CaseOutcome::Diverged { t, .. } => ("diverged", t),
-            CaseOutcome::BudgetExceeded { t, .. } => ("budget exceeded", t),
-            CaseOutcome::Completed | CaseOutcome::Error { .. } => return None,
+        let t = self.early_end_s()?;
+        let what = match self {
+            CaseOutcome::Surfaced { .. } => "surfaced",
+            CaseOutcome::DepthLimit { .. } => "depth limit",
+            CaseOutcome::Diverged { .. } => "diverged",
+            _ => "budget exceeded",
         };
-        Some(format!("{what} at {} s", people(*t)))
+        Some(format!("{what} at {} s", people(t)))
+    }
+
+    /// When a run that ended early ended [s]; `None` for a completed run or an error.
+    pub fn early_end_s(&self) -> Option<f64> {
+        match self {
+            CaseOutcome::Surfaced { t }
+            | CaseOutcome::DepthLimit { t }
+            | CaseOutcome::Diverged { t, .. }
+            | CaseOutcome::BudgetExceeded { t, .. } => Some(*t),
+            CaseOutcome::Completed | CaseOutcome::Error { .. } => None,
+        }
     }
 
     /// One line for people, e.g. `surfaced at t = 272.9 s` (times to 4 significant digits).

@@ -23,7 +23,7 @@ use serde_saphyr::Spanned;
 
 use super::limit::{Bound, Context, Limit, Unit, format_number};
 use super::outcome::CaseOutcome;
-use crate::metrics::{EarlyValue, early_value};
+use crate::metrics::{EarlyValue, early_value, unreached_bound};
 
 /// One entry of a campaign's `requirements` list, exactly as written.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -353,9 +353,21 @@ pub fn judge_early_end(verdicts: &mut [Verdict], outcome: &CaseOutcome, final_on
         if v.status == Status::InvalidLimit {
             continue;
         }
-        let early = match v.value {
-            Some(_) => early_value(&v.metric),
-            None => Some(EarlyValue::NotReached),
+        // An event time not reached is at least the end of the run; any other metric not
+        // reached stays so.
+        let unreached = v.value.is_none().then(|| {
+            outcome
+                .early_end_s()
+                .and_then(|t| unreached_bound(&v.metric, t))
+        });
+        if let (Some(Some((_, t))), Some(limit)) = (unreached, v.limit) {
+            v.value = Some(t);
+            v.margin = Some(limit.margin(t));
+        }
+        let early = match (v.value, unreached) {
+            (_, Some(Some((bound, _)))) => Some(bound),
+            (Some(_), _) => early_value(&v.metric),
+            (None, _) => Some(EarlyValue::NotReached),
         };
         let (Some(early), Some(limit)) = (early, v.limit) else {
             continue;
@@ -726,6 +738,52 @@ mod tests {
         let exact = evaluate(&req("first_overshoot_deg", "<= 10 deg"), Some(4.0), &SHIP);
         let v = early("first_overshoot_deg", "<= 10 deg", 4.0, &surfaced);
         assert_eq!(v, exact);
+    }
+
+    #[test]
+    fn an_event_time_not_reached_before_an_early_end_is_at_least_that_end() {
+        let ended = CaseOutcome::DepthLimit { t: 30.0 };
+        let judged = |limit: &str| {
+            let mut v = vec![evaluate(
+                &req("depth_rate_arrested_at_s", limit),
+                None,
+                &SHIP,
+            )];
+            judge_early_end(&mut v, &ended, false);
+            v.remove(0)
+        };
+        // arrested by 20 s: certainly missed, the run went to 30 s without arresting
+        let v = judged("<= 20 s");
+        assert_eq!(
+            (v.status, v.value, v.bound),
+            (Status::Fail, Some(30.0), Some(EarlyValue::Lower))
+        );
+        assert_eq!(v.margin, Some(-10.0));
+        assert!(
+            v.note
+                .as_deref()
+                .unwrap()
+                .starts_with("≥ 30 s, depth limit at 30 s"),
+            "{:?}",
+            v.note
+        );
+        // arrested by 40 s: not decided
+        let v = judged("<= 40 s");
+        assert_eq!(
+            (v.status, v.bound),
+            (Status::NotReached, Some(EarlyValue::Lower))
+        );
+        // a duration from another event is not bounded by the end time alone
+        let mut v = vec![evaluate(
+            &req("time_to_arrest_depth_rate_s", "<= 20 s"),
+            None,
+            &SHIP,
+        )];
+        judge_early_end(&mut v, &ended, false);
+        assert_eq!(
+            (v[0].status, v[0].value, v[0].bound),
+            (Status::NotReached, None, None)
+        );
     }
 
     #[test]

@@ -28,11 +28,15 @@ pub enum Growth {
     Shrinks,
     /// Fixed once its defining event happened (and "not reached" before it).
     AtEvent,
+    /// The simulation time of an event, from t = 0 (`..._at_s`): exact once the event happened;
+    /// in a run that ended before it, at least the time the run ended (an event that never
+    /// comes is later than any time).
+    EventTime,
     /// Anything else: the value so far says nothing of the full run's.
     Other,
 }
 
-use Growth::{AtEvent, Grows, Other, Shrinks};
+use Growth::{AtEvent, EventTime, Grows, Other, Shrinks};
 
 /// Every metric name a manoeuvre kind computes, with how it moves as the run goes on.
 pub const GROWTH: &[(&str, Growth)] = &[
@@ -88,19 +92,19 @@ pub const GROWTH: &[(&str, Growth)] = &[
     ("max_depth_excursion_m", Other),
     ("max_depth_excursion_at_s", Other),
     ("max_abs_theta_at_s", Other),
-    ("counter_manoeuvre_at_s", AtEvent),
-    ("depth_rate_arrested_at_s", AtEvent),
+    ("counter_manoeuvre_at_s", EventTime),
+    ("depth_rate_arrested_at_s", EventTime),
     ("time_to_arrest_depth_rate_s", AtEvent),
     ("final_depth_m", Other),
     ("final_theta_deg", Other),
-    ("failure_at_s", AtEvent),
+    ("failure_at_s", EventTime),
     ("max_blown_m3", Grows),
     ("final_flooded_m3", Other),
     ("air_used_kg", Grows),
     // acceleration
     ("final_speed_kn", Other),
     ("time_to_90pct_speed_s", Other),
-    ("torque_limited_from_s", AtEvent),
+    ("torque_limited_from_s", EventTime),
     ("torque_limited_until_s", Other),
     ("rpm_at_torque_limit", AtEvent),
     ("max_torque_kNm", Grows),
@@ -113,7 +117,7 @@ pub const GROWTH: &[(&str, Growth)] = &[
     ("J_steady", Other),
     ("Q_steady_kNm", Other),
     // meander
-    ("planes_reset_at_s", AtEvent),
+    ("planes_reset_at_s", EventTime),
     ("pitch_peaks_after_reset_deg", Other),
     ("pitch_peak_times_after_reset_s", Other),
     ("pitch_log_decrement", Other),
@@ -175,9 +179,16 @@ pub fn early_value(name: &str) -> Option<EarlyValue> {
     match growth(name) {
         Some(Grows) => Some(EarlyValue::Lower),
         Some(Shrinks) => Some(EarlyValue::Upper),
-        Some(AtEvent) => None,
+        Some(AtEvent | EventTime) => None,
         Some(Other) | None => Some(EarlyValue::NotReached),
     }
+}
+
+/// What metric `name` is worth when its event did not happen before a run ended early at
+/// `t_end` [s]: a lower bound `t_end` for an event time ([`Growth::EventTime`]); `None` (not
+/// reached) for every other metric, whose value the shortened run does not bound.
+pub fn unreached_bound(name: &str, t_end: f64) -> Option<(EarlyValue, f64)> {
+    (growth(name) == Some(EventTime)).then_some((EarlyValue::Lower, t_end))
 }
 
 /// The reached numbers of `metrics` (of a run that ended early) that are not exact, with what
@@ -193,6 +204,28 @@ pub fn early_values(metrics: &Metrics) -> Vec<(String, EarlyValue)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_event_time_not_reached_is_at_least_the_end_of_the_run() {
+        assert_eq!(
+            unreached_bound("depth_rate_arrested_at_s", 30.0),
+            Some((EarlyValue::Lower, 30.0))
+        );
+        assert_eq!(
+            early_value("depth_rate_arrested_at_s"),
+            None,
+            "exact when reached"
+        );
+        // a duration from another event, and an event metric that is not a time, stay unbounded
+        assert_eq!(unreached_bound("time_to_arrest_depth_rate_s", 30.0), None);
+        assert_eq!(unreached_bound("advance_m", 30.0), None);
+        assert_eq!(unreached_bound("max_depth_m", 30.0), None);
+        for (name, g) in GROWTH {
+            if *g == EventTime {
+                assert!(name.ends_with("_s"), "{name}: an event time is in s");
+            }
+        }
+    }
 
     #[test]
     fn maxima_are_lower_bounds_minima_upper_events_exact_the_rest_not_reached() {

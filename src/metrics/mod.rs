@@ -51,7 +51,7 @@ pub use analytic::{
     analytic, depth_rate_per_stern_plane, horizontal_stability, stern_plane_reversal_speed,
     vertical_stability,
 };
-pub use bound::{EarlyValue, Growth, early_value, early_values, growth};
+pub use bound::{EarlyValue, Growth, early_value, early_values, growth, unreached_bound};
 pub use closed_loop::{ClosedLoopParams, closed_loop};
 pub use excursion::{AccelerationParams, FailureParams, acceleration, failure};
 pub use extrema::{Quantity, at_time, extrema, peak_metrics, peaks, value_at};
