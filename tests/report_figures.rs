@@ -94,20 +94,26 @@ fn the_figures_carry_dimension_lines_peak_values_and_casualty_marks() {
     let dir = scratch("figures-marks");
     let (html, _) = report(&dir);
 
-    // Turning circle: three dimension lines per case, each with its value in metres.
+    // Turning circle: three dimension lines, each with its value in metres, for the first of
+    // the overlaid turns (twelve labels for four turns covered the tracks); the caption gives
+    // every turn's values.
     let track = figures(&html, "turn: horizontal track");
     assert_eq!(track.len(), 1, "one track of the two turns");
     assert_eq!(
         count(track[0], "polyline", "dim"),
-        2 * 9,
+        9,
         "line and two end ticks each"
     );
     let labels = [texts(track[0], "label"), texts(track[0], "key-text")].concat();
     for what in ["advance", "transfer", "tactical diameter"] {
         let found: Vec<&&str> = labels.iter().filter(|t| t.contains(what)).collect();
-        assert_eq!(found.len(), 2, "{what}: {labels:?}");
+        assert_eq!(found.len(), 1, "{what}: {labels:?}");
         assert!(found.iter().all(|t| t.contains(" m")), "{found:?}");
     }
+    assert!(
+        html.contains("Dimension lines of"),
+        "the caption says whose"
+    );
 
     // Zig-zag: the axis names its quantities, each peak has its overshoot, the failing first
     // one names its requirement in red.

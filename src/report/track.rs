@@ -252,12 +252,16 @@ pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Fi
         if !turning {
             continue;
         }
-        let who = if single {
-            String::new()
-        } else {
-            format!("{}: ", s.label)
-        };
-        chart.dimensions.extend(turning_dimensions(s, &who));
+        // Dimension lines for the first case only: four overlaid turns with three dimensions
+        // each put twelve labels over the tracks; the caption gives every case's values.
+        if std::ptr::eq(s, &shown[0]) {
+            let who = if single {
+                String::new()
+            } else {
+                format!("{}: ", s.label)
+            };
+            chart.dimensions.extend(turning_dimensions(s, &who));
+        }
         let marks: Vec<(f64, f64)> = [90.0, 180.0]
             .into_iter()
             .filter_map(|d| at_heading_change(s, d))
@@ -294,6 +298,12 @@ pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Fi
         caption.push_str(
             " Black diamonds: 90 deg (advance, transfer) and 180 deg (tactical diameter) heading change; grey dimension lines: advance along the approach course, transfer and tactical diameter across it.",
         );
+        if !single {
+            caption.push_str(&format!(
+                " Dimension lines of {} only (every case's values are at the end of this caption).",
+                shown[0].label
+            ));
+        }
         if limits {
             caption.push_str(" Red dashed: requirement limits (advance across the approach course, transfer and tactical diameter along it).");
         }
