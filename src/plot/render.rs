@@ -19,7 +19,7 @@ use super::labels::{
 };
 use super::stroke::{self, EVENT_GREY, LIMIT_RED, Stroke, hex};
 use super::text::{FONT, ensure_font, line_box, write_centred};
-use super::{LegendPosition, LimitKind, LineChart, LineStyle, PlotError};
+use super::{LegendPosition, LimitKind, LimitLine, LineChart, LineStyle, PlotError};
 
 const MIN_SIZE: u32 = 160;
 const TITLE_PX: f64 = 20.0;
@@ -233,35 +233,43 @@ fn frame_of(chart: &LineChart, lay: &Layout, top: f64, (w, h): (u32, u32)) -> Fr
     }
 }
 
+/// The limit and event lines of `chart` inside the frame, horizontal ones (constant y) first,
+/// each with `true` when horizontal.
+fn visible_limits<'c>(
+    chart: &'c LineChart,
+    frame: &'c Frame,
+) -> impl Iterator<Item = (bool, &'c LimitLine)> + 'c {
+    let horizontal = chart.y_limits.iter().map(|l| (true, l));
+    let vertical = chart.x_limits.iter().map(|l| (false, l));
+    horizontal.chain(vertical).filter(|(h, l)| {
+        if *h {
+            frame.contains_y(l.value)
+        } else {
+            frame.contains_x(l.value)
+        }
+    })
+}
+
 /// The labels of the chart, in drawing order: limit lines, bands, dimensions, annotations.
 fn labels(chart: &LineChart, frame: &Frame) -> Vec<Label> {
     let mut out = Vec::new();
-    for (horizontal, limits) in [(true, &chart.y_limits), (false, &chart.x_limits)] {
-        for l in limits.iter().filter(|l| !l.label.is_empty()) {
-            let visible = if horizontal {
-                frame.contains_y(l.value)
+    let labelled = visible_limits(chart, frame).filter(|(_, l)| !l.label.is_empty());
+    for (horizontal, l) in labelled {
+        let p = frame.pixel((l.value, l.value));
+        let (colour, stroke) = match l.kind {
+            LimitKind::Limit => (LIMIT_RED, Stroke::limit()),
+            LimitKind::Event => (EVENT_GREY, Stroke::event()),
+        };
+        out.push(Label {
+            text: l.label.clone(),
+            colour: colour.into(),
+            anchor: if horizontal {
+                Anchor::Horizontal(p.1)
             } else {
-                frame.contains_x(l.value)
-            };
-            if !visible {
-                continue;
-            }
-            let p = frame.pixel((l.value, l.value));
-            let (colour, stroke) = match l.kind {
-                LimitKind::Limit => (LIMIT_RED, Stroke::limit()),
-                LimitKind::Event => (EVENT_GREY, Stroke::event()),
-            };
-            out.push(Label {
-                text: l.label.clone(),
-                colour: colour.into(),
-                anchor: if horizontal {
-                    Anchor::Horizontal(p.1)
-                } else {
-                    Anchor::Vertical(p.0)
-                },
-                sample: Sample::Line(stroke),
-            });
-        }
+                Anchor::Vertical(p.0)
+            },
+            sample: Sample::Line(stroke),
+        });
     }
     for b in chart.y_bands.iter().filter(|b| !b.label.is_empty()) {
         let (a, c) = (frame.pixel((0.0, b.from)).1, frame.pixel((0.0, b.to)).1);
@@ -682,28 +690,18 @@ fn draw(chart: &LineChart, p: &Placed) -> Result<String, PlotError> {
 /// The limit and event lines that fall inside the frame.
 fn draw_limits(out: &mut String, chart: &LineChart, frame: &Frame) {
     let r = frame.px;
-    for (horizontal, limits) in [(true, &chart.y_limits), (false, &chart.x_limits)] {
-        for l in limits {
-            let visible = if horizontal {
-                frame.contains_y(l.value)
-            } else {
-                frame.contains_x(l.value)
-            };
-            if !visible {
-                continue;
-            }
-            let p = frame.pixel((l.value, l.value));
-            let line = if horizontal {
-                [(r.x, p.1), (r.x + r.w, p.1)]
-            } else {
-                [(p.0, r.y), (p.0, r.y + r.h)]
-            };
-            let st = match l.kind {
-                LimitKind::Limit => Stroke::limit(),
-                LimitKind::Event => Stroke::event(),
-            };
-            stroke::polyline(out, &line, &st);
-        }
+    for (horizontal, l) in visible_limits(chart, frame) {
+        let p = frame.pixel((l.value, l.value));
+        let line = if horizontal {
+            [(r.x, p.1), (r.x + r.w, p.1)]
+        } else {
+            [(p.0, r.y), (p.0, r.y + r.h)]
+        };
+        let st = match l.kind {
+            LimitKind::Limit => Stroke::limit(),
+            LimitKind::Event => Stroke::event(),
+        };
+        stroke::polyline(out, &line, &st);
     }
     for d in &chart.dimensions {
         for seg in dimension_segments(frame, d) {
