@@ -30,6 +30,7 @@ pub mod junit;
 pub mod limit;
 mod ordered_map;
 pub mod outcome;
+pub mod param_table;
 pub mod plan;
 pub mod plots;
 pub mod record;

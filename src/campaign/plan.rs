@@ -15,7 +15,8 @@ use sha2::{Digest, Sha256};
 pub use super::case::Case;
 use super::envelope::plan::{EnvelopePlan, check_envelope};
 use super::evaluate::{case_metric_names, metric_names};
-use super::plots::{ChosenBy, DEFAULT_PLOTS, PlotCase, Plotted, default_plots, varying_keys};
+use super::param_table::ParamTable;
+use super::plots::{ChosenBy, DEFAULT_PLOTS, PlotCase, Plotted, default_plots};
 use super::reference::{ReferencePlan, plan_reference};
 use super::requirement::{Requirement, RequirementError};
 use super::requirement_checks::{RequirementChecks, Written, case_context};
@@ -473,17 +474,24 @@ fn plan(
             0
         };
         // Each case is resolved, checked and dropped: `Campaign::case` resolves it again when
-        // it runs, so the plan holds no case. What the `plots:` choice needs (ids, keys and
-        // parameters) is kept for this manoeuvre only.
+        // it runs, so the plan holds no case. What the `plots:` choice needs is kept for this
+        // manoeuvre only: the parameters, each distinct value once, for the default rule; the
+        // ids and swept keys of every case only when `plots:` picks cases by them.
+        let picks = matches!(
+            e.plots.as_ref().map(|p| &p.value),
+            Some(super::spec::PlotsSpec::Picks(_))
+        );
         let mut plot_cases: Vec<PlotCase> = Vec::new();
-        let mut built: Vec<(String, Map<String, Value>)> = Vec::new();
+        let mut built = ParamTable::default();
         for k in 0..count {
             let index = case_total;
             let resolved = resolve_at(&at, e, &defaults, k);
-            plot_cases.push(PlotCase {
-                id: case_id(&e.name.value, &resolved.id_keys, resolved.explicit_index),
-                keys: resolved.id_keys.clone(),
-            });
+            if picks {
+                plot_cases.push(PlotCase {
+                    id: case_id(&e.name.value, &resolved.id_keys, resolved.explicit_index),
+                    keys: resolved.id_keys.clone(),
+                });
+            }
             let Some(case) = resolve_case(
                 &mut p,
                 &at,
@@ -518,7 +526,7 @@ fn plan(
                     format!("two cases have the id `{}`: give the manoeuvres different names or the cases different keys", case.id),
                 );
             }
-            built.push((case.id.clone(), case.params.clone()));
+            built.push(&case.params);
             case_total += 1;
         }
         sources.push(CaseSource {
@@ -533,7 +541,8 @@ fn plan(
         // keys builds none, and its plots would name cases that are not there).
         if within_max_cases
             && keys_known
-            && let Some(plotted) = plotted_cases(&mut p, &at, e, &plot_cases, &built)
+            && let Some(plotted) =
+                plotted_cases(&mut p, (&at, e, &defaults), (count, &plot_cases), &built)
             && let Some(m) = manoeuvres.last_mut()
         {
             m.plotted = plotted;
@@ -605,33 +614,41 @@ fn plan(
 }
 
 /// The plotted cases of entry `e` ([`super::plots`]): those its `plots:` selects among
-/// `plot_cases` (every case it resolved to, in order), else the default rule on the
-/// parameters of its `cases`; `None` (with problems at `plots:`) when the selection is invalid
-/// or a case did not resolve.
+/// `plot_cases` (every one of its `count` cases, in order, when `plots:` picks cases), else
+/// the default rule on the parameters of the cases that resolved (`built`); `None` (with
+/// problems at `plots:`) when the selection is invalid or a case did not resolve. The ids of
+/// the chosen cases are made again from their sweep position.
 fn plotted_cases(
     p: &mut Problems,
-    at: &str,
-    e: &ManoeuvreEntrySpec,
-    plot_cases: &[PlotCase],
-    cases: &[(String, Map<String, Value>)],
+    (at, e, defaults): (&str, &ManoeuvreEntrySpec, &DefaultsSpec),
+    (count, plot_cases): (usize, &[PlotCase]),
+    built: &ParamTable,
 ) -> Option<Plotted> {
     let positions = match &e.plots {
-        Some(plots) => match super::plots::chosen(at, plots, plot_cases) {
-            Ok(positions) => positions,
-            Err(problems) => {
-                for (loc, path, message) in problems {
-                    p.at(&loc, path, message);
+        Some(plots) => {
+            let every = |n: usize| (0..n).collect::<Vec<usize>>();
+            match &plots.value {
+                super::spec::PlotsSpec::All => every(count),
+                super::spec::PlotsSpec::None => Vec::new(),
+                super::spec::PlotsSpec::Picks(_) => {
+                    match super::plots::chosen(at, plots, plot_cases) {
+                        Ok(positions) => positions,
+                        Err(problems) => {
+                            for (loc, path, message) in problems {
+                                p.at(&loc, path, message);
+                            }
+                            return None;
+                        }
+                    }
                 }
-                return None;
             }
-        },
+        }
         None => {
-            let params: Vec<&Map<String, Value>> = cases.iter().map(|(_, p)| p).collect();
-            let keys = varying_keys(&params);
-            default_plots(cases.len(), &keys, &|c, k| cases[c].1.get(k), DEFAULT_PLOTS)
+            let keys = built.varying_keys();
+            default_plots(built.len(), &keys, &|c, k| built.get(c, k), DEFAULT_PLOTS)
         }
     };
-    if cases.len() != plot_cases.len() {
+    if built.len() != count {
         return None;
     }
     Some(Plotted {
@@ -640,7 +657,13 @@ fn plotted_cases(
         } else {
             ChosenBy::Default
         },
-        cases: positions.iter().map(|&c| cases[c].0.clone()).collect(),
+        cases: positions
+            .iter()
+            .map(|&c| {
+                let r = resolve_at(at, e, defaults, c);
+                case_id(&e.name.value, &r.id_keys, r.explicit_index)
+            })
+            .collect(),
     })
 }
 
