@@ -8,6 +8,7 @@
 //! reads the vessel file again. Reading one back ([`Results::read`]) is strict: a field of the
 //! wrong shape is an error naming the file and the JSON path (`cases[3].verdicts[0].status`).
 
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize, Serializer};
@@ -394,8 +395,16 @@ impl Results {
     ) -> Result<Results, ResultsError> {
         let de = &mut serde_json::Deserializer::from_reader(Results::open(path)?);
         let mut track = serde_path_to_error::Track::new();
+        let mut stopped = false;
+        let each = &mut |c| {
+            each(c);
+            ControlFlow::Continue(())
+        };
         let head = serde::de::DeserializeSeed::deserialize(
-            Streamed { each },
+            Streamed {
+                each,
+                stopped: &mut stopped,
+            },
             serde_path_to_error::Deserializer::new(&mut *de, &mut track),
         )
         .and_then(|head| de.end().map(|()| head))
@@ -412,14 +421,37 @@ impl Results {
         path: &Path,
         each: &mut dyn FnMut(CaseRecord),
     ) -> Result<(), ResultsError> {
+        Results::read_each_until(path, &mut |c| {
+            each(c);
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// As [`Results::read_each_again`], but the pass ends, without reading the rest of the
+    /// file, at the first record for which `each` breaks: for a reader that wants the records
+    /// of a stretch of case indices (one manoeuvre's cases).
+    pub fn read_each_until(
+        path: &Path,
+        each: &mut dyn FnMut(CaseRecord) -> ControlFlow<()>,
+    ) -> Result<(), ResultsError> {
         let de = &mut serde_json::Deserializer::from_reader(Results::open(path)?);
-        serde::de::DeserializeSeed::deserialize(Streamed { each }, &mut *de)
-            .and_then(|_| de.end())
-            .map_err(|e| ResultsError::Shape {
+        let mut stopped = false;
+        let read = serde::de::DeserializeSeed::deserialize(
+            Streamed {
+                each,
+                stopped: &mut stopped,
+            },
+            &mut *de,
+        )
+        .and_then(|_| de.end());
+        match read {
+            Err(_) if stopped => Ok(()),
+            read => read.map_err(|e| ResultsError::Shape {
                 path: path.to_path_buf(),
                 at: String::new(),
                 message: e.to_string(),
-            })
+            }),
+        }
     }
 
     fn open(path: &Path) -> Result<std::io::BufReader<std::fs::File>, ResultsError> {
@@ -434,7 +466,9 @@ impl Results {
 /// The top level of a `results.json` whose `cases` go to a callback one by one; the other
 /// fields are kept as JSON values (with an empty `cases` array when the file has the key).
 struct Streamed<'f> {
-    each: &'f mut dyn FnMut(CaseRecord),
+    each: &'f mut dyn FnMut(CaseRecord) -> ControlFlow<()>,
+    /// Set when `each` broke off the pass (which then ends in an error to unwind the parser).
+    stopped: &'f mut bool,
 }
 
 impl<'de> serde::de::DeserializeSeed<'de> for Streamed<'_> {
@@ -458,6 +492,7 @@ impl<'de> serde::de::Visitor<'de> for Streamed<'_> {
             if key == "cases" {
                 map.next_value_seed(EachCase {
                     each: &mut *self.each,
+                    stopped: &mut *self.stopped,
                 })?;
                 head.insert(key, serde_json::Value::Array(Vec::new()));
             } else {
@@ -470,7 +505,8 @@ impl<'de> serde::de::Visitor<'de> for Streamed<'_> {
 
 /// The `cases` array, handed on record by record.
 struct EachCase<'f> {
-    each: &'f mut dyn FnMut(CaseRecord),
+    each: &'f mut dyn FnMut(CaseRecord) -> ControlFlow<()>,
+    stopped: &'f mut bool,
 }
 
 impl<'de> serde::de::DeserializeSeed<'de> for EachCase<'_> {
@@ -490,7 +526,10 @@ impl<'de> serde::de::Visitor<'de> for EachCase<'_> {
 
     fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
         while let Some(c) = seq.next_element::<CaseRecord>()? {
-            (self.each)(c);
+            if (self.each)(c).is_break() {
+                *self.stopped = true;
+                return Err(serde::de::Error::custom("pass ended by the reader"));
+            }
         }
         Ok(())
     }

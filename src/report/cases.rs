@@ -2,6 +2,7 @@
 //! through them a few times (totals and sweep points, plotted cases, table rows) and holds one
 //! record at a time, not the whole campaign.
 
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 use crate::campaign::record::CaseRecord;
@@ -56,6 +57,25 @@ impl Cases {
         }
     }
 
+    /// Calls `each` with the records by case index until it breaks; the rest of the file is
+    /// not read (a section's rows need the records up to its last case only).
+    pub fn for_each_until(
+        &self,
+        each: &mut dyn FnMut(&CaseRecord) -> ControlFlow<()>,
+    ) -> Result<(), ResultsError> {
+        match &self.file {
+            Some(file) => Results::read_each_until(file, &mut |c| each(&c)),
+            None => {
+                for c in &self.held {
+                    if each(c).is_break() {
+                        break;
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+
     /// Calls `each` with every record, by case index.
     pub fn for_each(&self, each: &mut dyn FnMut(&CaseRecord)) -> Result<(), ResultsError> {
         match &self.file {
@@ -100,6 +120,46 @@ mod tests {
         let mut again = Vec::new();
         cases.for_each(&mut |c| again.push(c.index)).unwrap();
         assert_eq!(again, [0, 1, 2]);
+        let mut until = Vec::new();
+        cases
+            .for_each_until(&mut |c| {
+                until.push(c.index);
+                if c.index >= 1 {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .unwrap();
+        assert_eq!(until, [0, 1]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_pass_that_breaks_does_not_read_the_rest_of_the_file() {
+        let dir = std::env::temp_dir().join(format!("subsim-until-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("results.json");
+        // The third record is of the wrong shape: a pass that ends at the second never sees it.
+        let text = r#"{"subsim_version": "0.1.0", "cases": [
+            {"index": 0, "id": "c0", "manoeuvre": "m", "outcome": {"kind": "completed"}},
+            {"index": 1, "id": "c1", "manoeuvre": "m", "outcome": {"kind": "completed"}},
+            {"index": "two", "id": "c2"}]}"#;
+        std::fs::write(&file, text).unwrap();
+        let mut seen = Vec::new();
+        Results::read_each_until(&file, &mut |c| {
+            seen.push(c.index);
+            if c.index == 1 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        })
+        .unwrap();
+        assert_eq!(seen, [0, 1]);
+        // Read on, the same file is an error naming it.
+        let err = Results::read_each_until(&file, &mut |_| ControlFlow::Continue(())).unwrap_err();
+        assert!(err.to_string().contains("results.json"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

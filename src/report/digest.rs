@@ -17,6 +17,11 @@ use crate::campaign::requirement::Status;
 /// A section lists every case up to this many; beyond, only those that did not pass.
 pub const MAX_CASE_ROWS: usize = 30;
 
+/// A section's rows (its case table, its list of cases not plotted) are held in the digest up
+/// to this many each; beyond, the page writes them as it reads the records again
+/// ([`super::page`]), so that a sweep of thousands of failing cases costs no memory per case.
+pub const HELD_ROWS: usize = 60;
+
 /// One case of a section's case table.
 #[derive(Debug, Clone, Serialize)]
 pub struct CaseRow {
@@ -144,11 +149,23 @@ pub struct ManoeuvreDigest {
     pub plotted: Vec<PlottedRequirement>,
     pub cases: Vec<CaseDigest>,
     /// The rows the section lists so far, by position in `cases`: every case while there are
-    /// at most [`MAX_CASE_ROWS`], beyond only those that did not pass.
+    /// at most [`MAX_CASE_ROWS`], beyond only those that did not pass; none once there are
+    /// more than [`HELD_ROWS`] ([`ManoeuvreDigest::rows_streamed`]).
     pub rows: Vec<(usize, CaseRow)>,
     /// The cases a reader must find whether plotted or not, by position in `cases`: failed, a
-    /// verdict not reached, errored or ended early ([`needs_a_look`]).
+    /// verdict not reached, errored or ended early ([`needs_a_look`]); none once there are
+    /// more than [`HELD_ROWS`] ([`ManoeuvreDigest::flagged_streamed`]).
     pub flagged: Vec<(usize, CaseRow)>,
+    /// Cases that did not pass.
+    pub failing: usize,
+    /// Cases that [`needs_a_look`].
+    pub flagged_count: usize,
+    /// More rows than [`HELD_ROWS`]: `rows` is empty and the page reads them again.
+    pub rows_streamed: bool,
+    /// More flagged cases than [`HELD_ROWS`]: `flagged` is empty and the page reads them again.
+    pub flagged_streamed: bool,
+    /// The largest case index of the manoeuvre: a pass for its rows ends there.
+    pub last_index: usize,
 }
 
 /// Whether case `c` failed, has a verdict not reached (advisory ones too), errored or ended
@@ -243,16 +260,37 @@ impl ManoeuvreDigest {
             verdicts,
         });
         let n = self.cases.len();
+        self.last_index = self.last_index.max(c.index);
         if needs_a_look(c) {
-            self.flagged.push((n - 1, CaseRow::of(c)));
+            self.flagged_count += 1;
+            if self.flagged_count > HELD_ROWS {
+                self.flagged_streamed = true;
+                self.flagged = Vec::new();
+            } else {
+                self.flagged.push((n - 1, CaseRow::of(c)));
+            }
         }
-        if n <= MAX_CASE_ROWS || status != CaseStatus::Pass {
+        if status != CaseStatus::Pass {
+            self.failing += 1;
+        }
+        if !self.rows_streamed && (n <= MAX_CASE_ROWS || status != CaseStatus::Pass) {
             self.rows.push((n - 1, CaseRow::of(c)));
         }
         if n == MAX_CASE_ROWS + 1 {
             self.rows
                 .retain(|(at, _)| self.cases[*at].status != CaseStatus::Pass);
         }
+        if self.rows.len() > HELD_ROWS {
+            self.rows_streamed = true;
+            self.rows = Vec::new();
+        }
+    }
+
+    /// Whether the case table of a manoeuvre with more than [`MAX_CASE_ROWS`] cases lists
+    /// `c`, one of its cases, whose trace is drawn when `shown`: the rule the held rows follow,
+    /// for the rows the page reads again.
+    pub fn lists(c: &CaseRecord, shown: bool) -> bool {
+        shown || c.status() != CaseStatus::Pass
     }
 
     /// The value of parameter `key` of `case`.

@@ -145,10 +145,42 @@ pub struct Section {
     /// How the plotted cases were chosen, for the reader.
     pub plots_note: String,
     /// The cases that failed, did not reach a metric, errored or ended early and are not
-    /// plotted, with links to their traces.
+    /// plotted, with links to their traces (empty when [`Section::streamed`] says the page
+    /// reads them again).
     pub unplotted: Vec<CaseRow>,
+    /// How many cases [`Section::unplotted`] lists, or the page will list.
+    pub unplotted_count: usize,
     pub figures: Vec<Figure>,
     pub notes: Vec<String>,
+    /// The rows too many to hold ([`super::digest::HELD_ROWS`]), which the page writes as it
+    /// reads the records again.
+    #[serde(skip)]
+    pub streamed: Streamed,
+}
+
+/// Which of a section's row lists the page writes from a pass over the records, and what it
+/// needs for them.
+#[derive(Debug, Clone, Default)]
+pub struct Streamed {
+    /// The case table ([`super::digest::ManoeuvreDigest::lists`]).
+    pub table: bool,
+    /// The cases not plotted ([`super::digest::needs_a_look`], not in [`Section::plotted`]).
+    pub unplotted: bool,
+    /// The manoeuvre's largest case index: the pass ends after it.
+    pub last_index: usize,
+    /// The output folder, for the trace links.
+    pub dir: std::path::PathBuf,
+}
+
+impl Section {
+    /// The row of case `c` in the case table, if the table lists it: with its plotted mark
+    /// and the links to its traces in `dir`.
+    pub fn table_row(&self, c: &CaseRecord, dir: &Path) -> CaseRow {
+        let mut row = CaseRow::of(c);
+        row.shown = self.shown.contains(&row.id);
+        row.traces = super::digest::trace_links(dir, &row.id);
+        row
+    }
 }
 
 /// The cases a section plots: those results.json records (`plotted`, chosen from the plan), or
@@ -506,6 +538,16 @@ fn section(
             row
         })
         .collect();
+    // Rows beyond those held: every case that did not pass, and the plotted ones that did.
+    let listed = if m.rows_streamed {
+        m.failing
+            + shown
+                .iter()
+                .filter(|s| s.case.status() == crate::campaign::record::CaseStatus::Pass)
+                .count()
+    } else {
+        cases.len()
+    };
     let plotted: Vec<String> = picked.iter().map(|c| c.id.clone()).collect();
     let unplotted: Vec<CaseRow> = m
         .flagged
@@ -516,6 +558,15 @@ fn section(
             ..row.clone()
         })
         .collect();
+    let unplotted_count = if m.flagged_streamed {
+        m.flagged_count
+            - picked
+                .iter()
+                .filter(|c| super::digest::needs_a_look(c))
+                .count()
+    } else {
+        unplotted.len()
+    };
     Section {
         name: m.name.clone(),
         anchor: anchor(&m.name),
@@ -524,14 +575,21 @@ fn section(
         fixed: fixed_params(m, &swept),
         requirements: m.requirements.clone(),
         case_count: m.cases.len(),
-        hidden_cases: m.cases.len() - cases.len(),
+        hidden_cases: m.cases.len() - listed,
         cases,
         shown: shown_ids,
         plotted,
         plots_note,
         unplotted,
+        unplotted_count,
         figures,
         notes,
+        streamed: Streamed {
+            table: m.rows_streamed,
+            unplotted: m.flagged_streamed && unplotted_count > 0,
+            last_index: m.last_index,
+            dir: dir.to_path_buf(),
+        },
     }
 }
 

@@ -4,9 +4,12 @@
 //! The page is written in pieces, in this order ([`super::page`]): `report.html` (head, cover,
 //! `baseline.html`, `history.html` with `--history`, and `requirements.html`, the requirement
 //! table up to its rows), `requirement_rows.html` (the rows of one case, once per case),
-//! `requirements_end.html`, `sections.html` (`section.html` once per manoeuvre, with `cases.html`, then
-//! `comparison.html`, then `envelope.html` when the output folder has an envelope.json and
-//! `uncertainty.html` when its cases ran uncertainty samples),
+//! `requirements_end.html`; per manoeuvre the parts of `section.html` (`part`: `head`, the
+//! case table's `cases_head`, `case_rows.html`, `cases_end`, then `figures`, the cases not
+//! plotted as `unplotted_head`, `unplotted_rows.html`, `unplotted_end`, and `end`; the table
+//! comes before the figures for a manoeuvre of at most 6 cases, at the end for a larger one);
+//! `sections.html` (`comparison.html`, then `envelope.html` when the output folder has an
+//! envelope.json and `uncertainty.html` when its cases ran uncertainty samples),
 //! `appendix.html` (up to the solver counter rows), `counter_rows.html` (once per case),
 //! `autopilots.html`, `autopilot_rows.html` (once per steered case) and `report_end.html`, which
 //! inlines `sort.js`; `report.html` inlines `report.css`. Each piece ends exactly where the next
@@ -21,7 +24,7 @@ use tera::Tera;
 use super::error::ReportError;
 
 /// The templates, by name.
-pub const TEMPLATES: [(&str, &str); 20] = [
+pub const TEMPLATES: [(&str, &str); 21] = [
     ("report.html", include_str!("../../templates/report.html")),
     ("cover.html", include_str!("../../templates/cover.html")),
     (
@@ -46,7 +49,14 @@ pub const TEMPLATES: [(&str, &str); 20] = [
         include_str!("../../templates/sections.html"),
     ),
     ("section.html", include_str!("../../templates/section.html")),
-    ("cases.html", include_str!("../../templates/cases.html")),
+    (
+        "case_rows.html",
+        include_str!("../../templates/case_rows.html"),
+    ),
+    (
+        "unplotted_rows.html",
+        include_str!("../../templates/unplotted_rows.html"),
+    ),
     (
         "comparison.html",
         include_str!("../../templates/comparison.html"),
