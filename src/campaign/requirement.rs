@@ -22,8 +22,8 @@ use serde::{Deserialize, Serialize};
 use serde_saphyr::Spanned;
 
 use super::limit::{Bound, Context, Limit, Unit, format_number};
-use super::outcome::CaseOutcome;
-use crate::metrics::{EarlyValue, early_value, unreached_bound};
+use super::outcome::{CaseOutcome, people};
+use crate::metrics::{EarlyValue, Metrics, early_value, unreached_bound};
 
 /// One entry of a campaign's `requirements` list, exactly as written.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -342,7 +342,23 @@ pub fn decide(limit: &Bound, x: f64, bound: EarlyValue) -> Decision {
 /// allows passes ([`decide`]; undecided is `not_reached`); any other value is withdrawn (not
 /// reached). A completed run and a case that could not run are left alone. `final_on_surfacing`:
 /// the casualty rule, under which a surfaced boat goes no deeper and its metrics are final.
+/// Without the run's metrics, a duration not finished stays not reached
+/// ([`judge_early_end_of`] bounds it from its start).
 pub fn judge_early_end(verdicts: &mut [Verdict], outcome: &CaseOutcome, final_on_surfacing: bool) {
+    judge_early_end_of(verdicts, outcome, final_on_surfacing, &Metrics::new());
+}
+
+/// [`judge_early_end`] with the run's `metrics`, which say when each duration started
+/// ([`Metrics::start_of`]): a duration whose start event happened and whose end did not is at
+/// least the end of the run less that start (`time_to_arrest_depth_rate_s <= 10 s` with 12 s
+/// gone since the failure fails for sure, with 5 s gone it is not decided), a time of an event
+/// not reached at least the end of the run.
+pub fn judge_early_end_of(
+    verdicts: &mut [Verdict],
+    outcome: &CaseOutcome,
+    final_on_surfacing: bool,
+    metrics: &Metrics,
+) {
     if final_on_surfacing && matches!(outcome, CaseOutcome::Surfaced { .. }) {
         return;
     }
@@ -353,13 +369,17 @@ pub fn judge_early_end(verdicts: &mut [Verdict], outcome: &CaseOutcome, final_on
         if v.status == Status::InvalidLimit {
             continue;
         }
-        // An event time not reached is at least the end of the run; any other metric not
-        // reached stays so.
+        // An event time not reached is at least the end of the run, a duration started and
+        // not finished at least the end less its start; any other metric not reached stays so.
         let unreached = v.value.is_none().then(|| {
             outcome
                 .early_end_s()
-                .and_then(|t| unreached_bound(&v.metric, t))
+                .and_then(|t| unreached_bound(&v.metric, t, metrics))
         });
+        let since = match unreached {
+            Some(Some(_)) => metrics.start_of(&v.metric),
+            _ => None,
+        };
         if let (Some(Some((_, t))), Some(limit)) = (unreached, v.limit) {
             v.value = Some(t);
             v.margin = Some(limit.margin(t));
@@ -388,7 +408,15 @@ pub fn judge_early_end(verdicts: &mut [Verdict], outcome: &CaseOutcome, final_on
             // the distance to the nearer end of a range says nothing of the full run's
             v.margin = None;
         }
-        let shown = format!("{} {}", early.symbol(), v.with_unit(x));
+        let shown = match since {
+            Some(t0) => format!(
+                "{} {} (from {} s)",
+                early.symbol(),
+                v.with_unit(x),
+                people(t0)
+            ),
+            None => format!("{} {}", early.symbol(), v.with_unit(x)),
+        };
         let limit_text = match v.unit {
             Unit::Dimensionless => limit.to_string(),
             u => format!("{limit} {u}"),
@@ -784,6 +812,65 @@ mod tests {
             (v[0].status, v[0].value, v[0].bound),
             (Status::NotReached, None, None)
         );
+    }
+
+    #[test]
+    fn a_duration_started_before_an_early_end_is_at_least_the_time_since_its_start() {
+        let ended = CaseOutcome::DepthLimit { t: 30.0 };
+        let judged = |limit: &str, start: Option<f64>| {
+            let mut m = Metrics::new();
+            m.insert_duration("time_to_arrest_depth_rate_s", start, None);
+            let mut v = vec![evaluate(
+                &req("time_to_arrest_depth_rate_s", limit),
+                None,
+                &SHIP,
+            )];
+            judge_early_end_of(&mut v, &ended, false, &m);
+            v.remove(0)
+        };
+        // started at 18 s: at least 12 s, which misses `<= 10 s` whatever the rest of the run
+        let v = judged("<= 10 s", Some(18.0));
+        assert_eq!(
+            (v.status, v.value, v.bound, v.margin),
+            (
+                Status::Fail,
+                Some(12.0),
+                Some(EarlyValue::Lower),
+                Some(-2.0)
+            )
+        );
+        assert!(
+            v.note
+                .as_deref()
+                .unwrap()
+                .starts_with("≥ 12 s (from 18 s), depth limit at 30 s: misses"),
+            "{:?}",
+            v.note
+        );
+        // started at 25 s: at least 5 s, `<= 10 s` not decided; `>= 4 s` passes
+        let v = judged("<= 10 s", Some(25.0));
+        assert_eq!(
+            (v.status, v.value, v.bound),
+            (Status::NotReached, Some(5.0), Some(EarlyValue::Lower))
+        );
+        let v = judged(">= 4 s", Some(25.0));
+        assert_eq!((v.status, v.bound), (Status::Pass, Some(EarlyValue::Lower)));
+        // not started: not reached, no value
+        let v = judged("<= 10 s", None);
+        assert_eq!(
+            (v.status, v.value, v.bound),
+            (Status::NotReached, None, None)
+        );
+        // a completed run leaves a duration not reached as it is
+        let mut m = Metrics::new();
+        m.insert_duration("time_to_arrest_depth_rate_s", Some(18.0), None);
+        let mut v = vec![evaluate(
+            &req("time_to_arrest_depth_rate_s", "<= 10 s"),
+            None,
+            &SHIP,
+        )];
+        judge_early_end_of(&mut v, &CaseOutcome::Completed, false, &m);
+        assert_eq!((v[0].value, v[0].bound), (None, None));
     }
 
     #[test]

@@ -29,7 +29,7 @@ use super::plan::{Campaign, Case};
 pub use super::record::CaseOutcome;
 use super::record::CaseRecord;
 use super::reference::{LocalisationReport, ReferencePlan, reference_samples};
-use super::requirement::{Severity, Status, Verdict, evaluate, judge_early_end};
+use super::requirement::{Severity, Status, Verdict, evaluate, judge_early_end_of};
 use super::spec::TraceMode;
 use super::uncertainty::plan::UncertaintyPlan;
 use super::uncertainty::record::{
@@ -626,7 +626,7 @@ pub fn casualty_limits(verdicts: &mut [Verdict], outcome: &Outcome) {
 }
 
 /// The verdicts of a case whose run ended as `outcome`: judged on the metrics, then on what a
-/// run that ended early can say of them ([`judge_early_end`]: bounds and values not reached;
+/// run that ended early can say of them ([`judge_early_end_of`]: bounds and values not reached;
 /// a surfaced casualty's metrics are final), then by the casualty's limit rule.
 fn judge_run(
     campaign: &Campaign,
@@ -637,7 +637,7 @@ fn judge_run(
 ) -> Vec<Verdict> {
     let casualty = campaign.manoeuvres[case.manoeuvre].kind == crate::manoeuvre::Casualty::KIND;
     let mut verdicts = judge(campaign, case, metrics, errored);
-    judge_early_end(&mut verdicts, &outcome.clone().into(), casualty);
+    judge_early_end_of(&mut verdicts, &outcome.clone().into(), casualty, metrics);
     if casualty {
         casualty_limits(&mut verdicts, outcome);
     }

@@ -9,6 +9,10 @@
 //! - One fixed at an event (the advance at 90 deg of heading change, the first overshoot, the
 //!   time of the arrest) is exact once the event happened; before it, it is "not reached"
 //!   anyway.
+//! - The time of an event from t = 0 not reached before the end is at least the end time; a
+//!   duration from a start event to a later one (`time_to_90_s`, from the rudder order) not
+//!   finished is at least the end time less the start, when the start happened (the family
+//!   records it, [`Metrics::start_of`]), and "not reached" when it did not.
 //! - Any other (a final value, a mean, an RMS, a share of the run, a signed change, a list of
 //!   the events so far) is "not reached": the shortened run does not say what it would be.
 //!
@@ -28,15 +32,23 @@ pub enum Growth {
     Shrinks,
     /// Fixed once its defining event happened (and "not reached" before it).
     AtEvent,
-    /// The simulation time of an event, from t = 0 (`..._at_s`): exact once the event happened;
-    /// in a run that ended before it, at least the time the run ended (an event that never
-    /// comes is later than any time).
+    /// The simulation time of an event, from t = 0 (`..._at_s`, and `time_to_90pct_s` of a
+    /// change ordered at the start): exact once the event happened; in a run that ended
+    /// before it, at least the time the run ended (an event that never comes is later than
+    /// any time).
     EventTime,
+    /// A duration from a start event to a later one (`time_to_90_s` from the rudder order,
+    /// `time_to_check_yaw_s` from the first execute, `time_to_arrest_depth_rate_s` from the
+    /// counter manoeuvre or the failure): exact once the end event happened; in a run that
+    /// ended after the start but before the end, at least the end time less the start (the
+    /// family records the start, [`Metrics::insert_duration`]); "not reached" when the start
+    /// had not happened either.
+    Duration,
     /// Anything else: the value so far says nothing of the full run's.
     Other,
 }
 
-use Growth::{AtEvent, EventTime, Grows, Other, Shrinks};
+use Growth::{AtEvent, Duration, EventTime, Grows, Other, Shrinks};
 
 /// Every metric name a manoeuvre kind computes, with how it moves as the run goes on.
 pub const GROWTH: &[(&str, Growth)] = &[
@@ -56,9 +68,9 @@ pub const GROWTH: &[(&str, Growth)] = &[
     ("turn_direction", Other),
     ("advance_m", AtEvent),
     ("transfer_m", AtEvent),
-    ("time_to_90_s", AtEvent),
+    ("time_to_90_s", Duration),
     ("tactical_diameter_m", AtEvent),
-    ("time_to_180_s", AtEvent),
+    ("time_to_180_s", Duration),
     ("steady_yaw_rate_degps", Other),
     ("steady_turning_diameter_m", Other),
     ("speed_approach_kn", AtEvent),
@@ -74,16 +86,16 @@ pub const GROWTH: &[(&str, Growth)] = &[
     ("steady_turning_diameter_L", Other),
     // zig-zag, both planes
     ("execute_times_s", Other),
-    ("time_to_first_execute_s", AtEvent),
+    ("time_to_first_execute_s", Duration),
     ("track_at_first_execute_m", AtEvent),
     ("overshoots_deg", Other),
     ("first_overshoot_deg", AtEvent),
     ("second_overshoot_deg", AtEvent),
     ("times_to_check_s", Other),
-    ("time_to_check_yaw_s", AtEvent),
-    ("time_to_check_pitch_s", AtEvent),
+    ("time_to_check_yaw_s", Duration),
+    ("time_to_check_pitch_s", Duration),
     ("periods_s", Other),
-    ("period_s", AtEvent),
+    ("period_s", Duration),
     ("heading_peaks_deg", Other),
     ("pitch_peaks_deg", Other),
     ("depth_overshoots_m", Other),
@@ -94,7 +106,7 @@ pub const GROWTH: &[(&str, Growth)] = &[
     ("max_abs_theta_at_s", Other),
     ("counter_manoeuvre_at_s", EventTime),
     ("depth_rate_arrested_at_s", EventTime),
-    ("time_to_arrest_depth_rate_s", AtEvent),
+    ("time_to_arrest_depth_rate_s", Duration),
     ("final_depth_m", Other),
     ("final_theta_deg", Other),
     ("failure_at_s", EventTime),
@@ -130,7 +142,7 @@ pub const GROWTH: &[(&str, Growth)] = &[
     ("plane_saturation_pct", Other),
     ("depth_overshoot_m", Grows),
     ("heading_overshoot_deg", Grows),
-    ("time_to_90pct_s", AtEvent),
+    ("time_to_90pct_s", EventTime),
     ("settling_time_s", Other),
 ];
 
@@ -179,16 +191,26 @@ pub fn early_value(name: &str) -> Option<EarlyValue> {
     match growth(name) {
         Some(Grows) => Some(EarlyValue::Lower),
         Some(Shrinks) => Some(EarlyValue::Upper),
-        Some(AtEvent | EventTime) => None,
+        Some(AtEvent | EventTime | Duration) => None,
         Some(Other) | None => Some(EarlyValue::NotReached),
     }
 }
 
 /// What metric `name` is worth when its event did not happen before a run ended early at
-/// `t_end` [s]: a lower bound `t_end` for an event time ([`Growth::EventTime`]); `None` (not
-/// reached) for every other metric, whose value the shortened run does not bound.
-pub fn unreached_bound(name: &str, t_end: f64) -> Option<(EarlyValue, f64)> {
-    (growth(name) == Some(EventTime)).then_some((EarlyValue::Lower, t_end))
+/// `t_end` [s], `metrics` being the run's: a lower bound `t_end` for an event time
+/// ([`Growth::EventTime`]); a lower bound `t_end` less the start for a duration whose start
+/// event happened ([`Growth::Duration`], the start from [`Metrics::start_of`]); `None` (not
+/// reached) for a duration that had not started and every other metric, whose value the
+/// shortened run does not bound.
+pub fn unreached_bound(name: &str, t_end: f64, metrics: &Metrics) -> Option<(EarlyValue, f64)> {
+    match growth(name)? {
+        EventTime => Some((EarlyValue::Lower, t_end)),
+        Duration => {
+            let t0 = metrics.start_of(name)?;
+            Some((EarlyValue::Lower, (t_end - t0).max(0.0)))
+        }
+        _ => None,
+    }
 }
 
 /// The reached numbers of `metrics` (of a run that ended early) that are not exact, with what
@@ -207,8 +229,9 @@ mod tests {
 
     #[test]
     fn an_event_time_not_reached_is_at_least_the_end_of_the_run() {
+        let none = Metrics::new();
         assert_eq!(
-            unreached_bound("depth_rate_arrested_at_s", 30.0),
+            unreached_bound("depth_rate_arrested_at_s", 30.0, &none),
             Some((EarlyValue::Lower, 30.0))
         );
         assert_eq!(
@@ -216,14 +239,53 @@ mod tests {
             None,
             "exact when reached"
         );
-        // a duration from another event, and an event metric that is not a time, stay unbounded
-        assert_eq!(unreached_bound("time_to_arrest_depth_rate_s", 30.0), None);
-        assert_eq!(unreached_bound("advance_m", 30.0), None);
-        assert_eq!(unreached_bound("max_depth_m", 30.0), None);
+        // a duration whose start is not recorded, and an event metric that is not a time,
+        // stay unbounded
+        assert_eq!(
+            unreached_bound("time_to_arrest_depth_rate_s", 30.0, &none),
+            None
+        );
+        assert_eq!(unreached_bound("advance_m", 30.0, &none), None);
+        assert_eq!(unreached_bound("max_depth_m", 30.0, &none), None);
         for (name, g) in GROWTH {
-            if *g == EventTime {
-                assert!(name.ends_with("_s"), "{name}: an event time is in s");
+            if matches!(g, EventTime | Duration) {
+                assert!(name.ends_with("_s"), "{name}: a time is in s");
             }
+        }
+    }
+
+    #[test]
+    fn a_duration_started_but_not_finished_is_at_least_the_end_less_its_start() {
+        // A casualty cut by the depth limit at 30 s: the arrest counted from the failure at
+        // 11 s is at least 19 s; a turn cut before its order has no time to 90 deg at all.
+        let mut m = Metrics::new();
+        m.insert_duration("time_to_arrest_depth_rate_s", Some(11.0), None);
+        m.insert_duration("time_to_90_s", None, None);
+        assert_eq!(
+            unreached_bound("time_to_arrest_depth_rate_s", 30.0, &m),
+            Some((EarlyValue::Lower, 19.0))
+        );
+        assert_eq!(unreached_bound("time_to_90_s", 30.0, &m), None);
+        // exact once finished, like any event metric
+        assert_eq!(early_value("time_to_arrest_depth_rate_s"), None);
+        // a start recorded for a name that is not a duration bounds nothing
+        m.record_start("final_depth_m", Some(11.0));
+        assert_eq!(unreached_bound("final_depth_m", 30.0, &m), None);
+        // the time to 90 % of a change ordered at t = 0 is an event time
+        assert_eq!(
+            unreached_bound("time_to_90pct_s", 30.0, &Metrics::new()),
+            Some((EarlyValue::Lower, 30.0))
+        );
+        for d in [
+            "time_to_90_s",
+            "time_to_180_s",
+            "time_to_first_execute_s",
+            "time_to_check_yaw_s",
+            "time_to_check_pitch_s",
+            "period_s",
+            "time_to_arrest_depth_rate_s",
+        ] {
+            assert_eq!(growth(d), Some(Duration), "{d}");
         }
     }
 

@@ -91,10 +91,7 @@ pub fn failure(samples: &[Sample], switches: &[SwitchRecord], p: &FailureParams)
     m.insert("max_abs_theta_at_s", theta_abs.map(|p| p.t));
     m.insert("counter_manoeuvre_at_s", t_counter);
     m.insert("depth_rate_arrested_at_s", arrested);
-    m.insert(
-        "time_to_arrest_depth_rate_s",
-        arrested.zip(t_counter).map(|(a, c)| a - c),
-    );
+    m.insert_duration("time_to_arrest_depth_rate_s", t_counter, arrested);
     m.insert("final_depth_m", samples.last().map(|s| s.z0));
     m.insert(
         "final_theta_deg",
@@ -227,6 +224,38 @@ mod tests {
                 event: false,
             },
         ]
+    }
+
+    #[test]
+    fn an_arrest_cut_short_is_bounded_from_the_counter_manoeuvre() {
+        use crate::metrics::{EarlyValue, unreached_bound};
+        // Counter manoeuvre at 11 s (the first switch after the start), arrest at 18.4 s.
+        let cut = |t_end: f64| {
+            let mut samples = excursion_run(A);
+            samples.retain(|s| s.t <= t_end);
+            failure(&samples, &switches(), &FailureParams::default())
+        };
+        let m = cut(15.0);
+        assert!(
+            m.get("time_to_arrest_depth_rate_s")
+                .unwrap()
+                .is_not_reached()
+        );
+        assert_eq!(
+            unreached_bound("time_to_arrest_depth_rate_s", 15.0, &m),
+            Some((EarlyValue::Lower, 4.0))
+        );
+        // cut before the counter manoeuvre: the arrest has not started to be timed
+        let m = cut(8.0);
+        assert_eq!(
+            unreached_bound("time_to_arrest_depth_rate_s", 8.0, &m),
+            None
+        );
+        // the arrest itself is an event time: at least the end either way
+        assert_eq!(
+            unreached_bound("depth_rate_arrested_at_s", 8.0, &m),
+            Some((EarlyValue::Lower, 8.0))
+        );
     }
 
     #[test]

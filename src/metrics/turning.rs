@@ -155,9 +155,11 @@ pub fn turning_circle(samples: &[Sample], p: &TurningCircleParams) -> Metrics {
     }
     m.insert("advance_m", at90.map(|a| a.0));
     m.insert("transfer_m", at90.map(|a| a.1));
-    m.insert("time_to_90_s", first90.map(|(t, _)| t - t0));
+    // Both times run from the order, which happened when the run has its origin.
+    let ordered = origin.map(|_| t0);
+    m.insert_duration("time_to_90_s", ordered, first90.map(|(t, _)| t));
     m.insert("tactical_diameter_m", at180.map(|a| a.1));
-    m.insert("time_to_180_s", t180.map(|t| t - t0));
+    m.insert_duration("time_to_180_s", ordered, t180);
     m.insert("steady_yaw_rate_degps", steady_rate.map(f64::to_degrees));
     m.insert("steady_turning_diameter_m", diameter);
     m.insert("speed_approach_kn", v_approach.map(|v| v / KNOT));
@@ -307,6 +309,36 @@ mod tests {
         assert_abs_diff_eq!(m.number("max_depth_change_m").unwrap(), dz, epsilon = 1e-9);
         let d = m.number("steady_turning_diameter_m").unwrap();
         assert_abs_diff_eq!(d, 2.0 * run.radius, epsilon = 1e-6);
+    }
+
+    #[test]
+    fn times_from_the_order_of_a_run_cut_short_are_bounded_from_the_order() {
+        use crate::metrics::{EarlyValue, unreached_bound};
+        // Order at 20 s; 90 deg of heading change at 20 + 47.1 s: a run cut at 50 s has
+        // turned for 30 s, one cut at 10 s had no order.
+        let cut = |duration: f64| {
+            let run = CircleRun {
+                duration,
+                ..CircleRun::default()
+            };
+            turning_circle(&run.samples(), &params(Interpolation::Linear, 20.0))
+        };
+        let m = cut(50.0);
+        for name in ["time_to_90_s", "time_to_180_s"] {
+            assert!(m.get(name).unwrap().is_not_reached(), "{name}");
+            assert_eq!(
+                unreached_bound(name, 50.0, &m),
+                Some((EarlyValue::Lower, 30.0)),
+                "{name}"
+            );
+        }
+        let m = cut(10.0);
+        assert_eq!(m.start_of("time_to_90_s"), None);
+        assert_eq!(unreached_bound("time_to_90_s", 10.0, &m), None);
+        // a full run records the order too, and its times are exact
+        let m = cut(400.0);
+        assert_eq!(m.start_of("time_to_180_s"), Some(20.0));
+        assert!(m.number("time_to_180_s").is_some());
     }
 
     #[test]

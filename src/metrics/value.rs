@@ -147,9 +147,22 @@ impl<'de> Deserialize<'de> for MetricValue {
 
 /// Metric name -> value, in the order the family inserted them (each family documents its
 /// order), so the JSON output is deterministic and reads in a sensible order.
-#[derive(Debug, Clone, Default, PartialEq)]
+///
+/// Besides the values, the start time of each duration metric whose start event happened
+/// ([`Metrics::insert_duration`]): what bounds a duration a run that ended early did not
+/// finish (crate::metrics::bound). The starts are not metric values: they are not written to
+/// JSON and not compared by `==`.
+#[derive(Debug, Clone, Default)]
 pub struct Metrics {
     entries: Vec<(String, MetricValue)>,
+    starts: Vec<(String, f64)>,
+}
+
+impl PartialEq for Metrics {
+    /// The same values in the same order (the recorded starts are not values).
+    fn eq(&self, other: &Self) -> bool {
+        self.entries == other.entries
+    }
 }
 
 impl Metrics {
@@ -168,10 +181,39 @@ impl Metrics {
         }
     }
 
-    /// Appends every metric of `other` (names already present are overwritten in place).
+    /// Sets duration `name` to `end - start` [s], a time from a start event to a later one
+    /// (`time_to_90_s`: from the rudder order to 90 deg of heading change), and records
+    /// `start` when the start event happened, even if the end did not: a run that ended early
+    /// after `start` then bounds the duration by its end ([`Metrics::start_of`]).
+    pub fn insert_duration(&mut self, name: &str, start: Option<f64>, end: Option<f64>) {
+        self.insert(name, start.zip(end).map(|(a, b)| b - a));
+        self.record_start(name, start);
+    }
+
+    /// Records when the start event of duration `name` happened [s] (`None`: it did not), for
+    /// a duration computed otherwise than by [`Metrics::insert_duration`].
+    pub fn record_start(&mut self, name: &str, start: Option<f64>) {
+        self.starts.retain(|(n, _)| n != name);
+        if let Some(t0) = start.filter(|t| t.is_finite()) {
+            self.starts.push((name.to_string(), t0));
+        }
+    }
+
+    /// When the start event of duration `name` happened [s], if it did
+    /// ([`Metrics::insert_duration`]).
+    pub fn start_of(&self, name: &str) -> Option<f64> {
+        self.starts.iter().find(|(n, _)| n == name).map(|(_, t)| *t)
+    }
+
+    /// Appends every metric of `other` (names already present are overwritten in place), with
+    /// the starts it recorded.
     pub fn extend(&mut self, other: Metrics) {
         for (n, v) in other.entries {
             self.insert(n, v);
+        }
+        for (n, t) in other.starts {
+            self.starts.retain(|(m, _)| *m != n);
+            self.starts.push((n, t));
         }
     }
 
@@ -284,6 +326,31 @@ mod tests {
     fn duplicate_names_are_rejected_on_reading() {
         let err = serde_json::from_str::<Metrics>(r#"{"a_s": 1, "a_s": 2}"#).unwrap_err();
         assert!(err.to_string().contains("duplicate metric `a_s`"), "{err}");
+    }
+
+    #[test]
+    fn a_duration_records_its_start_also_when_its_end_did_not_happen() {
+        let mut m = Metrics::new();
+        m.insert_duration("time_to_90_s", Some(10.0), Some(52.5));
+        m.insert_duration("time_to_180_s", Some(10.0), None);
+        m.insert_duration("time_to_check_yaw_s", None, None);
+        assert_eq!(m.number("time_to_90_s"), Some(42.5));
+        assert!(m.get("time_to_180_s").unwrap().is_not_reached());
+        assert_eq!(m.start_of("time_to_180_s"), Some(10.0));
+        assert_eq!(m.start_of("time_to_check_yaw_s"), None);
+        assert!(m.get("time_to_check_yaw_s").unwrap().is_not_reached());
+        // carried by extend, not written to JSON nor compared
+        let mut all = Metrics::new();
+        all.extend(m.clone());
+        assert_eq!(all.start_of("time_to_180_s"), Some(10.0));
+        let json = serde_json::to_string(&all).unwrap();
+        assert_eq!(
+            json,
+            r#"{"time_to_90_s":42.5,"time_to_180_s":null,"time_to_check_yaw_s":null}"#
+        );
+        let back: Metrics = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, all);
+        assert_eq!(back.start_of("time_to_180_s"), None);
     }
 
     #[test]

@@ -116,10 +116,11 @@ pub fn zigzag(samples: &[Sample], switches: &[SwitchRecord], p: &ZigZagParams) -
 
     let mut m = Metrics::new();
     m.insert("execute_times_s", execs.clone());
-    m.insert(
-        "time_to_first_execute_s",
-        execs.first().map(|t| t - p.t_start),
-    );
+    // The first order happened when the run reached it; each time to check and the first
+    // period run from the first execute.
+    let started = (p.t_start <= t_end).then_some(p.t_start);
+    let first = execs.first().copied();
+    m.insert_duration("time_to_first_execute_s", started, first);
     m.insert("track_at_first_execute_m", track);
     m.insert("first_overshoot_deg", overshoots.first().copied());
     m.insert("second_overshoot_deg", overshoots.get(1).copied());
@@ -129,8 +130,9 @@ pub fn zigzag(samples: &[Sample], switches: &[SwitchRecord], p: &ZigZagParams) -
         Plane::Vertical => ("time_to_check_pitch_s", "pitch_peaks_deg"),
     };
     m.insert(check_name, checks.first().copied());
+    m.record_start(check_name, first);
     m.insert("times_to_check_s", checks);
-    m.insert("period_s", periods.first().copied());
+    m.insert_duration("period_s", first, execs.get(2).copied());
     m.insert("periods_s", periods);
     let peaks: Vec<f64> = angle
         .peaks(p.peak_hysteresis)
@@ -277,6 +279,43 @@ mod tests {
         assert_eq!(peaks.len(), 5);
         assert_abs_diff_eq!(peaks[0], -18.0, epsilon = 1e-3);
         assert_abs_diff_eq!(peaks[1], 22.0, epsilon = 1e-3);
+    }
+
+    #[test]
+    fn times_of_a_zigzag_cut_short_are_bounded_from_their_start() {
+        use crate::metrics::{EarlyValue, unreached_bound};
+        let z = zig();
+        let t1 = z.execute(0);
+        let cut = |t_end: f64| {
+            let mut samples = horizontal(&z, 20f64.to_radians());
+            samples.retain(|s| s.t <= t_end);
+            zigzag(
+                &samples,
+                &z.switches(),
+                &ZigZagParams::new(Plane::Horizontal, z.check),
+            )
+        };
+        let lower = |x: f64| Some((EarlyValue::Lower, x));
+        // Cut before the first execute: the time to it is at least the run; the time to check
+        // and the period have not started.
+        let m = cut(5.0);
+        assert!(m.get("time_to_first_execute_s").unwrap().is_not_reached());
+        assert_eq!(
+            unreached_bound("time_to_first_execute_s", 5.0, &m),
+            lower(5.0)
+        );
+        assert_eq!(unreached_bound("time_to_check_yaw_s", 5.0, &m), None);
+        assert_eq!(unreached_bound("period_s", 5.0, &m), None);
+        // Cut after the first execute, before its peak (30 s): both run from the execute.
+        let m = cut(20.0);
+        assert!(m.number("time_to_first_execute_s").is_some());
+        assert!(m.get("time_to_check_yaw_s").unwrap().is_not_reached());
+        assert!(m.get("period_s").unwrap().is_not_reached());
+        for name in ["time_to_check_yaw_s", "period_s"] {
+            let (b, x) = unreached_bound(name, 20.0, &m).unwrap();
+            assert_eq!(b, EarlyValue::Lower);
+            assert_abs_diff_eq!(x, 20.0 - t1, epsilon = 1e-12);
+        }
     }
 
     #[test]
