@@ -11,7 +11,9 @@
 //!    that were added or removed, and the cases whose outcome changed ([`outcomes`]:
 //!    completed -> surfaced, depth limit -> completed, ...).
 //! 3. The requirement margins, baseline against now, ranked by their change as a fraction of
-//!    the limit, per requirement id and per case ([`margins`]).
+//!    the limit, per requirement id and per case ([`margins`]); a margin that is a bound (of a
+//!    run that ended early) reads with its marker (`≤ 10 m`) and is listed after the exact
+//!    changes, its change `bound`.
 //! 4. The numeric metric deltas, ranked by their change as a fraction of the metric's scale,
 //!    with a relative change only where the baseline value is not near zero ([`metrics`]).
 //!
@@ -46,7 +48,8 @@ pub struct InputChange {
     pub changed: bool,
 }
 
-/// A requirement whose verdict changed.
+/// A requirement whose verdict changed; the values as the requirement table reads them
+/// (`≥ 50 m` for a bound, `not reached`).
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct VerdictChange {
     pub case: String,
@@ -187,8 +190,9 @@ pub fn compare(dir: &str, old: &Results, new: &Results) -> BaselineView {
                 severity: v.severity_text(),
                 old_status: ov.status_text(),
                 new_status: v.status_text(),
-                old_value: ov.with_unit(ov.value),
-                new_value: v.with_unit(v.value),
+                // `≥ 50 m` for a bound, as the requirement table reads it
+                old_value: ov.value_text(),
+                new_value: v.value_text(),
                 class: v.class().to_string(),
             };
             if is {

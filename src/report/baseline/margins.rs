@@ -12,10 +12,18 @@
 //! - **Ranking**: a margin that appeared or vanished (the value became reached or not, the
 //!   limit valid or not) first, then by |change| / size, largest first, better and worse alike
 //!   (each row says which); ties in case order.
+//! - **Bounds**: a margin of a run that ended early is a bound (`≤ 10 m`: the full run's margin
+//!   is at most that), shown with the requirement table's marker and CSS class
+//!   (`bound bound-upper`). A change to or from a bound is not a number a review can rank: its
+//!   change reads `bound`, it has no fraction of the limit and no trend, and it is listed after
+//!   every exact change (in case order), so that it neither leads the list on a difference the
+//!   early end made nor hides among the unchanged. The outcome changes list says why the run
+//!   ended early. A worst margin that is a bound likewise has the change `bound`.
 //! - **Per requirement id**: the worst (smallest) margin of the cases compared in the baseline
 //!   and now, with their cases, the change of the worst margin as a fraction of the limit, the
-//!   largest change of any case and how many cases got worse or better; requirements ranked by
-//!   their largest case change, then in campaign order.
+//!   largest change of any case and how many cases got worse or better (and how many changed
+//!   to or from a bound); requirements ranked by their largest exact case change, then in
+//!   campaign order.
 
 use std::collections::HashMap;
 
@@ -25,6 +33,7 @@ use super::metrics::{NOISE, percent, quantity, signed};
 use crate::campaign::limit::Bound;
 use crate::campaign::record::CaseRecord;
 use crate::campaign::requirement::Verdict;
+use crate::metrics::EarlyValue;
 use crate::report::record::VerdictView;
 
 /// Most per-case margin changes listed (the count of all is shown).
@@ -50,12 +59,18 @@ pub struct MarginChange {
     pub requirement: String,
     pub metric: String,
     pub severity: String,
-    /// The margins with their unit; the status (`not reached`) when there is none.
+    /// The margins with their unit; the status (`not reached`) when there is none; `≤ 10 m`
+    /// when it is a bound.
     pub old_margin: String,
     pub new_margin: String,
-    /// now - baseline with its unit, `-` when a margin is missing.
+    /// `lower` or `upper` when the margin is a bound (the CSS class `bound-...` of its cell),
+    /// else empty.
+    pub old_bound: String,
+    pub new_bound: String,
+    /// now - baseline with its unit, `-` when a margin is missing, `bound` when one is a bound.
     pub change: String,
-    /// The change as a fraction of the limit (`-8.39 %`), `margin appeared` / `margin lost`.
+    /// The change as a fraction of the limit (`-8.39 %`), `margin appeared` / `margin lost`,
+    /// `bound`.
     pub of_limit: String,
     /// The signed fraction as a sort key (`Infinity` for an appeared or lost margin).
     pub of_limit_key: String,
@@ -67,8 +82,19 @@ pub struct MarginChange {
     pub trend: String,
     #[serde(skip)]
     pub rank: f64,
+    /// A margin changed to, from or between bounds: listed after the exact changes.
+    #[serde(skip)]
+    pub bounded: bool,
     #[serde(skip)]
     fraction: Option<f64>,
+}
+
+impl MarginChange {
+    /// Whether the margin changed: an exact change above the noise, one that appeared or was
+    /// lost, or a change to, from or between bounds.
+    pub fn changed(&self) -> bool {
+        self.rank > 0.0 || self.bounded
+    }
 }
 
 /// One requirement id's margins over the cases both runs have.
@@ -82,14 +108,20 @@ pub struct RequirementMargins {
     pub cases: usize,
     pub worse: usize,
     pub better: usize,
+    /// Cases whose margin changed to, from or between bounds.
+    pub bounded: usize,
     /// Cases whose margin appeared or was lost.
     pub appeared: usize,
     pub lost: usize,
-    /// The worst margin with its unit and case, baseline and now (`-` without one).
+    /// The worst margin with its unit and case, baseline and now (`-` without one; `≤ 10 m`
+    /// when it is a bound).
     pub old_worst: String,
     pub old_worst_case: String,
     pub new_worst: String,
     pub new_worst_case: String,
+    /// `lower` or `upper` when that worst margin is a bound, else empty.
+    pub old_worst_bound: String,
+    pub new_worst_bound: String,
     /// Change of the worst margin with its unit, and as a fraction of the limit.
     pub worst_change: String,
     pub worst_of_limit: String,
@@ -118,10 +150,33 @@ pub struct Margins {
 /// A verdict in the baseline and now, with the case id.
 type VerdictPair<'a> = (&'a Verdict, &'a Verdict, &'a str);
 
-/// The margin of a verdict with its unit, or its status when it has none.
+/// The margin of a verdict with its unit (`≤ 10 m` when it is a bound, the requirement
+/// table's marker), or its status when it has none.
 fn margin_text(v: &Verdict) -> String {
-    v.margin
-        .map_or_else(|| v.status_text(), |m| quantity(m, v.unit))
+    v.margin.map_or_else(
+        || v.status_text(),
+        |m| match v.margin_bound() {
+            Some(b) => format!("{} {}", b.symbol(), quantity(m, v.unit)),
+            None => quantity(m, v.unit),
+        },
+    )
+}
+
+/// `lower` / `upper` when the margin of `v` is a bound, else empty (the CSS class suffix).
+fn bound_class(v: &Verdict) -> String {
+    match (v.margin, v.margin_bound()) {
+        (Some(_), Some(b)) => b.as_str().to_string(),
+        _ => String::new(),
+    }
+}
+
+/// Whether the margin of `v` is a bound (the value of a run that ended early).
+fn is_bound(v: &Verdict) -> bool {
+    v.margin.is_some()
+        && matches!(
+            v.margin_bound(),
+            Some(EarlyValue::Lower | EarlyValue::Upper)
+        )
 }
 
 /// One case's margin change, with `fallback` the size when the limit has none.
@@ -134,6 +189,8 @@ fn change(case: &str, o: &Verdict, n: &Verdict, fallback: f64) -> MarginChange {
         severity: n.severity_text(),
         old_margin: margin_text(o),
         new_margin: margin_text(n),
+        old_bound: bound_class(o),
+        new_bound: bound_class(n),
         change: "-".into(),
         of_limit: "-".into(),
         of_limit_key: String::new(),
@@ -142,11 +199,24 @@ fn change(case: &str, o: &Verdict, n: &Verdict, fallback: f64) -> MarginChange {
         class: n.class().to_string(),
         trend: String::new(),
         rank: 0.0,
+        bounded: false,
         fraction: None,
     };
     let size = n.limit.or(o.limit).as_ref().and_then(limit_size);
+    let noise = NOISE * size.unwrap_or(fallback);
     match (o.margin, n.margin) {
-        (Some(a), Some(b)) if (b - a).abs() > NOISE * size.unwrap_or(fallback) => {
+        // A bound's change is not ranked as if exact (module doc); an unchanged bound falls
+        // through to no change.
+        (Some(a), Some(b))
+            if (is_bound(o) || is_bound(n))
+                && ((b - a).abs() > noise || c.old_bound != c.new_bound) =>
+        {
+            c.bounded = true;
+            c.change = "bound".into();
+            c.of_limit = "bound".into();
+        }
+        (Some(_), Some(_)) if is_bound(o) || is_bound(n) => {}
+        (Some(a), Some(b)) if (b - a).abs() > noise => {
             let d = b - a;
             c.change = signed(d, unit);
             c.trend = if d < 0.0 { "worse" } else { "better" }.into();
@@ -217,7 +287,7 @@ pub fn margins(pairs: &[(&CaseRecord, &CaseRecord)]) -> Margins {
         for (o, n, case) in verdicts.iter() {
             out.compared += 1;
             let c = change(case, o, n, fallback);
-            if c.rank > 0.0 {
+            if c.changed() {
                 out.changed += 1;
             }
             changes.push(c);
@@ -229,7 +299,7 @@ pub fn margins(pairs: &[(&CaseRecord, &CaseRecord)]) -> Margins {
     out.changes = by_id
         .into_iter()
         .flat_map(|(_, _, changes)| changes)
-        .filter(|c| c.rank > 0.0)
+        .filter(MarginChange::changed)
         .collect();
     // Stable: equal ranks stay in case order.
     let position: HashMap<&str, usize> = pairs
@@ -239,8 +309,9 @@ pub fn margins(pairs: &[(&CaseRecord, &CaseRecord)]) -> Margins {
         .collect();
     let index = |case: &str| position.get(case).copied();
     out.changes.sort_by(|a, b| {
-        b.rank
-            .total_cmp(&a.rank)
+        a.bounded
+            .cmp(&b.bounded)
+            .then_with(|| b.rank.total_cmp(&a.rank))
             .then_with(|| index(&a.case).cmp(&index(&b.case)))
     });
     out.changes.truncate(MAX_MARGINS);
@@ -265,10 +336,12 @@ fn requirement(
     };
     let (old_worst, new_worst) = (worst(false), worst(true));
     let text = |w: Option<(f64, &Verdict, &str)>| {
-        w.map_or(("-".to_string(), String::new()), |(m, _, case)| {
-            (quantity(m, unit), case.to_string())
+        w.map_or(("-".to_string(), String::new()), |(_, v, case)| {
+            (margin_text(v), case.to_string())
         })
     };
+    let bound_of =
+        |w: Option<(f64, &Verdict, &str)>| w.map_or(String::new(), |(_, v, _)| bound_class(v));
     let mut r = RequirementMargins {
         id: first.id.clone(),
         metric: first.metric.clone(),
@@ -277,6 +350,7 @@ fn requirement(
         cases: verdicts.len(),
         worse: changes.iter().filter(|c| c.trend == "worse").count(),
         better: changes.iter().filter(|c| c.trend == "better").count(),
+        bounded: changes.iter().filter(|c| c.bounded).count(),
         appeared: changes
             .iter()
             .filter(|c| c.of_limit == "margin appeared")
@@ -289,6 +363,8 @@ fn requirement(
         old_worst_case: text(old_worst).1,
         new_worst: text(new_worst).0,
         new_worst_case: text(new_worst).1,
+        old_worst_bound: bound_of(old_worst),
+        new_worst_bound: bound_of(new_worst),
         worst_change: "-".into(),
         worst_of_limit: "-".into(),
         largest: "-".into(),
@@ -298,7 +374,16 @@ fn requirement(
         rank: 0.0,
     };
     let size = |v: &Verdict| v.limit.as_ref().and_then(limit_size);
-    if let (Some((a, _, _)), Some((b, v, _))) = (old_worst, new_worst)
+    if let (Some((a, ov, _)), Some((b, v, _))) = (old_worst, new_worst)
+        && (is_bound(ov) || is_bound(v))
+    {
+        // a worst margin that is a bound has no exact change (module doc)
+        if (b - a).abs() > NOISE * size(v).unwrap_or(fallback)
+            || r.old_worst_bound != r.new_worst_bound
+        {
+            r.worst_change = "bound".into();
+        }
+    } else if let (Some((a, _, _)), Some((b, v, _))) = (old_worst, new_worst)
         && (b - a).abs() > NOISE * size(v).unwrap_or(fallback)
     {
         let d = b - a;
@@ -447,6 +532,61 @@ mod tests {
         assert_eq!((td.worse, td.better, td.cases), (2, 0, 2));
         assert_eq!(m.requirements[0].lost, 1);
         assert_eq!(m.requirements[2].largest, "-");
+    }
+
+    /// `c` with its first verdict made a lower bound of a run that hit the depth limit at 30 s.
+    fn bounded(mut c: CaseRecord) -> CaseRecord {
+        let v = &mut c.verdicts[0];
+        v.bound = Some(EarlyValue::Lower);
+        v.ended = Some(crate::campaign::outcome::CaseOutcome::DepthLimit { t: 30.0 });
+        v.status = crate::campaign::requirement::Status::NotReached;
+        c
+    }
+
+    #[test]
+    fn a_bound_margin_is_marked_and_ranked_after_every_exact_change() {
+        // Depth change <= 60 m. Case a: 76 m exact, then at least 50 m (the run reached the
+        // depth limit): its margin is at most 10 m, a change the review cannot rank. Case b:
+        // 20 -> 30 m exact, a smaller change that still leads. Case c: a bound both times,
+        // unchanged.
+        let old = [
+            case("a", &[("DC", "max_depth_change_m", Some(76.0), 60.0)]),
+            case("b", &[("DC", "max_depth_change_m", Some(20.0), 60.0)]),
+            bounded(case("c", &[("DC", "max_depth_change_m", Some(40.0), 60.0)])),
+        ];
+        let new = [
+            bounded(case("a", &[("DC", "max_depth_change_m", Some(50.0), 60.0)])),
+            case("b", &[("DC", "max_depth_change_m", Some(30.0), 60.0)]),
+            bounded(case("c", &[("DC", "max_depth_change_m", Some(40.0), 60.0)])),
+        ];
+        let pairs: Vec<_> = old.iter().zip(&new).collect();
+        let m = margins(&pairs);
+        assert_eq!((m.compared, m.changed), (3, 2));
+        let order: Vec<&str> = m.changes.iter().map(|c| c.case.as_str()).collect();
+        assert_eq!(order, ["b", "a"], "the bound after the exact change");
+        let a = &m.changes[1];
+        assert_eq!(
+            (a.old_margin.as_str(), a.new_margin.as_str()),
+            ("-16 m", "≤ 10 m")
+        );
+        assert_eq!((a.old_bound.as_str(), a.new_bound.as_str()), ("", "upper"));
+        assert_eq!((a.change.as_str(), a.of_limit.as_str()), ("bound", "bound"));
+        assert_eq!(a.trend, "", "no trend on a bound");
+        assert_eq!(m.changes[0].change, "-10 m");
+        // Per requirement: the worst is a's both times, now a bound: no exact change.
+        let r = &m.requirements[0];
+        assert_eq!(
+            (r.old_worst.as_str(), r.new_worst.as_str()),
+            ("-16 m", "≤ 10 m")
+        );
+        assert_eq!(r.new_worst_bound, "upper");
+        assert_eq!(r.old_worst_bound, "");
+        assert_eq!(
+            (r.worst_change.as_str(), r.worst_of_limit.as_str()),
+            ("bound", "-")
+        );
+        assert_eq!((r.worse, r.better, r.bounded), (1, 0, 1));
+        assert_eq!(r.largest_case, "b", "the largest exact change");
     }
 
     #[test]

@@ -16,6 +16,12 @@
 //!   |old| is at least [`NEAR_ZERO`] of the scale (and not 0). Otherwise the baseline value is
 //!   near zero for that metric, the ratio says nothing (a final depth change of 0.05 m that
 //!   becomes -0.36 m is "-815 %"), and only the absolute change, with its unit, is shown.
+//! - **Bounds**: a value of a run that ended early that is a bound ([`CaseRecord::metric_bound`])
+//!   reads with the requirement table's marker (`≥ 50 m`) and CSS class; one the early end made
+//!   meaningless reads `not reached`. A change to, from or between bounds is not ranked as if
+//!   exact: it reads `bound` (no signed change, no relative change, no fraction of the scale)
+//!   and is listed after every exact change, so a difference the early end made neither leads
+//!   the list nor hides among the unchanged.
 
 use std::collections::BTreeMap;
 
@@ -23,7 +29,7 @@ use serde::Serialize;
 
 use crate::campaign::limit::Unit;
 use crate::campaign::record::CaseRecord;
-use crate::metrics::MetricValue;
+use crate::metrics::{EarlyValue, MetricValue};
 use crate::report::record::{VerdictView, num};
 
 /// Most metric deltas listed (the count of all is shown).
@@ -82,9 +88,13 @@ pub fn quantity(x: f64, unit: Unit) -> String {
 pub struct MetricDelta {
     pub case: String,
     pub metric: String,
-    /// The values with their unit, `not reached` when they were not.
+    /// The values with their unit, `not reached` when they were not, `≥ 50 m` for a bound.
     pub old: String,
     pub new: String,
+    /// `lower` or `upper` when the value is a bound (the CSS class `bound-...` of its cell),
+    /// else empty.
+    pub old_bound: String,
+    pub new_bound: String,
     /// The change with its unit, `-` when a value is missing.
     pub delta: String,
     /// The relative change (`+16.61 %`), `near 0` under the near-zero rule, `-` when a value
@@ -100,6 +110,16 @@ pub struct MetricDelta {
     /// |change| / scale: the rank (infinite when a value appeared or vanished).
     #[serde(skip)]
     pub rank: f64,
+    /// A value changed to, from or between bounds: listed after the exact changes.
+    #[serde(skip)]
+    pub bounded: bool,
+}
+
+impl MetricDelta {
+    /// Whether the value changed: exactly, reached / not reached, or to or from a bound.
+    pub fn changed(&self) -> bool {
+        self.rank > 0.0 || self.bounded
+    }
 }
 
 /// The metric deltas of the cases both runs have.
@@ -161,9 +181,11 @@ pub fn metric_deltas(pairs: &[(&CaseRecord, &CaseRecord)]) -> MetricDeltas {
                 continue;
             };
             let scale = scales.get(name).copied().unwrap_or(0.0);
-            if let Some(d) = delta(&n.id, name, ov, nv, scale) {
+            let old = (ov, o.metric_bound(name));
+            let new = (nv, n.metric_bound(name));
+            if let Some(d) = delta(&n.id, name, old, new, scale) {
                 out.compared += 1;
-                if d.rank > 0.0 {
+                if d.changed() {
                     out.changed += 1;
                     out.deltas.push(d);
                 }
@@ -171,8 +193,9 @@ pub fn metric_deltas(pairs: &[(&CaseRecord, &CaseRecord)]) -> MetricDeltas {
         }
     }
     out.deltas.sort_by(|a, b| {
-        b.rank
-            .total_cmp(&a.rank)
+        a.bounded
+            .cmp(&b.bounded)
+            .then_with(|| b.rank.total_cmp(&a.rank))
             .then_with(|| a.case.cmp(&b.case))
             .then_with(|| a.metric.cmp(&b.metric))
     });
@@ -180,31 +203,54 @@ pub fn metric_deltas(pairs: &[(&CaseRecord, &CaseRecord)]) -> MetricDeltas {
     out
 }
 
+/// A metric value and what it is when its run ended early ([`CaseRecord::metric_bound`]).
+type Early<'a> = (&'a MetricValue, Option<EarlyValue>);
+
+/// The number of a numeric metric as the deltas read it: `Some(None)` when not reached (also a
+/// number a run that ended early made meaningless), with its bound (`Lower`, `Upper`) if it is
+/// one; `None` for another kind.
+fn early_scalar((v, b): Early) -> Option<(Option<f64>, Option<EarlyValue>)> {
+    Some(match (scalar(v)?, b) {
+        (Some(_), Some(EarlyValue::NotReached)) | (None, _) => (None, None),
+        (x, b) => (x, b),
+    })
+}
+
 /// The delta of a numeric (or not reached) metric whose scale is `scale`; `None` for other
 /// kinds.
-fn delta(
-    case: &str,
-    metric: &str,
-    old: &MetricValue,
-    new: &MetricValue,
-    scale: f64,
-) -> Option<MetricDelta> {
+fn delta(case: &str, metric: &str, old: Early, new: Early, scale: f64) -> Option<MetricDelta> {
     let unit = Unit::of_metric(metric);
-    let text = |v: Option<f64>| v.map_or("not reached".to_string(), |x| quantity(x, unit));
-    let (o, n) = (scalar(old)?, scalar(new)?);
+    let text = |v: Option<f64>, b: Option<EarlyValue>| match (v, b) {
+        (None, _) => "not reached".to_string(),
+        (Some(x), Some(b)) => format!("{} {}", b.symbol(), quantity(x, unit)),
+        (Some(x), None) => quantity(x, unit),
+    };
+    let ((o, ob), (n, nb)) = (early_scalar(old)?, early_scalar(new)?);
+    let class = |b: Option<EarlyValue>| b.map_or(String::new(), |b| b.as_str().to_string());
     let mut d = MetricDelta {
         case: case.to_string(),
         metric: metric.to_string(),
-        old: text(o),
-        new: text(n),
+        old: text(o, ob),
+        new: text(n, nb),
+        old_bound: class(ob),
+        new_bound: class(nb),
         delta: "-".into(),
         relative: "-".into(),
         relative_key: String::new(),
         of_scale: "-".into(),
         of_scale_key: String::new(),
         rank: 0.0,
+        bounded: false,
     };
     match (o, n) {
+        // A bound's change is not ranked as if exact (module doc).
+        (Some(o), Some(n))
+            if (ob.is_some() || nb.is_some()) && ((n - o).abs() > NOISE * scale || ob != nb) =>
+        {
+            d.bounded = true;
+            d.delta = "bound".into();
+            d.of_scale = "bound".into();
+        }
         (Some(o), Some(n)) if (n - o).abs() > NOISE * scale => {
             let change = n - o;
             d.delta = signed(change, unit.symbol());
@@ -324,6 +370,58 @@ mod tests {
         assert_eq!(d.deltas[1].relative, "near 0");
         assert_eq!(d.deltas[1].delta, "-1.159e-5 m");
         assert_eq!(unit_floor(Unit::Dimensionless), 0.0);
+    }
+
+    #[test]
+    fn a_bound_reads_with_its_marker_and_ranks_after_every_exact_change() {
+        // a: 76 m, then at least 50 m (the depth limit stopped it); its final depth is a number
+        // the early end made meaningless: not reached. b: 20 -> 21 m exact, a smaller change.
+        let old = [
+            case(
+                "a",
+                json!({"max_depth_change_m": 76.0, "final_depth_m": 230.0}),
+            ),
+            case("b", json!({"max_depth_change_m": 20.0})),
+        ];
+        let mut new = [
+            case(
+                "a",
+                json!({"max_depth_change_m": 50.0, "final_depth_m": 300.0}),
+            ),
+            case("b", json!({"max_depth_change_m": 21.0})),
+        ];
+        new[0].bounds = [
+            ("max_depth_change_m".to_string(), EarlyValue::Lower),
+            ("final_depth_m".to_string(), EarlyValue::NotReached),
+        ]
+        .into_iter()
+        .collect();
+        let pairs: Vec<_> = old.iter().zip(&new).collect();
+        let d = metric_deltas(&pairs);
+        assert_eq!((d.compared, d.changed), (3, 3));
+        let order: Vec<(&str, &str)> = d
+            .deltas
+            .iter()
+            .map(|x| (x.case.as_str(), x.metric.as_str()))
+            .collect();
+        assert_eq!(
+            order,
+            [
+                ("a", "final_depth_m"),
+                ("b", "max_depth_change_m"),
+                ("a", "max_depth_change_m"),
+            ]
+        );
+        assert_eq!(d.deltas[0].new, "not reached");
+        assert_eq!(d.deltas[0].of_scale, "reached / not reached");
+        let a = &d.deltas[2];
+        assert_eq!((a.old.as_str(), a.new.as_str()), ("76 m", "≥ 50 m"));
+        assert_eq!((a.old_bound.as_str(), a.new_bound.as_str()), ("", "lower"));
+        assert_eq!(
+            (a.delta.as_str(), a.relative.as_str(), a.of_scale.as_str()),
+            ("bound", "-", "bound")
+        );
+        assert_eq!(d.deltas[1].delta, "+1 m");
     }
 
     #[test]
