@@ -12,8 +12,14 @@
 //!   smallest margin of a failing case, else the tightest margin. The line chart joins the runs
 //!   with a margin; a run where the requirement was not judged or was not reached has no point
 //!   (the table says which).
+//! - A worst margin that is a bound (its case's run ended early) reads with the requirement
+//!   table's marker and CSS class (`≤ 10 m`, `bound bound-upper`); the line does not run
+//!   through it (it breaks there, as at a gap) and an open triangle points the way the full
+//!   run's margin lies, as in the sweep plots; a change of the worst margin from or to a bound
+//!   reads `bound`, not a signed number.
 //! - Key metrics are the metrics the requirements judge, one per (manoeuvre, metric): per run
-//!   the median, smallest and largest of the values of the cases that reached it.
+//!   the median, smallest and largest of the values of the cases that reached it; a value that
+//!   is a bound is left out of them (the caption counts it), since it is not the case's value.
 //! - Requirements and metrics are listed in this run's roll-up order (failures first), then
 //!   those only older runs had.
 //! - A history folder whose results.json is missing or unreadable is an error naming the file
@@ -30,6 +36,7 @@ use super::rollup::{Rollup, Worst, WorstMargin};
 use crate::campaign::limit::Unit;
 use crate::campaign::record::people;
 use crate::campaign::results::Results;
+use crate::metrics::EarlyValue;
 use crate::plot::{LegendPosition, LimitLine, LineChart, LineStyle, Series};
 
 /// Size of a trend chart [px]: two side by side in the print column.
@@ -83,9 +90,15 @@ pub struct HistoryRow {
 /// One requirement in one run.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct HistoryCell {
+    /// The worst margin with its unit, `≤ 10 m` when it is a bound.
     pub text: String,
     /// `fail`, `advisory`, `pass` or empty (not judged).
     pub class: String,
+    /// `lower` or `upper` when the worst margin is a bound (the CSS class `bound-...`), else
+    /// empty.
+    pub bound: String,
+    /// The early end that made it a bound (`depth limit at 30.04 s`), else empty.
+    pub ended: String,
 }
 
 /// What the trend keeps of one run.
@@ -103,6 +116,8 @@ struct MetricValues {
     metric: String,
     unit: Unit,
     values: Vec<f64>,
+    /// Values that were bounds (runs that ended early), left out of `values`.
+    bounds: usize,
 }
 
 impl MetricValues {
@@ -129,6 +144,7 @@ fn read_run(dir: &Path, file: &Path) -> Result<Run, ReportError> {
                         metric: v.metric.clone(),
                         unit: v.unit,
                         values: Vec::new(),
+                        bounds: 0,
                     });
                     metrics.len() - 1
                 }
@@ -137,7 +153,11 @@ fn read_run(dir: &Path, file: &Path) -> Result<Run, ReportError> {
             if let Some(x) = v.value.filter(|x| x.is_finite())
                 && !c.verdicts[..j].iter().any(|w| w.metric == v.metric)
             {
-                metrics[at].values.push(x);
+                // a bound is not the case's value: counted, not used
+                match v.bound {
+                    Some(EarlyValue::Lower | EarlyValue::Upper) => metrics[at].bounds += 1,
+                    _ => metrics[at].values.push(x),
+                }
             }
         }
     })?;
@@ -293,6 +313,17 @@ fn margin_of(w: &Worst) -> Option<f64> {
     }
 }
 
+/// What the worst margin is when its case's run ended early (a bound), with that early end.
+fn bound_of(w: &Worst) -> Option<(EarlyValue, &str)> {
+    match &w.margin {
+        WorstMargin::Margin {
+            bound: Some((b, ended)),
+            ..
+        } => Some((*b, ended.as_str())),
+        _ => None,
+    }
+}
+
 fn row(w: &Worst, per_run: &[Option<&Worst>]) -> HistoryRow {
     let cells = per_run
         .iter()
@@ -300,20 +331,30 @@ fn row(w: &Worst, per_run: &[Option<&Worst>]) -> HistoryRow {
             None => HistoryCell {
                 text: "-".into(),
                 class: String::new(),
+                bound: String::new(),
+                ended: String::new(),
             },
             Some(x) => HistoryCell {
-                text: match &x.margin {
-                    WorstMargin::Margin { margin, .. } => with_unit(*margin, x.unit),
-                    WorstMargin::Unvalued { why, .. } => why.to_string(),
-                    WorstMargin::None => "-".into(),
+                text: match (&x.margin, bound_of(x)) {
+                    (WorstMargin::Margin { margin, .. }, Some((b, _))) => {
+                        format!("{} {}", b.symbol(), with_unit(*margin, x.unit))
+                    }
+                    (WorstMargin::Margin { margin, .. }, None) => with_unit(*margin, x.unit),
+                    (WorstMargin::Unvalued { why, .. }, _) => why.to_string(),
+                    (WorstMargin::None, _) => "-".into(),
                 },
                 class: class_of(x).into(),
+                bound: bound_of(x).map_or("", |(b, _)| b.as_str()).into(),
+                ended: bound_of(x).map_or("", |(_, e)| e).into(),
             },
         })
         .collect();
-    let first = per_run.iter().flatten().find_map(|x| margin_of(x));
+    let first = per_run.iter().flatten().find(|x| margin_of(x).is_some());
     let last = per_run.last().copied().flatten();
-    let change = match (first, last.and_then(margin_of)) {
+    let bounded = first.and_then(|x| bound_of(x)).is_some() || last.and_then(bound_of).is_some();
+    let change = match (first.and_then(|x| margin_of(x)), last.and_then(margin_of)) {
+        // a bound has no exact change (module doc)
+        (Some(_), Some(_)) if bounded && per_run.iter().flatten().count() > 1 => "bound".into(),
         // No change when the values read the same (a solver's last digits are not a drift).
         (Some(a), Some(b)) if per_run.iter().flatten().count() > 1 => {
             let d = if with_unit(a, w.unit) == with_unit(b, w.unit) {
@@ -374,6 +415,12 @@ fn small(chart: &LineChart, caption: String) -> Option<Figure> {
 
 /// The worst margin of requirement `w` over the runs, with the limit (margin 0).
 fn margin_figure(w: &Worst, per_run: &[Option<&Worst>]) -> Option<Figure> {
+    let (c, caption) = margin_chart(w, per_run)?;
+    small(&c, caption)
+}
+
+/// The chart and caption of [`margin_figure`]; `None` when no run has a margin.
+fn margin_chart(w: &Worst, per_run: &[Option<&Worst>]) -> Option<(LineChart, String)> {
     let points: Vec<(f64, f64)> = per_run
         .iter()
         .enumerate()
@@ -384,17 +431,36 @@ fn margin_figure(w: &Worst, per_run: &[Option<&Worst>]) -> Option<Figure> {
     }
     let n = per_run.len();
     let (lo, hi) = finite_span(&points);
+    let y = (lo.min(0.0), hi.max(0.0));
     let mut c = chart(
         format!("{}: worst margin", w.id),
         format!("margin {}", bracket(w.unit)),
         n,
     );
-    let valued: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.1.is_finite()).collect();
-    c.series.push(Series::new("worst margin", points));
-    c.series.push(Series::new(
-        "",
-        markers(&valued, n, (lo.min(0.0), hi.max(0.0))),
-    ));
+    // A bound is not a value of the line: it breaks there and gets an open triangle.
+    let bound_at = |i: usize| per_run[i].and_then(bound_of).map(|(b, _)| b);
+    let line: Vec<(f64, f64)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, m))| (x, if bound_at(i).is_some() { f64::NAN } else { m }))
+        .collect();
+    let valued: Vec<(f64, f64)> = line.iter().copied().filter(|p| p.1.is_finite()).collect();
+    c.series.push(Series::new("worst margin", line));
+    c.series.push(Series::new("", markers(&valued, n, y)));
+    let mut bounds = 0;
+    for b in [EarlyValue::Lower, EarlyValue::Upper] {
+        let at: Vec<(f64, f64)> = points
+            .iter()
+            .enumerate()
+            .filter(|&(i, p)| bound_at(i) == Some(b) && p.1.is_finite())
+            .map(|(_, p)| *p)
+            .collect();
+        if !at.is_empty() {
+            bounds += at.len();
+            c.series
+                .push(Series::new("", bound_marks(&at, n, y, b)).with_colour(6));
+        }
+    }
     c.y_limits.push(LimitLine::new(0.0, "limit"));
     let missing: Vec<String> = per_run
         .iter()
@@ -405,8 +471,16 @@ fn margin_figure(w: &Worst, per_run: &[Option<&Worst>]) -> Option<Figure> {
             _ => format!("run {}: not judged", i + 1),
         })
         .collect();
+    let bound_note = if bounds > 0 {
+        format!(
+            " {bounds} open triangle(s): a margin of a run that ended early, a bound pointing \
+             the way the full run's margin lies, not joined by the line."
+        )
+    } else {
+        String::new()
+    };
     let caption = format!(
-        "{} ({}, {}): the smallest margin over the cases of each run; below 0 it fails.{}",
+        "{} ({}, {}): the smallest margin over the cases of each run; below 0 it fails.{}{bound_note}",
         w.id,
         w.metric,
         if w.advisory { "advisory" } else { "required" },
@@ -416,7 +490,22 @@ fn margin_figure(w: &Worst, per_run: &[Option<&Worst>]) -> Option<Figure> {
             format!(" No point: {}.", missing.join(", "))
         }
     );
-    small(&c, caption)
+    Some((c, caption))
+}
+
+/// Open triangles at `at` pointing the way of `bound` ([`super::sweep::triangles`]), sized
+/// like the [`markers`] of a chart over `runs` runs and `y` values, a little larger.
+fn bound_marks(
+    at: &[(f64, f64)],
+    runs: usize,
+    y: (f64, f64),
+    bound: EarlyValue,
+) -> Vec<(f64, f64)> {
+    let span = (y.1 - y.0)
+        .abs()
+        .max(y.1.abs().max(y.0.abs()) * 0.1)
+        .max(1e-9);
+    super::sweep::triangles(at, (0.02 * runs.max(2) as f64, 0.05 * span), bound)
 }
 
 /// The median, smallest and largest value of a key metric over the cases of each run.
@@ -475,6 +564,15 @@ fn metric_figure(k: &MetricValues, per_run: &[Option<&MetricValues>]) -> Option<
     c.series.push(Series::new("median", medians));
     c.series
         .push(Series::new("", markers(&valued, n, (lo, hi))));
+    let bounds: usize = per_run.iter().flatten().map(|m| m.bounds).sum();
+    let left_out = if bounds > 0 {
+        format!(
+            "; {bounds} value(s) of runs that ended early are bounds, not the cases' values, and \
+             are left out"
+        )
+    } else {
+        String::new()
+    };
     let last = stats.last().copied().flatten().map_or(
         "not reached in this run".to_string(),
         |(lo, med, hi, count)| {
@@ -487,7 +585,7 @@ fn metric_figure(k: &MetricValues, per_run: &[Option<&MetricValues>]) -> Option<
         },
     );
     let caption = format!(
-        "{} of {}: median (solid, marked) and range over the cases that reached it (dashed); {last}.",
+        "{} of {}: median (solid, marked) and range over the cases that reached it (dashed); {last}{left_out}.",
         k.metric, k.manoeuvre
     );
     small(&c, caption)
@@ -571,6 +669,63 @@ mod tests {
             cap.contains("this run: median 290 m, 280 m to 310 m over 3 case(s)"),
             "{cap}"
         );
+    }
+
+    #[test]
+    fn a_bound_worst_margin_is_marked_and_the_trend_line_does_not_run_through_it() {
+        let root = std::env::temp_dir().join(format!("subsim-history-b-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let runs: Vec<PathBuf> = (1..=3).map(|i| root.join(format!("night-{i}"))).collect();
+        for (dir, d) in runs.iter().zip([200.0, 230.0, 250.0]) {
+            write(dir, "aaaa", &[Some(d), Some(100.0)]);
+        }
+        // Night 2's worst case stopped at the depth limit: at most 230 m (an upper bound, a
+        // shallowest point say), so it passes `<= 300 m` and its margin is at least 70 m.
+        let file = runs[1].join("results.json");
+        let mut r: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+        let v = &mut r["cases"][0]["verdicts"][0];
+        v["bound"] = json!("upper");
+        v["ended"] = json!({"kind": "depth_limit", "t": 30.0});
+        r["cases"][0]["outcome"] = json!({"kind": "depth_limit", "t": 30.0});
+        std::fs::write(&file, r.to_string()).unwrap();
+        let v = history_view(&runs[..2], &runs[2], &runs[2].join("results.json")).unwrap();
+        let bound_run = read_run(&runs[1], &file).unwrap();
+        let exact = read_run(&runs[0], &runs[0].join("results.json")).unwrap();
+        std::fs::remove_dir_all(&root).unwrap();
+
+        let cells: Vec<(&str, &str)> = v.rows[0]
+            .cells
+            .iter()
+            .map(|c| (c.text.as_str(), c.bound.as_str()))
+            .collect();
+        assert_eq!(cells, [("100 m", ""), ("≥ 70 m", "lower"), ("50 m", "")]);
+        assert_eq!(v.rows[0].cells[1].ended, "depth limit at 30 s");
+        assert_eq!(v.rows[0].change, "-50 m", "exact at both ends");
+        assert!(
+            v.margin_figures[0].caption.contains("1 open triangle(s)"),
+            "{}",
+            v.margin_figures[0].caption
+        );
+        // The key metric's spread leaves the bound out (night 2: only the 100 m case).
+        assert!(
+            v.metric_figures[0]
+                .caption
+                .contains("1 value(s) of runs that ended early")
+        );
+
+        // The line breaks at the bound: its point is NaN, a triangle marks it.
+        let w = (&exact.worst[0], &bound_run.worst[0]);
+        let (chart, _) = margin_chart(w.0, &[Some(w.0), Some(w.1)]).unwrap();
+        let line = &chart.series[0].points;
+        assert!(line[0].1.is_finite() && line[1].1.is_nan(), "{line:?}");
+        assert_eq!(
+            chart.series.len(),
+            3,
+            "the line, its diamonds, one triangle"
+        );
+        // a change from an exact margin to a bound reads `bound`
+        let r = row(w.0, &[Some(w.0), Some(w.1)]);
+        assert_eq!(r.change, "bound");
     }
 
     #[test]

@@ -272,7 +272,7 @@ fn sweep_figure(
 /// Open triangles at `at`, `half` wide and tall (x, y), pointing up for a lower bound (the
 /// value lies at or above the point) and down for an upper one; each closed, with its
 /// centroid on the point, and separated by a NaN (as [`diamonds`] are).
-fn triangles(at: &[(f64, f64)], half: (f64, f64), bound: EarlyValue) -> Vec<(f64, f64)> {
+pub(super) fn triangles(at: &[(f64, f64)], half: (f64, f64), bound: EarlyValue) -> Vec<(f64, f64)> {
     let up = if bound == EarlyValue::Upper {
         -1.0
     } else {
