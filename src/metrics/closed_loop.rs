@@ -30,8 +30,8 @@ pub struct ClosedLoopParams {
 }
 
 /// Band of the settling times: 1 m in depth, 1 deg in heading.
-const DEPTH_BAND_M: f64 = 1.0;
-const HEADING_BAND_RAD: f64 = std::f64::consts::PI / 180.0;
+pub const DEPTH_BAND_M: f64 = 1.0;
+pub const HEADING_BAND_RAD: f64 = std::f64::consts::PI / 180.0;
 /// A settling entry in the last this-many seconds is not taken as settled.
 const SETTLE_MARGIN_S: f64 = 60.0;
 

@@ -10,6 +10,7 @@
 //! | failure (`control_system_failure`, `hydroplane_failure`) | depth, pitch, planes (and the four stern planes and heel for a jammed plane) |
 //! | acceleration (`acceleration`) | speed, shaft speed, torque |
 //! | vertical (`straight_line`, `stern_plane_deflection`, `meander`, `neutral_level_flight`, `step_response` on the stern or bow planes) | depth, pitch, planes |
+//! | closed loop (`depth_change` of the vertical family, `course_change` of the horizontal one) | the ordered and actual depth or heading with the settling band, overshoot and settling time marked ([`closed_loop`]); a course change's rudder in a figure of its own |
 //!
 //! Each kind declares its family ([`crate::manoeuvre::Kind::figure_family`]); a case whose kind
 //! is not registered gets a note instead of figures.
@@ -33,8 +34,10 @@ use crate::plot::{LimitLine, LineChart, LineStyle, Series};
 pub use super::figure::{
     Figure, MAX_POINTS, SWEEP_H, Shown, TIME_H, TRACK_H, WIDTH, diamonds, pts, render, span,
 };
+use closed_loop::{course_change_figure, depth_change_figure, rudder_figure};
 use marks::{deepest_points, depth_bands, event_lines};
 
+mod closed_loop;
 mod marks;
 
 /// Most limit lines drawn on one figure.
@@ -91,7 +94,12 @@ pub fn trace_figures(shown: &[Shown<'_>], hull: Hull) -> (Vec<Figure>, Vec<Strin
         }
         Family::Horizontal => {
             add(track_figure(shown, hull, false));
-            add(heading_figure(shown));
+            if kind == "course_change" {
+                add(course_change_figure(shown));
+                add(rudder_figure(shown));
+            } else {
+                add(heading_figure(shown));
+            }
             add(time_figure(
                 shown,
                 "yaw rate",
@@ -118,7 +126,11 @@ pub fn trace_figures(shown: &[Shown<'_>], hull: Hull) -> (Vec<Figure>, Vec<Strin
             ));
         }
         Family::Failure | Family::Vertical => {
-            add(depth_figure(shown, family == Family::Failure));
+            if kind == "depth_change" {
+                add(depth_change_figure(shown));
+            } else {
+                add(depth_figure(shown, family == Family::Failure));
+            }
             add(time_figure(
                 shown,
                 "pitch",
