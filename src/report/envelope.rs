@@ -12,7 +12,8 @@ use super::figures::{Figure, SWEEP_H, render};
 use crate::campaign::envelope::file::{EnvelopeFile, ManoeuvreEnvelope, SpeedEnvelope};
 use crate::campaign::envelope::search::Band;
 use crate::campaign::record::people;
-use crate::plot::{Area, LegendPosition, LimitLine, LineChart, LineStyle, Series};
+use crate::plot::{Area, LegendPosition, LimitLine, LineChart, Series};
+use crate::report::record::split_unit;
 
 /// Most limit lines on one diagram.
 const MAX_LIMITS: usize = 6;
@@ -154,8 +155,9 @@ fn diagram(
     unit: &str,
     group: &[(usize, &ManoeuvreEnvelope)],
 ) -> Result<Figure, String> {
-    let title = format!("Safe operating envelope: {search}");
-    let mut chart = LineChart::new(title, "speed [kn]", axis_label(search, unit));
+    let name = quantity(search);
+    let title = format!("Safe operating envelope: {name} ({search})");
+    let mut chart = LineChart::new(title, "speed [kn]", axis_label(&name, unit));
     // A depth grows downwards, as on every depth plot of the report.
     chart.invert_y = unit == "m" && search.contains("depth");
     chart.legend = LegendPosition::Auto;
@@ -187,6 +189,7 @@ fn diagram(
             };
             let (lower, upper) = (edge(|x| x.from), edge(|x| x.to));
             let whole = speeds.len() >= 2 && speeds.iter().all(|s| s.bands.len() == bands);
+            let boundary = |points: &[(f64, f64)]| found(points, m.range, whole, half);
             if overall.is_some() {
                 // the combined envelope is shaded instead
             } else if whole {
@@ -218,12 +221,10 @@ fn diagram(
             };
             chart
                 .series
-                .push(Series::new(name, upper).with_colour(*colour));
-            chart.series.push(
-                Series::new("", lower)
-                    .with_colour(*colour)
-                    .with_style(LineStyle::Dashed),
-            );
+                .push(Series::new(name, boundary(&upper)).with_colour(*colour));
+            chart
+                .series
+                .push(Series::new("", boundary(&lower)).with_colour(*colour));
         }
         for s in &speeds {
             for l in &s.limits {
@@ -250,14 +251,21 @@ fn diagram(
             .push(LimitLine::new(value, format!("{limit} ({named})")));
     }
     let names: Vec<&str> = group.iter().map(|(_, m)| m.name.as_str()).collect();
+    let range = group
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |r, (_, m)| {
+            (r.0.min(m.range[0]), r.1.max(m.range[1]))
+        });
     let caption = format!(
-        "Safe band of {search} against speed for {}: {}, upper boundary solid, lower dashed (each the last safe value found); limits in {} drawn as lines.",
+        "Safe band of the {name} ({search}) against speed for {}: {}; each manoeuvre's boundaries in its colour, the last safe value found on either side of its band (none where the band reaches an end of the searched range, {} .. {}); limits in {} drawn as red dashed lines.",
         names.join(", "),
         if overall.is_some() {
             "shaded where every one of them is safe (the combined envelope)"
         } else {
             "shaded"
         },
+        with_unit(range.0, ""),
+        with_unit(range.1, unit),
         if unit.is_empty() {
             "the key's unit"
         } else {
@@ -265,6 +273,37 @@ fn diagram(
         }
     );
     render(&chart, SWEEP_H, caption)
+}
+
+/// What a searched key is, in words: `depth_m` is the start depth, `events.crew.delay_s` the
+/// delay of the event `crew`; another key is named by its path without its unit suffix.
+fn quantity(search: &str) -> String {
+    let (base, _) = split_unit(search);
+    let parts: Vec<&str> = base.split('.').collect();
+    match parts.as_slice() {
+        ["depth"] => "start depth".into(),
+        ["events", event, "delay"] => format!("delay of {event}"),
+        ["events", event, "at"] => format!("time of {event}"),
+        _ => base.replace(['.', '_'], " "),
+    }
+}
+
+/// The boundary line of one band edge `points` (speed, value): its values at the searched
+/// `range`'s ends left out (the band reaches the end there: no boundary was found); over the
+/// speeds when every speed has the band (`whole`), else a short line across each speed's
+/// strip of half width `half` [kn].
+fn found(points: &[(f64, f64)], range: [f64; 2], whole: bool, half: f64) -> Vec<(f64, f64)> {
+    let at_end = |v: f64| v == range[0] || v == range[1];
+    let kept = points
+        .iter()
+        .map(|&(x, v)| (x, if at_end(v) { f64::NAN } else { v }));
+    if whole {
+        kept.collect()
+    } else {
+        kept.filter(|(_, v)| v.is_finite())
+            .flat_map(|(x, v)| [(x - half, v), (x + half, v), (f64::NAN, f64::NAN)])
+            .collect()
+    }
 }
 
 /// The outline of the combined envelope of `group`: at each speed, from the deepest lower to
@@ -423,5 +462,51 @@ mod tests {
         assert!(combined(&[(0, &dive), (1, &deep)]).is_none());
         // one casualty alone is its own band
         assert!(combined(&[(0, &dive)]).is_none());
+    }
+
+    #[test]
+    fn boundaries_are_drawn_where_they_were_found_and_the_axis_names_the_quantity() {
+        // A band from the range's shallow end: only its deep side is a boundary.
+        let whole = found(&[(4.0, 10.0), (8.0, 10.0)], [10.0, 310.0], true, 0.3);
+        assert!(whole.iter().all(|p| p.1.is_nan()), "{whole:?}");
+        let deep = found(&[(4.0, 290.0), (8.0, 250.0)], [10.0, 310.0], true, 0.3);
+        assert_eq!(deep, vec![(4.0, 290.0), (8.0, 250.0)]);
+        // One speed: a line across its strip, not a dot.
+        let one = found(&[(6.0, 53.0)], [0.0, 120.0], false, 0.3);
+        assert_eq!(one.len(), 3);
+        assert!((one[0].0 - 5.7).abs() < 1e-12 && (one[1].0 - 6.3).abs() < 1e-12);
+        assert_eq!((one[0].1, one[1].1), (53.0, 53.0));
+        assert!(one[2].0.is_nan(), "a break after each strip");
+        assert_eq!(quantity("depth_m"), "start depth");
+        assert_eq!(quantity("events.crew.delay_s"), "delay of crew");
+        assert_eq!(
+            quantity("events.flood.hole_area_m2"),
+            "events flood hole area m2"
+        );
+
+        let file = EnvelopeFile {
+            subsim_version: "0".into(),
+            campaign: "c".into(),
+            campaign_sha256: String::new(),
+            vessel: "v".into(),
+            vessel_sha256: String::new(),
+            shard: None,
+            total_searches: 2,
+            runs: 24,
+            grid_runs: 200,
+            manoeuvres: vec![depth_envelope(
+                "jam",
+                vec![speed(0, 4.0, 10.0, 290.0), speed(1, 8.0, 10.0, 250.0)],
+            )],
+        };
+        let v = view(&file);
+        let svg = &v.diagrams[0].svg;
+        assert!(svg.contains("start depth [m]"), "the y axis");
+        assert!(svg.contains("Safe operating envelope: start depth (depth_m)"));
+        let curves = svg
+            .lines()
+            .filter(|l| l.starts_with("<polyline") && l.contains("class=\"series\""))
+            .count();
+        assert_eq!(curves, 1, "the deep boundary only: the band reaches 10 m");
     }
 }
