@@ -156,7 +156,7 @@ fn diagram(
     group: &[(usize, &ManoeuvreEnvelope)],
 ) -> Result<Figure, String> {
     let name = quantity(search);
-    let title = format!("Safe operating envelope: {name} ({search})");
+    let title = format!("Safe operating envelope: {search} ({name})");
     let mut chart = LineChart::new(title, "speed [kn]", axis_label(&name, unit));
     // A depth grows downwards, as on every depth plot of the report.
     chart.invert_y = unit == "m" && search.contains("depth");
@@ -502,7 +502,7 @@ mod tests {
         let v = view(&file);
         let svg = &v.diagrams[0].svg;
         assert!(svg.contains("start depth [m]"), "the y axis");
-        assert!(svg.contains("Safe operating envelope: start depth (depth_m)"));
+        assert!(svg.contains("Safe operating envelope: depth_m (start depth)"));
         let curves = svg
             .lines()
             .filter(|l| l.starts_with("<polyline") && l.contains("class=\"series\""))
