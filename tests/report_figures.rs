@@ -192,7 +192,7 @@ const PROBE: &str = r#"<script>
     }
     return true;
   }
-  var out = [], figures = 0, texts = 0, lines = 0, hidden = 0;
+  var out = [], seen = [], figures = 0, texts = 0, lines = 0, hidden = 0;
   var classes = ['series', 'faint', 'limit', 'band', 'event', 'dim'];
   document.querySelectorAll('figure svg').forEach(function (svg) {
     figures++;
@@ -201,7 +201,7 @@ const PROBE: &str = r#"<script>
     function user(x, y) { pt.x = x; pt.y = y; return pt.matrixTransform(inv); }
     var title = svg.querySelector('text.title');
     title = title ? title.textContent : '?';
-    var drawn = [];
+    var drawn = [], before = texts;
     svg.querySelectorAll('polyline').forEach(function (l) {
       if (classes.indexOf(l.getAttribute('class')) < 0) return;
       var pts = [];
@@ -227,14 +227,88 @@ const PROBE: &str = r#"<script>
         }
       }
     });
+    seen.push('measured | ' + title + ' | ' + (texts - before) + ' | ' + drawn.length);
   });
   var pre = document.createElement('pre');
   pre.id = 'figure-overlaps';
   pre.textContent = 'figures ' + figures + ' texts ' + texts + ' lines ' + lines +
-    ' hidden ' + hidden + '\n' + out.join('\n');
+    ' hidden ' + hidden + '\n' + seen.concat(out).join('\n');
   document.body.appendChild(pre);
 })();
 </script>"#;
+
+/// What the probe found on a page: the totals (figures, texts, lines), each figure measured
+/// (title, texts, lines), and the overlaps (`title | text | box`).
+struct Probed {
+    figures: usize,
+    texts: usize,
+    lines: usize,
+    measured: Vec<(String, usize, usize)>,
+    overlaps: Vec<String>,
+    body: String,
+}
+
+impl Probed {
+    /// The figures measured whose title contains `title`.
+    fn measured(&self, title: &str) -> Vec<&(String, usize, usize)> {
+        self.measured
+            .iter()
+            .filter(|m| m.0.contains(title))
+            .collect()
+    }
+}
+
+/// Loads `html` (written next to `page` with the probe) in Chromium and reads the probe's
+/// findings.
+fn probe(html: &str, page: &Path, dir: &Path) -> Probed {
+    let probe = page.with_file_name("probe.html");
+    std::fs::write(
+        &probe,
+        html.replace("</body>", &format!("{PROBE}\n</body>")),
+    )
+    .unwrap();
+    let o = chromium(&probe, &["--window-size=1280,2000", "--dump-dom"], dir);
+    let dom = String::from_utf8_lossy(&o.stdout);
+    let start = dom
+        .find("<pre id=\"figure-overlaps\">")
+        .unwrap_or_else(|| panic!("the probe did not run: {}", stderr(&o)));
+    let body = &dom[start..];
+    let body = &body[body.find('>').unwrap() + 1..body.find("</pre>").unwrap()];
+    // The page's text as the DOM escapes it.
+    let body = body
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&amp;", "&");
+    let mut lines = body.lines();
+    let head: Vec<usize> = lines
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    let (mut measured, mut overlaps) = (Vec::new(), Vec::new());
+    for l in lines.filter(|l| !l.trim().is_empty()) {
+        match l.strip_prefix("measured | ") {
+            Some(m) => {
+                let f: Vec<&str> = m.rsplitn(3, " | ").collect();
+                measured.push((
+                    f[2].to_string(),
+                    f[1].parse().unwrap(),
+                    f[0].parse().unwrap(),
+                ));
+            }
+            None => overlaps.push(l.to_string()),
+        }
+    }
+    Probed {
+        figures: head[0],
+        texts: head[1],
+        lines: head[2],
+        measured,
+        overlaps,
+        body: body.clone(),
+    }
+}
 
 #[test]
 fn no_text_box_in_the_figures_overlaps_a_plotted_line() {
@@ -244,36 +318,268 @@ fn no_text_box_in_the_figures_overlaps_a_plotted_line() {
     }
     let dir = scratch("figures-overlap");
     let (html, page) = report(&dir);
-    let probe = page.with_file_name("probe.html");
-    std::fs::write(
-        &probe,
-        html.replace("</body>", &format!("{PROBE}\n</body>")),
-    )
-    .unwrap();
-    let o = chromium(&probe, &["--window-size=1280,2000", "--dump-dom"], &dir);
-    let dom = String::from_utf8_lossy(&o.stdout);
-    let start = dom
-        .find("<pre id=\"figure-overlaps\">")
-        .unwrap_or_else(|| panic!("the probe did not run: {}", stderr(&o)));
-    let body = &dom[start..];
-    let body = &body[body.find('>').unwrap() + 1..body.find("</pre>").unwrap()];
-    let mut lines = body.lines();
-    let head: Vec<usize> = lines
-        .next()
-        .unwrap()
-        .split_whitespace()
-        .filter_map(|w| w.parse().ok())
-        .collect();
-    let (figures, texts, drawn) = (head[0], head[1], head[2]);
-    println!("{body}");
+    let p = probe(&html, &page, &dir);
+    println!("{}", p.body);
     // Every figure of the page was measured: sweep, track, depth, heel, zig-zag, pitch, planes.
-    assert!(figures >= 10, "{body}");
-    assert!(texts >= 10 * figures, "{body}");
-    assert!(drawn >= 3 * figures, "{body}");
-    let overlaps: Vec<&str> = lines.filter(|l| !l.trim().is_empty()).collect();
+    assert!(p.figures >= 10, "{}", p.body);
+    assert!(p.texts >= 10 * p.figures, "{}", p.body);
+    assert!(p.lines >= 3 * p.figures, "{}", p.body);
     assert!(
-        overlaps.is_empty(),
+        p.overlaps.is_empty(),
         "text over a plotted line:\n{}",
-        overlaps.join("\n")
+        p.overlaps.join("\n")
+    );
+}
+
+/// The autopilot manoeuvres at ordered depth: depth changes up and down at three speeds (the
+/// two faster ones up to 100 m coincide for most of the run) and a course change at three.
+const CLOSED_LOOP: &str = r#"name: closed-loop-figures
+description: closed-loop figure readability checks
+vessel: VESSEL
+defaults:
+  depth_m: 150
+  start_trim: neutral
+  surface_limit_m: 10
+  depth_limit_m: 300
+manoeuvres:
+  - name: depth-change
+    kind: depth_change
+    with: {duration_s: 400}
+    sweep: {speed_kn: [4, 8, 12], to_depth_m: [100, 200]}
+    requirements:
+      - {id: REQ-DC-01, metric: depth_overshoot_m, limit: "<= 0.3 m"}
+      - {id: REQ-DC-02, metric: settling_time_s, limit: "<= 300 s"}
+  - name: course-change
+    kind: course_change
+    with: {change_deg: 90, duration_s: 400}
+    sweep: {speed_kn: [4, 8, 12]}
+    requirements:
+      - {id: REQ-CC-01, metric: heading_overshoot_deg, limit: "<= 5 deg"}
+"#;
+
+/// Runs `campaign` (a text with `VESSEL` for the vessel file, or a file of the repository)
+/// into `dir/name` and returns the report's HTML and its path.
+fn report_of(dir: &Path, name: &str, campaign: Result<&str, &str>) -> (String, PathBuf) {
+    let file = match campaign {
+        Ok(text) => {
+            let vessel = root().join("coefficients/flipper_topolino.yaml");
+            let file = dir.join(format!("{name}.yaml"));
+            let text = text.replace("VESSEL", vessel.to_str().expect("a UTF-8 path"));
+            std::fs::write(&file, text).unwrap();
+            file
+        }
+        Err(path) => root().join(path),
+    };
+    let out = dir.join(name);
+    let o = run_into(&file, &out, &[]);
+    let page = out.join("report.html");
+    assert!(page.exists(), "{}", stderr(&o));
+    (std::fs::read_to_string(&page).unwrap(), page)
+}
+
+/// The key entries of `svg` drawn as a line: (stroke colour, dash pattern) and the text.
+fn key_lines(svg: &str) -> Vec<((String, String), String)> {
+    let attr = |l: &str, name: &str| {
+        l.split_once(&format!(" {name}=\""))
+            .and_then(|(_, r)| r.split_once('"'))
+            .map_or(String::new(), |(v, _)| v.to_string())
+    };
+    let lines: Vec<&str> = svg.lines().collect();
+    lines
+        .windows(2)
+        .filter(|w| w[0].starts_with("<polyline") && w[0].contains("class=\"key\""))
+        .filter(|w| w[1].contains("class=\"key-text\""))
+        .map(|w| {
+            let text = w[1].split_once('>').unwrap().1.trim_end_matches("</text>");
+            (
+                (attr(w[0], "stroke"), attr(w[0], "stroke-dasharray")),
+                text.to_string(),
+            )
+        })
+        .collect()
+}
+
+/// The coordinates of the plotted curves of `svg` (series polylines).
+fn curve_coordinates(svg: &str) -> Vec<&str> {
+    svg.lines()
+        .filter(|l| l.starts_with("<polyline") && l.contains("class=\"series\""))
+        .filter_map(|l| {
+            l.split_once(" points=\"")
+                .map(|(_, r)| r.split('"').next().unwrap())
+        })
+        .flat_map(|p| p.split([' ', ',']))
+        .filter(|c| !c.is_empty())
+        .collect()
+}
+
+#[test]
+fn the_closed_loop_and_envelope_figures_name_their_quantities_and_keep_their_series_apart() {
+    let dir = scratch("figures-closed-loop");
+    let (html, _) = report_of(&dir, "loop", Ok(CLOSED_LOOP));
+
+    // Depth change: ordered against actual depth, one settling band per ordered depth, one
+    // mark per case with its overshoot and settling time, the failing ones naming REQ-DC-01.
+    let depth = figures(&html, "depth-change: ordered and actual depth");
+    assert_eq!(depth.len(), 1);
+    assert!(
+        depth[0].contains("depth z0 [m]"),
+        "the axis names the quantity"
+    );
+    let all = [texts(depth[0], "label"), texts(depth[0], "key-text")].concat();
+    for order in ["ordered 100 m ±1 m", "ordered 200 m ±1 m"] {
+        assert!(all.contains(&order), "{order}: {all:?}");
+    }
+    assert_eq!(count(depth[0], "polyline", "band"), 2 * 2, "two bands");
+    let marks: Vec<&&str> = all
+        .iter()
+        .filter(|t| t.contains("settled") || t.contains("overshoot"))
+        .collect();
+    assert_eq!(marks.len(), count(depth[0], "circle", "marker"), "{all:?}");
+    assert!(marks.len() >= 3, "{all:?}");
+    assert!(
+        marks
+            .iter()
+            .any(|t| t.contains("overshoot") && t.ends_with("REQ-DC-01 fails")),
+        "{all:?}"
+    );
+
+    // Course change: the heading against its order, the rudder in a figure of its own.
+    let heading = figures(&html, "course-change: ordered and actual heading");
+    assert_eq!(heading.len(), 1);
+    assert!(heading[0].contains("heading psi [deg]"));
+    assert!(!heading[0].contains("delta_r"), "the rudder is drawn apart");
+    let rudder = figures(&html, "course-change: rudder");
+    assert_eq!(rudder.len(), 1);
+    assert!(rudder[0].contains("rudder delta_r [deg]"));
+
+    // Every key entry of these figures is drawn unlike every other (a dash pattern for a
+    // curve that coincides with another), and every curve in fractional pixels.
+    for svg in [depth[0], heading[0], rudder[0]] {
+        let keys = key_lines(svg);
+        assert!(keys.len() >= 3, "{keys:?}");
+        for (i, (style, text)) in keys.iter().enumerate() {
+            let twin = keys[i + 1..].iter().find(|(s, _)| s == style);
+            assert!(twin.is_none(), "`{text}` and `{twin:?}` drawn alike");
+        }
+        let coords = curve_coordinates(svg);
+        assert!(coords.len() > 100);
+        assert!(
+            coords.iter().all(|c| c.contains('.')),
+            "whole-pixel coordinates"
+        );
+        assert!(svg.contains("width=\"700\""), "the print column's width");
+    }
+    let dashed = depth[0]
+        .lines()
+        .filter(|l| l.contains("class=\"series\"") && l.contains("stroke-dasharray"))
+        .count();
+    assert!(
+        dashed >= 1,
+        "the coinciding climbs to 100 m are dashed apart"
+    );
+
+    // The envelope: the axis names the searched quantity with its unit, and a band that
+    // reaches an end of the searched range draws no boundary there.
+    let (html, _) = report_of(&dir, "envelope", Err("tests/campaigns/envelope.yaml"));
+    let depth = figures(&html, "Safe operating envelope: depth_m (start depth)");
+    assert_eq!(depth.len(), 1, "one depth diagram");
+    assert!(depth[0].contains("start depth [m]"));
+    let delay = figures(
+        &html,
+        "Safe operating envelope: events.crew.delay_s (delay of crew)",
+    );
+    assert_eq!(delay.len(), 1);
+    assert!(delay[0].contains("delay of crew [s]"));
+    let envelope: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("envelope/envelope.json")).unwrap())
+            .unwrap();
+    let crew = &envelope["manoeuvres"][1];
+    assert_eq!(crew["speeds"][0]["bands"][0]["from"], crew["range"][0]);
+    let lines: Vec<&str> = delay[0]
+        .lines()
+        .filter(|l| l.starts_with("<polyline") && l.contains("class=\"series\""))
+        .collect();
+    assert_eq!(lines.len(), 1, "the upper boundary only: {lines:?}");
+    for svg in [depth[0], delay[0]] {
+        assert!(curve_coordinates(svg).iter().all(|c| c.contains('.')));
+        assert!(svg.contains("width=\"700\""));
+    }
+}
+
+#[test]
+fn no_text_box_in_the_envelope_or_closed_loop_figures_overlaps_a_plotted_line() {
+    if chromium_bin().is_none() {
+        println!("SKIPPED: chromium is not installed (apt-get install -y chromium)");
+        return;
+    }
+    let dir = scratch("figures-overlap-closed-loop");
+    let (closed, page) = report_of(&dir, "loop", Ok(CLOSED_LOOP));
+    let p = probe(&closed, &page, &dir);
+    println!("{}", p.body);
+    for title in [
+        "depth-change: ordered and actual depth",
+        "course-change: ordered and actual heading",
+        "course-change: rudder",
+    ] {
+        let m = p.measured(title);
+        assert_eq!(m.len(), 1, "{title} not measured: {}", p.body);
+        assert!(m[0].1 >= 12 && m[0].2 >= 3, "{title}: {:?}", m[0]);
+    }
+    assert!(
+        p.overlaps.is_empty(),
+        "text over a plotted line:\n{}",
+        p.overlaps.join("\n")
+    );
+
+    let (envelope, page) = report_of(&dir, "envelope", Err("tests/campaigns/envelope.yaml"));
+    let p = probe(&envelope, &page, &dir);
+    println!("{}", p.body);
+    for title in [
+        "Safe operating envelope: depth_m (start depth)",
+        "Safe operating envelope: events.crew.delay_s (delay of crew)",
+    ] {
+        let m = p.measured(title);
+        assert_eq!(m.len(), 1, "{title} not measured: {}", p.body);
+        assert!(m[0].1 >= 10 && m[0].2 >= 1, "{title}: {:?}", m[0]);
+    }
+    assert!(
+        p.overlaps.is_empty(),
+        "text over a plotted line:\n{}",
+        p.overlaps.join("\n")
+    );
+
+    // The check finds an overlap there: the envelope's limit label moved onto the start of
+    // its deep boundary is reported, and nothing else is.
+    let svg = figures(&envelope, "Safe operating envelope: depth_m (start depth)")[0];
+    let curve = svg
+        .lines()
+        .find(|l| l.starts_with("<polyline") && l.contains("class=\"series\""))
+        .unwrap();
+    let first = curve
+        .split_once(" points=\"")
+        .unwrap()
+        .1
+        .split(' ')
+        .next()
+        .unwrap();
+    let (x, y) = first.split_once(',').unwrap();
+    let label = svg
+        .lines()
+        .find(|l| l.starts_with("<text") && l.contains("class=\"label\""))
+        .expect("a label inside the diagram");
+    let at = |name: &str| {
+        let v = label.split_once(&format!(" {name}=\"")).unwrap().1;
+        format!(" {name}=\"{}\"", v.split('"').next().unwrap())
+    };
+    let moved = label
+        .replace(&at("x"), &format!(" x=\"{x}\""))
+        .replace(&at("y"), &format!(" y=\"{y}\""));
+    let broken = envelope.replacen(label, &moved, 1);
+    let p = probe(&broken, &page, &dir);
+    assert_eq!(p.overlaps.len(), 1, "{}", p.body);
+    assert!(
+        p.overlaps[0].starts_with("Safe operating envelope: depth_m (start depth)"),
+        "{}",
+        p.overlaps[0]
     );
 }
