@@ -15,9 +15,10 @@
 //! campaigns. The checks themselves are tried on made-up pages that break each rule.
 //!
 //! In Chromium's DOM: the per-requirement roll-up lists the requirements with failures first,
-//! in the order rollup.rs promises, with the counts of results.json, and the "failures only"
-//! filter hides passing rows on screen but leaves the printed report as it is (every row, those
-//! not met first).
+//! in the order rollup.rs promises, with the counts of results.json; the "failures only"
+//! filter hides passing rows on screen and in print, with a printed line saying how many it
+//! left out; a table the reader sorted on screen prints in the report's order (failures
+//! first) and has the reader's order back after the print.
 //!
 //! Needs the Debian packages `chromium` and `poppler-utils`; without them each test prints
 //! why and passes (CI installs them).
@@ -614,7 +615,7 @@ struct Expected {
 }
 
 #[test]
-fn the_rollup_lists_failures_first_with_the_counts_of_the_results_and_prints_every_row() {
+fn the_rollup_lists_failures_first_with_the_counts_and_the_filter_prints_what_it_shows() {
     let Some(_) = chromium_bin() else {
         println!("SKIPPED: chromium is not installed (apt-get install -y chromium poppler-utils)");
         return;
@@ -733,8 +734,8 @@ fn the_rollup_lists_failures_first_with_the_counts_of_the_results_and_prints_eve
         "not met first, then met, each in case order"
     );
 
-    // "failures only" ticked: passing rows are hidden on screen, and the printed report is
-    // the same as without it (every row, in the default order).
+    // "failures only" ticked: passing rows are hidden on screen and in print, and a line
+    // above the table, printed, says how many were left out.
     let html = std::fs::read_to_string(&page).unwrap();
     let tick = "<script>document.getElementById(\"failures-only\").click();</script>\n</body>";
     assert!(html.contains("</body>"));
@@ -742,22 +743,138 @@ fn the_rollup_lists_failures_first_with_the_counts_of_the_results_and_prints_eve
     std::fs::write(&ticked, html.replace("</body>", tick)).unwrap();
     let dom = chromium(&ticked, &["--dump-dom"], &dir);
     let dom = String::from_utf8_lossy(&dom.stdout).into_owned();
-    let hidden = dom.matches("<tr class=\"pass\" hidden=\"\"").count();
+    let hidden = dom
+        .split("<tr ")
+        .map(|row| &row[..row.find('>').unwrap_or(0)])
+        .filter(|tag| tag.starts_with("class=\"pass\"") && tag.contains(" hidden=\"\""))
+        .count();
     let passing = verdicts.iter().filter(|(pass, _)| *pass).count();
     assert_eq!(
         hidden, passing,
         "the filter hides the passing rows on screen"
     );
+    let shown = count - passing;
+    let note = format!(
+        "Showing failures only: {shown} of {count} rows; the {passing} that met their requirement are left out"
+    );
+    assert!(dom.contains(&note), "no line `{note}`");
     let Some(tools) = poppler() else { return };
     let plain = print(&page, &dir, "plain", &tools);
     let filtered = print(&ticked, &dir, "ticked", &tools);
-    assert_eq!(plain.pages, filtered.pages, "the filter changed the print");
-    assert!(
-        !plain
-            .pages
+    let printed = |p: &Printed| {
+        p.pages
             .iter()
             .flatten()
-            .any(|x| x.contains("failures only")),
-        "the screen-only filter is printed"
+            .map(|x| words(x))
+            .collect::<Vec<_>>()
+    };
+    let (plain, filtered) = (printed(&plain), printed(&filtered));
+    assert!(
+        filtered
+            .iter()
+            .any(|x| x.starts_with("Showing failures only:")),
+        "the filter's line is not printed"
+    );
+    assert!(
+        !plain.iter().any(|x| x.contains("Showing failures only")),
+        "the line without the filter"
+    );
+    // A passing row of the requirement table (its verdict cell `pass`) is printed without
+    // the filter and not with it.
+    let pass_rows = |lines: &[String]| lines.iter().filter(|x| x.ends_with(" pass")).count();
+    assert!(
+        pass_rows(&plain) >= passing,
+        "{} pass rows",
+        pass_rows(&plain)
+    );
+    assert!(
+        pass_rows(&filtered) + passing <= pass_rows(&plain),
+        "printed with the filter: {} pass rows of {}",
+        pass_rows(&filtered),
+        pass_rows(&plain)
+    );
+}
+
+/// Run at load after `sort.js`: sorts the per-case requirement table by its first column
+/// (case id) and writes the order of its rows (their places in the report's order) into a
+/// `pre` as they stand after the sort, during a print (between beforeprint and afterprint)
+/// and after it, with the header's sort mark each time.
+const SORT_AND_PRINT: &str = r#"<script>
+(function () {
+  var table = document.getElementById('requirement-table');
+  var header = table.tHead.rows[0].cells[0];
+  function order() {
+    return Array.prototype.map.call(table.tBodies[0].rows, function (r) {
+      return r.getAttribute('data-default-order');
+    }).join(',') + ' | ' + header.getAttribute('aria-sort');
+  }
+  header.click();
+  var lines = ['sorted ' + order()];
+  window.dispatchEvent(new Event('beforeprint'));
+  lines.push('printing ' + order());
+  window.dispatchEvent(new Event('afterprint'));
+  lines.push('after ' + order());
+  var pre = document.createElement('pre');
+  pre.id = 'sort-orders';
+  pre.textContent = lines.join('\n');
+  document.body.appendChild(pre);
+})();
+</script>"#;
+
+#[test]
+fn a_table_sorted_on_screen_prints_in_the_reports_order_and_returns_to_the_readers() {
+    let Some(_) = chromium_bin() else {
+        println!("SKIPPED: chromium is not installed (apt-get install -y chromium poppler-utils)");
+        return;
+    };
+    let dir = scratch("print-sorted");
+    let out = dir.join("out");
+    let o = run_into(&root().join("campaigns/nightly.yaml"), &out, &[]);
+    let page = out.join("report.html");
+    assert!(page.is_file(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(&page).unwrap();
+
+    // In the DOM: the reader's order on screen, the report's (failures first) while printing,
+    // the reader's again after.
+    let probe = out.join("sorted-probe.html");
+    std::fs::write(
+        &probe,
+        html.replace("</body>", &format!("{SORT_AND_PRINT}\n</body>")),
+    )
+    .unwrap();
+    let dom = chromium(&probe, &["--dump-dom"], &dir);
+    let dom = String::from_utf8_lossy(&dom.stdout).into_owned();
+    let at = dom.find("<pre id=\"sort-orders\">").expect("the probe ran");
+    let body = &dom[at..];
+    let body = &body[body.find('>').unwrap() + 1..body.find("</pre>").unwrap()];
+    let orders: Vec<(Vec<usize>, &str)> = body
+        .lines()
+        .map(|l| {
+            let (rows, mark) = l.split_once(' ').unwrap().1.split_once(" | ").unwrap();
+            (rows.split(',').map(|r| r.parse().unwrap()).collect(), mark)
+        })
+        .collect();
+    let [sorted, printing, after] = orders.as_slice() else {
+        panic!("{body}")
+    };
+    let report_order: Vec<usize> = (0..sorted.0.len()).collect();
+    assert!(report_order.len() > 50, "{body}");
+    assert_ne!(sorted.0, report_order, "the sort changed the order");
+    assert_eq!(sorted.1, "ascending");
+    assert_eq!(printing.0, report_order, "printed in the report's order");
+    assert_eq!(printing.1, "null", "no sort mark in print");
+    assert_eq!(after, sorted, "the reader's order back after the print");
+
+    // On paper: a page sorted before it was printed (as `--print-to-pdf` of it does) prints
+    // as the page that was never sorted.
+    let Some(tools) = poppler() else { return };
+    let sort = "<script>document.getElementById(\"requirement-table\").tHead.rows[0].cells[0].click();</script>\n</body>";
+    let sorted_page = out.join("sorted.html");
+    std::fs::write(&sorted_page, html.replace("</body>", sort)).unwrap();
+    let plain = print(&page, &dir, "plain", &tools);
+    let sorted = print(&sorted_page, &dir, "sorted", &tools);
+    assert_eq!(
+        plain.pages, sorted.pages,
+        "the screen's sort changed the print"
     );
 }
