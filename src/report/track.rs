@@ -204,6 +204,15 @@ fn turn_side(shown: &Shown<'_>) -> f64 {
 
 /// The track figure of the shown cases; `turning` adds the turning-circle annotations.
 pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Figure, String> {
+    let (chart, caption) = track_chart(shown, Some(hull), turning);
+    render(&chart, TRACK_H, caption)
+}
+
+/// The chart and caption of [`track_figure`], for figures that show tracks of another kind (a
+/// reference overlay). Without a hull, neither outlines nor requirement limits are drawn (the
+/// limits in ship lengths need it): an overlay shows how two tracks agree, and two sets of
+/// outlines on top of each other would hide that.
+pub fn track_chart(shown: &[Shown<'_>], hull: Option<Hull>, turning: bool) -> (LineChart, String) {
     let what = "horizontal track";
     let title = match shown {
         [one] => format!("{}: {what}", one.case.id),
@@ -223,7 +232,7 @@ pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Fi
             s.samples.iter().map(move |p| (p.x0 - n0).hypot(p.y0 - e0))
         })
         .fold(0.0, f64::max)
-        .max(hull.length);
+        .max(hull.map_or(0.0, |h| h.length));
     // One case: black hulls stand out from its track; several: each in its case's colour.
     let single = shown.len() == 1;
     for s in shown {
@@ -235,20 +244,21 @@ pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Fi
                 .series
                 .push(faint_series(decimate(&old, MAX_POINTS), s.colour));
         }
-        let outlines = if turning {
-            turning_hulls(s, hull)
-        } else {
-            hulls(s, hull, HULL_EVERY_S)
-        };
-        chart = chart
-            .with_series(
-                Series::new(s.label.clone(), decimate(&track, MAX_POINTS)).with_colour(s.colour),
-            )
-            .with_series(
+        chart = chart.with_series(
+            Series::new(s.label.clone(), decimate(&track, MAX_POINTS)).with_colour(s.colour),
+        );
+        if let Some(hull) = hull {
+            let outlines = if turning {
+                turning_hulls(s, hull)
+            } else {
+                hulls(s, hull, HULL_EVERY_S)
+            };
+            chart = chart.with_series(
                 Series::new("", outlines)
                     .with_colour(hull_colour)
                     .with_style(LineStyle::Dotted),
             );
+        }
         if !turning {
             continue;
         }
@@ -280,10 +290,14 @@ pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Fi
             m("transfer_m"),
             m("tactical_diameter_m")
         ));
-        limits |= add_turning_limits(&mut chart, s, hull, extent);
+        if let Some(hull) = hull {
+            limits |= add_turning_limits(&mut chart, s, hull, extent);
+        }
     }
     make_room_for_labels(&mut chart);
-    let mut caption = if turning {
+    let mut caption = if hull.is_none() {
+        "Track of the body origin (north up, east across, equal scales).".to_string()
+    } else if turning {
         "Track of the body origin (north up, east across, equal scales) with the hull outline (dotted) at the rudder order and at 90 deg and 180 deg of heading change.".to_string()
     } else {
         format!(
@@ -311,7 +325,7 @@ pub fn track_figure(shown: &[Shown<'_>], hull: Hull, turning: bool) -> Result<Fi
         caption.push_str(&notes.join("; "));
         caption.push('.');
     }
-    render(&chart, TRACK_H, caption)
+    (chart, caption)
 }
 
 /// Widens the east range beyond a vertical limit line at the edge of the data, so that its
