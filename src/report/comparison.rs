@@ -21,6 +21,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::comparison_localise::LocalisationView;
 use super::figures::{Figure, MAX_POINTS, render};
 use super::record::{CaseRecord, CaseView, num};
 use crate::campaign::limit::Unit;
@@ -99,6 +100,50 @@ pub struct ComparisonView {
     pub metrics: Vec<MetricRow>,
     pub figures: Vec<Figure>,
     pub notes: Vec<String>,
+    /// The discrepancy localisation, when the campaign asked for one.
+    pub localisation: Option<LocalisationView>,
+    /// The channel or metric whose error is the largest share of its tolerance.
+    pub worst: Option<ToleranceShare>,
+}
+
+/// A compared channel's largest |error|, or a metric's |error|, as a share of its tolerance.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ToleranceShare {
+    /// The channel or metric name, as the campaign writes it.
+    pub what: String,
+    /// |error| / tolerance (1 is on the limit).
+    pub share: f64,
+    /// The share for people (`0.31`).
+    pub share_text: String,
+}
+
+/// The largest of the channels' and metrics' shares of their tolerances, the first on ties. A
+/// tube tolerance is left out: it also allows a time shift, so its largest |error| against the
+/// tube's height says nothing about the verdict; a metric not reached has no error to share.
+fn worst_share(record: &ComparisonRecord) -> Option<ToleranceShare> {
+    let channels = record.channels.iter().filter_map(|c| {
+        let tol = match c.tolerance.as_ref()? {
+            v if v.is_number() => v.as_f64(),
+            v if v["kind"] == "band" => v["abs"].as_f64(),
+            _ => None,
+        }?;
+        Some((c.channel.as_str(), c.max_abs_error? / tol))
+    });
+    let metrics = record
+        .metrics
+        .iter()
+        .filter_map(|m| Some((m.name.as_str(), m.error?.abs() / m.tolerance?)));
+    channels.chain(metrics).filter(|(_, s)| s.is_finite()).fold(
+        None,
+        |worst: Option<ToleranceShare>, (what, share)| match worst {
+            Some(w) if w.share >= share => Some(w),
+            _ => Some(ToleranceShare {
+                what: what.to_string(),
+                share,
+                share_text: num(share),
+            }),
+        },
+    )
 }
 
 /// One row of the channel table.
@@ -201,13 +246,23 @@ pub fn view(dir: &Path, case: &CaseRecord) -> Option<ComparisonView> {
             })
             .collect();
     }
-    if !record.overlays.is_empty() {
-        match overlays(dir, case, &record) {
+    if !record.overlays.is_empty() || !record.metrics.is_empty() {
+        match overlays(dir, case, &record, &mut notes) {
             Ok(f) => figures = f,
             Err(e) => notes.push(e),
         }
     }
+    let localisation = match super::comparison_localise::view(case) {
+        Some(Ok(l)) => Some(l),
+        Some(Err(note)) => {
+            notes.push(note);
+            None
+        }
+        None => None,
+    };
     Some(ComparisonView {
+        worst: worst_share(&record),
+        localisation,
         case: case.id.clone(),
         manoeuvre: case.manoeuvre.clone(),
         reference_file: super::signs::tidy_path(&record.reference_file),
@@ -238,18 +293,28 @@ fn resolve(dir: &Path, file: &str) -> PathBuf {
     }
 }
 
+/// The figures of a compared case: its track over the reference's (where the section draws a
+/// track; a missing position is a note in `notes`), then per overlay channel the two curves
+/// and, for a compared channel, its error against time.
 fn overlays(
     dir: &Path,
     case: &CaseRecord,
     record: &ComparisonRecord,
+    notes: &mut Vec<String>,
 ) -> Result<Vec<Figure>, String> {
     let ours = case.trace(dir)?;
     let path = resolve(dir, &record.reference_file);
     // Legacy matrix or trace.csv layout, read as the comparison stage read it.
-    let reference = crate::compare::read_reference(&path, None)
-        .map(|series| crate::campaign::reference::reference_samples(&series))
+    let series = crate::compare::read_reference(&path, None)
         .map_err(|e| format!("{}: reference unreadable: {e}", case.id))?;
+    let reference = crate::campaign::reference::reference_samples(&series);
+    let file = super::signs::tidy_path(&record.reference_file);
     let mut figures = Vec::new();
+    match super::comparison_track::track_overlay(case, record, &ours, &series, &reference, &file) {
+        Some(Ok(f)) => figures.push(f),
+        Some(Err(note)) => notes.push(note),
+        None => {}
+    }
     for o in &record.overlays {
         let Some(ch) = channel(&o.channel) else {
             return Err(format!("{}: no trace channel `{}`", case.id, o.channel));
@@ -269,7 +334,6 @@ fn overlays(
                 .with_style(LineStyle::Dashed)
                 .with_colour(1),
         );
-        let file = super::signs::tidy_path(&record.reference_file);
         figures.push(render(
             &chart,
             super::figures::TIME_H,
@@ -316,6 +380,31 @@ mod tests {
         assert_eq!(v.notes.len(), 1, "{:?}", v.notes);
         case.comparison = None;
         assert!(view(Path::new("."), &case).is_none());
+    }
+
+    #[test]
+    fn the_worst_share_of_a_tolerance_skips_tubes_and_unreached_metrics() {
+        let record: ComparisonRecord = serde_json::from_value(serde_json::json!({
+            "reference_file": "r.txt",
+            "channels": [
+                {"channel": "psi_deg", "max_abs_error": 0.05, "tolerance": {"kind": "band", "abs": 0.25}},
+                {"channel": "theta_deg", "max_abs_error": 9.0, "tolerance": {"kind": "tube", "dy": 0.25, "dt": 1.0}},
+                {"channel": "u_mps", "max_abs_error": 0.004, "tolerance": 0.01}],
+            "metrics": [
+                {"name": "advance_m", "error": -0.3, "tolerance": 0.5},
+                {"name": "time_to_90_s", "error": null, "tolerance": 1.0}]}))
+        .unwrap();
+        let w = worst_share(&record).unwrap();
+        assert_eq!(
+            (w.what.as_str(), w.share_text.as_str()),
+            ("advance_m", "0.6")
+        );
+        assert!((w.share - 0.6).abs() < 1e-12);
+        let only_tube = ComparisonRecord {
+            channels: record.channels[1..2].to_vec(),
+            ..ComparisonRecord::default()
+        };
+        assert_eq!(worst_share(&only_tube), None);
     }
 
     #[test]

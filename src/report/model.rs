@@ -80,6 +80,8 @@ pub struct Cover {
     pub manoeuvres: Vec<ManoeuvreSummary>,
     /// The sign conventions, stated once ([`super::signs::sign_conventions`]).
     pub signs: Vec<String>,
+    /// The reference comparisons in one line, when a case was compared.
+    pub reference: Option<super::comparison_summary::ReferenceSummary>,
 }
 
 /// One line of the cover's manoeuvre table.
@@ -322,7 +324,10 @@ pub fn build(
         })
         .collect();
     let report = Report {
-        cover: cover(&head, &digest, &sections, date),
+        cover: Cover {
+            reference: super::comparison_summary::summary(&comparisons),
+            ..cover(&head, &digest, &sections, date)
+        },
         baseline: baseline.map(|(d, old, new)| compare(&d.display().to_string(), old, new)),
         sections,
         comparisons,
@@ -396,6 +401,7 @@ fn cover(results: &Results, d: &Digest, sections: &[Section], date: &str) -> Cov
         advisory_failed: d.advisory_failed,
         manoeuvres,
         signs: super::signs::sign_conventions(results.vessel_summary.as_ref()),
+        reference: None,
     }
 }
 
