@@ -9,10 +9,14 @@
 //! ```
 //!
 //! Every compared case becomes a [`ComparisonView`] in [`Report::comparisons`]: a table of the
-//! channel errors, a table of the metric comparisons, and per overlay channel (by default every
-//! compared channel) a plot of the case trace against the reference file (a relative path is
-//! tried from the working folder, then from the output folder) followed, for a compared channel,
-//! by its error against time with the tolerance band ([`super::comparison_error`]).
+//! channel errors, a table of the metric comparisons, the largest error as a share of its
+//! tolerance (for the cover's line, [`super::comparison_summary`]), the discrepancy
+//! localisation's ranking when the campaign asked for one ([`super::comparison_localise`]), the
+//! track over the reference's track where the section draws a track
+//! ([`super::comparison_track`]), and per overlay channel (by default every compared channel) a
+//! plot of the case trace against the reference file (a relative path is tried from the working
+//! folder, then from the output folder) followed, for a compared channel, by its error against
+//! time with the tolerance band ([`super::comparison_error`]).
 //! A record that does not parse or a reference that cannot be read is a note, not a failure.
 //!
 //! [`Report::comparisons`]: super::model::Report::comparisons
