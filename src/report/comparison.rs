@@ -29,6 +29,7 @@ use super::comparison_localise::LocalisationView;
 use super::figures::{Figure, MAX_POINTS, render};
 use super::record::{CaseRecord, CaseView, num};
 use crate::campaign::limit::Unit;
+use crate::metrics::Metrics;
 use crate::physics::channels::{CHANNELS, Channel};
 use crate::physics::sample::Sample;
 use crate::plot::{LineChart, LineStyle, Series, decimate};
@@ -314,7 +315,20 @@ fn overlays(
     let reference = crate::campaign::reference::reference_samples(&series);
     let file = super::signs::tidy_path(&record.reference_file);
     let mut figures = Vec::new();
-    match super::comparison_track::track_overlay(case, record, &ours, &series, &reference, &file) {
+    let reference_metrics = record.metrics.iter().fold(Metrics::default(), |mut m, r| {
+        if let Some(v) = r.reference {
+            m.insert(r.name.clone(), v);
+        }
+        m
+    });
+    match super::comparison_track::track_overlay(
+        case,
+        reference_metrics,
+        &ours,
+        &series,
+        &reference,
+        &file,
+    ) {
         Some(Ok(f)) => figures.push(f),
         Some(Err(note)) => notes.push(note),
         None => {}

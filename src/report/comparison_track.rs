@@ -9,7 +9,6 @@
 //! marks and dimension lines of subsim's run) without hull outlines, and the caption names the
 //! largest horizontal distance between the two tracks at the reference's times.
 
-use super::comparison::ComparisonRecord;
 use super::comparison_error::errors;
 use super::figure::{Figure, Shown, TRACK_H, render};
 use super::figures::{Family, family_of};
@@ -45,9 +44,11 @@ pub fn largest_distance(ours: &[Sample], reference: &[Sample]) -> Option<f64> {
 
 /// The track overlay of `case` against its reference, `None` when the section draws no track
 /// for it; `Err` is a note (a reference without the horizontal position, a chart that failed).
+/// `reference_metrics` are the reference's values of the metrics the comparison checked: the
+/// caption lists each track's advance, transfer and tactical diameter from them.
 pub fn track_overlay(
     case: &CaseRecord,
-    record: &ComparisonRecord,
+    reference_metrics: Metrics,
     ours: &[Sample],
     series: &ReferenceSeries,
     reference: &[Sample],
@@ -70,7 +71,7 @@ pub fn track_overlay(
     now.verdicts.clear();
     let mut then = now.clone();
     then.id = "reference".into();
-    then.metrics = reference_metrics(record);
+    then.metrics = reference_metrics;
     let shown = [
         Shown {
             case: &now,
@@ -100,18 +101,6 @@ pub fn track_overlay(
         case.id
     );
     Some(render(&chart, TRACK_H, caption))
-}
-
-/// The reference's values of the turning-circle metrics the comparison checked (for the
-/// caption's list of each track's advance, transfer and tactical diameter).
-fn reference_metrics(record: &ComparisonRecord) -> Metrics {
-    let mut m = Metrics::default();
-    for r in &record.metrics {
-        if let Some(v) = r.reference {
-            m.insert(r.name.clone(), v);
-        }
-    }
-    m
 }
 
 #[cfg(test)]
@@ -158,10 +147,10 @@ mod tests {
         c
     }
 
-    fn record() -> ComparisonRecord {
-        serde_json::from_value(serde_json::json!({"reference_file": "r.txt",
-            "metrics": [{"name": "advance_m", "subsim": 100.0, "reference": 103.0}]}))
-        .unwrap()
+    fn reference_metrics() -> Metrics {
+        let mut m = Metrics::default();
+        m.insert("advance_m", 103.0);
+        m
     }
 
     #[test]
@@ -184,7 +173,7 @@ mod tests {
         let series = ReferenceSeries::from_samples(&reference);
         let f = track_overlay(
             &turning_case(),
-            &record(),
+            reference_metrics(),
             &ours,
             &series,
             &reference,
@@ -229,9 +218,16 @@ mod tests {
         let ours = turn(100.0, 100);
         let mut series = ReferenceSeries::from_samples(&ours);
         series.channels.remove("y0_m");
-        let e = track_overlay(&turning_case(), &record(), &ours, &series, &ours, "r.txt")
-            .unwrap()
-            .unwrap_err();
+        let e = track_overlay(
+            &turning_case(),
+            reference_metrics(),
+            &ours,
+            &series,
+            &ours,
+            "r.txt",
+        )
+        .unwrap()
+        .unwrap_err();
         assert_eq!(
             e,
             "turn-5kn: no track overlay: the reference r.txt has no y0_m channel"
@@ -245,6 +241,6 @@ mod tests {
             ..turning_case()
         };
         let full = ReferenceSeries::from_samples(&ours);
-        assert!(track_overlay(&dive, &record(), &ours, &full, &ours, "r.txt").is_none());
+        assert!(track_overlay(&dive, reference_metrics(), &ours, &full, &ours, "r.txt").is_none());
     }
 }
