@@ -298,7 +298,16 @@ fn no_text_box_of_the_comparison_figures_overlaps_a_plotted_line() {
         "two tracks, four channels with errors, one more: {body}"
     );
     assert!(head[1] >= 5 * figures, "{body}");
-    let overlaps: Vec<&str> = lines.filter(|l| !l.trim().is_empty()).collect();
+    // The probe lists each figure it measured ("measured | title | texts | lines"), then the
+    // overlaps it found.
+    let (measured, overlaps): (Vec<&str>, Vec<&str>) = lines
+        .filter(|l| !l.trim().is_empty())
+        .partition(|l| l.starts_with("measured | "));
+    assert_eq!(measured.len(), figures, "{body}");
+    assert!(
+        measured.iter().any(|l| l.contains("track against the reference")),
+        "{body}"
+    );
     assert!(
         overlaps.is_empty(),
         "text over a plotted line:\n{}",
