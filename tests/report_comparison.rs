@@ -305,7 +305,9 @@ fn no_text_box_of_the_comparison_figures_overlaps_a_plotted_line() {
         .partition(|l| l.starts_with("measured | "));
     assert_eq!(measured.len(), figures, "{body}");
     assert!(
-        measured.iter().any(|l| l.contains("track against the reference")),
+        measured
+            .iter()
+            .any(|l| l.contains("track against the reference")),
         "{body}"
     );
     assert!(
