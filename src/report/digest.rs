@@ -18,9 +18,11 @@ use crate::campaign::requirement::Status;
 pub const MAX_CASE_ROWS: usize = 30;
 
 /// A section's rows (its case table, its list of cases not plotted) are held in the digest up
-/// to this many each; beyond, the page writes them as it reads the records again
-/// ([`super::page`]), so that a sweep of thousands of failing cases costs no memory per case.
-pub const HELD_ROWS: usize = 60;
+/// to this many each (about 0.5 MB); beyond, the page writes them as it reads the records
+/// again ([`super::page`]), so that a sweep of thousands of failing cases costs no memory per
+/// case. Each such pass costs about 15 ms per 1,000 cases of results.json, so a few hundred
+/// rows are held rather than read again.
+pub const HELD_ROWS: usize = 500;
 
 /// One case of a section's case table.
 #[derive(Debug, Clone, Serialize)]
