@@ -491,12 +491,13 @@ fn a_design_iteration_with_a_trend_prints_without_orphans_or_half_empty_pages() 
 }
 
 #[test]
-fn envelope_and_uncertainty_reports_print_without_orphans_or_half_empty_pages() {
+fn envelope_uncertainty_and_localisation_reports_print_without_orphans_or_half_empty_pages() {
     let Some(tools) = tools() else { return };
     let dir = scratch("print-envelope-uncertainty");
     for (campaign, part) in [
         ("envelope", "Safe operating envelope"),
         ("uncertainty", "Uncertainty"),
+        ("localise", "Discrepancy localisation"),
     ] {
         let out = dir.join(campaign);
         let o = run_into(
