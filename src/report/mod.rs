@@ -26,7 +26,9 @@
 //!    `templates/` (compiled into the binary with `include_str!`, so the report needs nothing
 //!    at run time): the model's parts as they are, and the rows of each case (the requirement
 //!    table, case x requirement; solver counters and autopilot gains per case) as the records
-//!    are read again. The page has
+//!    are read again. A section's case table and list of cases not plotted come from the
+//!    digest up to [`digest::HELD_ROWS`] rows each, beyond from a pass over the records that
+//!    ends after the manoeuvre's last case, so that memory does not grow with failing cases. The page has
 //!    no external asset and no network access; the only script is a small inline table sorter.
 //!    Print CSS lays it out on A4 (`@page { size: A4; margin: 12mm }`): a major part (a
 //!    manoeuvre section, the appendix, ...) starts a new page when the page so far is about
