@@ -10,33 +10,11 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{root, run_into, scratch, stderr, subsim, vessel_variant};
+use common::{case, results, root, run_into, scratch, stderr, subsim, verdict, vessel_variant};
 use serde_json::Value;
 
 const DEEP: &str = "stern-plane-jam-depth_m=250";
 const SHALLOW: &str = "stern-plane-jam-depth_m=150";
-
-fn results(out: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap()
-}
-
-fn case<'a>(r: &'a Value, id: &str) -> &'a Value {
-    r["cases"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|c| c["id"] == id)
-        .unwrap_or_else(|| panic!("no case {id}"))
-}
-
-fn verdict<'a>(c: &'a Value, id: &str) -> &'a Value {
-    c["verdicts"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|v| v["id"] == id)
-        .unwrap_or_else(|| panic!("no verdict {id} in {}", c["id"]))
-}
 
 /// The bounds campaign with its vessel line pointing at `vessel`, written into `dir`.
 fn campaign_on(dir: &Path, name: &str, vessel: &Path) -> PathBuf {

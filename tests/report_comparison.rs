@@ -11,9 +11,9 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use common::{Scratch, chromium, chromium_bin, root, run_into, scratch, stderr};
+use common::{Scratch, chromium, chromium_bin, results, root, run_into, scratch, stderr};
 use serde_json::Value;
 use subsim::report::record::num;
 
@@ -26,10 +26,6 @@ fn run(name: &str) -> (Scratch, PathBuf, String) {
     let page = out.join("report.html");
     let html = std::fs::read_to_string(&page).unwrap();
     (out, page, html)
-}
-
-fn results(out: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap()
 }
 
 /// The text between `open` (from its end) and the next `close`, after `from`.

@@ -11,9 +11,8 @@
 mod common;
 
 use std::collections::BTreeSet;
-use std::path::Path;
 
-use common::{Scratch, chromium, chromium_bin, root, run_into, scratch};
+use common::{Scratch, case, chromium, chromium_bin, results, root, run_into, scratch, verdict};
 use serde_json::Value;
 
 /// Runs the honest-values campaign into a fresh folder: (folder, exit code, the summary it
@@ -23,28 +22,6 @@ fn run_honest(name: &str) -> (Scratch, i32, String) {
     let o = run_into(&root().join("tests/campaigns/honest.yaml"), &out, &[]);
     let code = o.status.code().expect("an exit code");
     (out, code, common::stderr(&o))
-}
-
-fn results(out: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap()
-}
-
-fn case<'a>(r: &'a Value, id: &str) -> &'a Value {
-    r["cases"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|c| c["id"] == id)
-        .unwrap_or_else(|| panic!("no case {id}"))
-}
-
-fn verdict<'a>(c: &'a Value, id: &str) -> &'a Value {
-    c["verdicts"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|v| v["id"] == id)
-        .unwrap_or_else(|| panic!("no verdict {id} in {}", c["id"]))
 }
 
 /// (case id, requirement id, bound) of every verdict results.json records as a bound.

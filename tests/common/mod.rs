@@ -140,3 +140,28 @@ impl Drop for Scratch {
 pub fn scratch(name: &str) -> Scratch {
     Scratch(tempdir(name))
 }
+
+/// The results.json of the output folder `out`, as JSON.
+pub fn results(out: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap()
+}
+
+/// The case `id` of results `r`.
+pub fn case<'a>(r: &'a serde_json::Value, id: &str) -> &'a serde_json::Value {
+    r["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["id"] == id)
+        .unwrap_or_else(|| panic!("no case {id}"))
+}
+
+/// The verdict of requirement `id` of case `c`.
+pub fn verdict<'a>(c: &'a serde_json::Value, id: &str) -> &'a serde_json::Value {
+    c["verdicts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|v| v["id"] == id)
+        .unwrap_or_else(|| panic!("no verdict {id} in {}", c["id"]))
+}
