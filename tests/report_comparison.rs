@@ -13,7 +13,9 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{Scratch, chromium, chromium_bin, results, root, run_into, scratch, stderr};
+use common::{
+    Scratch, chromium, chromium_bin, results, root, run_into, scratch, stderr, svg_figures,
+};
 use serde_json::Value;
 use subsim::report::record::num;
 
@@ -183,21 +185,12 @@ fn a_campaign_without_references_has_no_reference_line_on_the_cover() {
     assert!(!html.contains("<section id=\"comparisons\""));
 }
 
-/// The inline SVG of the figure whose title line contains `title`.
-fn figure<'h>(html: &'h str, title: &str) -> Option<&'h str> {
-    html.split("<svg ")
-        .skip(1)
-        .map(|rest| &rest[..rest.find("</svg>").unwrap_or(rest.len())])
-        .find(|svg| {
-            svg.lines()
-                .any(|l| l.contains("class=\"title\"") && l.contains(title))
-        })
-}
-
 #[test]
 fn the_turning_circle_is_drawn_over_the_reference_track_with_the_distance_between_them() {
     let (out, _, html) = run("cmp-track");
-    let svg = figure(&html, "turning-circle: track against the reference")
+    let svg = svg_figures(&html, "turning-circle: track against the reference")
+        .first()
+        .copied()
         .expect("a track overlay of the localised turning circle");
     assert!(svg.contains(">subsim</text>") && svg.contains(">reference</text>"));
     // Two long polylines: subsim's track and the reference's, with different strokes.
@@ -240,7 +233,7 @@ fn the_turning_circle_is_drawn_over_the_reference_track_with_the_distance_betwee
     );
     // The tight case compares only the heading: its reference still has the position, so it
     // gets a track too; no note says a position is missing.
-    assert!(figure(&html, "turning-circle-tight: track against the reference").is_some());
+    assert!(!svg_figures(&html, "turning-circle-tight: track against the reference").is_empty());
     assert!(!html.contains("no track overlay"));
 }
 

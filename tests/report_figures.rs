@@ -10,7 +10,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{chromium, chromium_bin, root, run_into, scratch, stderr};
+use common::{chromium, chromium_bin, root, run_into, scratch, stderr, svg_figures as figures};
 
 /// A small campaign with the figure families the checks sample: two mirror turning circles, a
 /// 20/20 zig-zag whose first overshoot fails a tight limit, and a stern-plane jam from three
@@ -60,18 +60,6 @@ fn report(dir: &Path) -> (String, PathBuf) {
     let page = out.join("report.html");
     assert!(page.exists(), "{}", stderr(&o));
     (std::fs::read_to_string(&page).unwrap(), page)
-}
-
-/// The inline SVG documents of the page whose title contains `title`.
-fn figures<'h>(html: &'h str, title: &str) -> Vec<&'h str> {
-    html.split("<svg ")
-        .skip(1)
-        .map(|rest| &rest[..rest.find("</svg>").unwrap_or(rest.len())])
-        .filter(|svg| {
-            svg.lines()
-                .any(|l| l.contains("class=\"title\"") && l.contains(title))
-        })
-        .collect()
 }
 
 /// The texts of `class` in `svg`.

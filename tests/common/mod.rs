@@ -165,3 +165,15 @@ pub fn verdict<'a>(c: &'a serde_json::Value, id: &str) -> &'a serde_json::Value 
         .find(|v| v["id"] == id)
         .unwrap_or_else(|| panic!("no verdict {id} in {}", c["id"]))
 }
+
+/// The inline SVG documents of the page whose title contains `title`.
+pub fn svg_figures<'h>(html: &'h str, title: &str) -> Vec<&'h str> {
+    html.split("<svg ")
+        .skip(1)
+        .map(|rest| &rest[..rest.find("</svg>").unwrap_or(rest.len())])
+        .filter(|svg| {
+            svg.lines()
+                .any(|l| l.contains("class=\"title\"") && l.contains(title))
+        })
+        .collect()
+}
