@@ -113,20 +113,25 @@ fn settled_at(s: &Shown<'_>, f: &impl Fn(&Sample) -> f64) -> Option<((f64, f64),
     Some(((t, y), format!("settled {text} s")))
 }
 
-/// One mark per case, on its own curve (which names the case): at the overshoot's peak, else
-/// at the settling point, with both values and the requirements on them the case failed
-/// (`overshoot 2.5 m, settled 211 s, REQ-DC-01 fails`, in red); none when the case neither
-/// overshot nor settled.
+/// One mark per case, on its own curve: at the overshoot's peak, else at the settling point,
+/// with both values and the requirements on them the case failed (`overshoot 2.5 m, settled
+/// 211 s, REQ-DC-01 fails`, in red); none when the case neither overshot nor settled. With
+/// several cases in the figure (`named`) the text starts with the case's label, so that it
+/// still says whose values they are when the label finds no room beside its point and goes to
+/// the key row above the plot.
 fn case_mark(
     s: &Shown<'_>,
     f: &impl Fn(&Sample) -> f64,
-    order: f64,
+    (order, named): (f64, bool),
     l: &Loop,
 ) -> Option<Annotation> {
     let over = overshoot_at(s, f, order, l);
     let settled = settled_at(s, f);
     let at = over.as_ref().or(settled.as_ref())?.0;
     let mut parts: Vec<String> = over.into_iter().chain(settled).map(|(_, t)| t).collect();
+    if named {
+        parts[0] = format!("{}: {}", s.label, parts[0]);
+    }
     let fails: Vec<String> = [l.overshoot, "settling_time_s"]
         .iter()
         .filter_map(|m| failed(s, m))
@@ -175,7 +180,9 @@ fn loop_figure(
                 colour: Some(s.colour),
             });
         }
-        chart.annotations.extend(case_mark(s, &f, order, l));
+        chart
+            .annotations
+            .extend(case_mark(s, &f, (order, shown.len() > 1), l));
         if s.case.metric("settling_time_s").is_none() {
             unsettled.push(s.case.id.as_str());
         }
@@ -325,9 +332,12 @@ mod tests {
         }
         assert!(
             f.svg
-                .contains(">overshoot 2.5 m, settled 211 s, REQ-DC-01 fails</text>")
+                .contains(">dc-100: overshoot 2.5 m, settled 211 s, REQ-DC-01 fails</text>")
         );
-        assert!(f.svg.contains(">overshoot 0.4 m, settled 180 s</text>"));
+        assert!(
+            f.svg
+                .contains(">dc-200: overshoot 0.4 m, settled 180 s</text>")
+        );
         assert_eq!(
             f.svg.matches("class=\"marker\"").count(),
             2,
@@ -342,7 +352,7 @@ mod tests {
         let c = case(100.0, 2.5, 211.0, false);
         let samples = dive(100.0, 2.5);
         let s = shown(&c, samples.clone(), 0);
-        let a = case_mark(&s, &|x: &Sample| x.z0, 100.0, &DEPTH).unwrap();
+        let a = case_mark(&s, &|x: &Sample| x.z0, (100.0, false), &DEPTH).unwrap();
         let shallowest = samples.iter().map(|x| x.z0).fold(f64::INFINITY, f64::min);
         assert_eq!(a.at.1, shallowest, "rising to 100 m, beyond is shallower");
         assert!(!a.failing);
@@ -350,14 +360,14 @@ mod tests {
         let mut flat = c.clone();
         flat.metrics.insert("depth_overshoot_m", 0.0);
         let s = shown(&flat, samples.clone(), 0);
-        let m = case_mark(&s, &|x: &Sample| x.z0, 100.0, &DEPTH).unwrap();
+        let m = case_mark(&s, &|x: &Sample| x.z0, (100.0, false), &DEPTH).unwrap();
         let at = samples.iter().find(|x| x.t == 211.0).unwrap();
         assert_eq!(m.at, (211.0, at.z0));
         assert_eq!(m.text, "settled 211 s");
         // neither: no mark
         flat.metrics.insert("settling_time_s", None::<f64>);
         let s = shown(&flat, samples, 0);
-        assert!(case_mark(&s, &|x: &Sample| x.z0, 100.0, &DEPTH).is_none());
+        assert!(case_mark(&s, &|x: &Sample| x.z0, (100.0, false), &DEPTH).is_none());
     }
 
     #[test]
