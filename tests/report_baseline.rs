@@ -64,30 +64,9 @@ fn table<'h>(html: &'h str, id: &str) -> &'h str {
 
 /// The text of the cells of each body row of a table's HTML.
 fn rows(table: &str) -> Vec<Vec<String>> {
-    let body = &table[table.find("<tbody>").unwrap()..];
-    body.split("<tr")
-        .skip(1)
-        .map(|row| {
-            row.split("<td")
-                .skip(1)
-                .map(|cell| {
-                    let cell = &cell[cell.find('>').unwrap() + 1..];
-                    let cell = &cell[..cell.find("</td>").unwrap()];
-                    // Inner tags (status spans, notes) dropped.
-                    let mut text = String::new();
-                    let mut tag = false;
-                    for ch in cell.chars() {
-                        match ch {
-                            '<' => tag = true,
-                            '>' => tag = false,
-                            c if !tag => text.push(c),
-                            _ => {}
-                        }
-                    }
-                    text.replace("&gt;", ">").trim().to_string()
-                })
-                .collect()
-        })
+    common::body_rows(table)
+        .into_iter()
+        .map(|row| row.into_iter().map(|(text, _)| text).collect())
         .collect()
 }
 

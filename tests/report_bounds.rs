@@ -100,37 +100,7 @@ fn rows(html: &str, id: &str) -> Vec<Vec<(String, String)>> {
         .unwrap_or_else(|| panic!("no #{id}"));
     let table = &html[at..];
     let table = &table[..table.find("</table>").unwrap()];
-    let body = &table[table.find("<tbody>").unwrap()..];
-    body.split("<tr")
-        .skip(1)
-        .map(|row| {
-            row.split("<td")
-                .skip(1)
-                .map(|cell| {
-                    let open = &cell[..cell.find('>').unwrap()];
-                    let class = open
-                        .split("class=\"")
-                        .nth(1)
-                        .and_then(|c| c.split('"').next())
-                        .unwrap_or("")
-                        .to_string();
-                    let inner = &cell[cell.find('>').unwrap() + 1..];
-                    let inner = &inner[..inner.find("</td>").unwrap()];
-                    let mut text = String::new();
-                    let mut tag = false;
-                    for ch in inner.chars() {
-                        match ch {
-                            '<' => tag = true,
-                            '>' => tag = false,
-                            c if !tag => text.push(c),
-                            _ => {}
-                        }
-                    }
-                    (text.trim().to_string(), class)
-                })
-                .collect()
-        })
-        .collect()
+    common::body_rows(table)
 }
 
 /// The number after the bound symbol of `text` (`≤ -3.317 s`).

@@ -177,3 +177,39 @@ pub fn svg_figures<'h>(html: &'h str, title: &str) -> Vec<&'h str> {
         })
         .collect()
 }
+
+/// The body rows of the table HTML `table` (from its opening tag on), each cell as its text
+/// (inner tags dropped, `&gt;` unescaped, trimmed) and its class attribute.
+pub fn body_rows(table: &str) -> Vec<Vec<(String, String)>> {
+    let body = &table[table.find("<tbody>").expect("a table body")..];
+    body.split("<tr")
+        .skip(1)
+        .map(|row| {
+            row.split("<td")
+                .skip(1)
+                .map(|cell| {
+                    let open = &cell[..cell.find('>').unwrap()];
+                    let class = open
+                        .split("class=\"")
+                        .nth(1)
+                        .and_then(|c| c.split('"').next())
+                        .unwrap_or("")
+                        .to_string();
+                    let inner = &cell[cell.find('>').unwrap() + 1..];
+                    let inner = &inner[..inner.find("</td>").unwrap()];
+                    let mut text = String::new();
+                    let mut tag = false;
+                    for ch in inner.chars() {
+                        match ch {
+                            '<' => tag = true,
+                            '>' => tag = false,
+                            c if !tag => text.push(c),
+                            _ => {}
+                        }
+                    }
+                    (text.replace("&gt;", ">").trim().to_string(), class)
+                })
+                .collect()
+        })
+        .collect()
+}
