@@ -13,6 +13,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::Path;
 
+use super::xml::{attribute as attr, text as text_content};
 use super::{AtomicFile, OutputError, Spill, write_atomic};
 
 /// A whole `junit.xml`: the `<testsuites>` element.
@@ -337,42 +338,6 @@ fn write_case(x: &mut String, case: &JunitCase) {
 /// A time for the `time` attribute: finite and >= 0, else 0.
 fn seconds(t: f64) -> f64 {
     if t.is_finite() && t > 0.0 { t } else { 0.0 }
-}
-
-/// Escaped for a double-quoted attribute value.
-fn attr(s: &str) -> String {
-    escape(s, true)
-}
-
-/// Escaped for element text.
-fn text_content(s: &str) -> String {
-    escape(s, false)
-}
-
-fn escape(s: &str, in_attribute: bool) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' if in_attribute => out.push_str("&quot;"),
-            '\'' if in_attribute => out.push_str("&apos;"),
-            // Attribute-value normalization would turn these into spaces; a bare CR in text
-            // would become LF.
-            '\n' if in_attribute => out.push_str("&#10;"),
-            '\t' if in_attribute => out.push_str("&#9;"),
-            '\r' => out.push_str("&#13;"),
-            c if is_xml_char(c) => out.push(c),
-            _ => out.push('\u{FFFD}'),
-        }
-    }
-    out
-}
-
-/// Whether XML 1.0 can carry `c` (production `Char`; Rust chars are never surrogates).
-fn is_xml_char(c: char) -> bool {
-    matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{FFFD}' | '\u{10000}'..)
 }
 
 #[cfg(test)]

@@ -31,6 +31,7 @@ mod mcap_trace;
 mod protobuf;
 mod spill;
 mod world_pose;
+pub mod xml;
 
 use std::path::{Path, PathBuf};
 

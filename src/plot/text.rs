@@ -7,6 +7,7 @@ use plotters::prelude::IntoFont;
 use plotters::style::FontStyle;
 
 use super::PlotError;
+use crate::output::xml;
 
 /// Family name in the SVG and in plotters' font table: the viewer uses DejaVu Sans where it has
 /// it and its sans-serif otherwise; layout is measured with the embedded DejaVu Sans.
@@ -45,21 +46,6 @@ pub(super) fn line_box(text: &str, px: f64) -> Result<(f64, f64), PlotError> {
     Ok((f64::from(text_size(text, em)?.0) + 1.0, em))
 }
 
-/// `s` with the XML special characters escaped.
-pub(super) fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
-
 /// Writes a `<text>` element whose line box has its top left corner at `(x, y)` [px].
 pub(super) fn write_text(
     out: &mut String,
@@ -74,7 +60,7 @@ pub(super) fn write_text(
         "<text x=\"{:.1}\" y=\"{:.1}\" font-family=\"{FONT}\" font-size=\"{px}\" fill=\"{fill}\" class=\"{class}\">{}</text>",
         x,
         y + ASCENT * px,
-        escape(text)
+        xml::text(text)
     );
 }
 
@@ -85,6 +71,6 @@ pub(super) fn write_centred(out: &mut String, (x, y): (f64, f64), text: &str, px
         "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" font-family=\"{FONT}\" font-size=\"{px}\" fill=\"#000000\" class=\"title\">{}</text>",
         x,
         y + ASCENT * px,
-        escape(text)
+        xml::text(text)
     );
 }
