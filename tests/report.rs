@@ -11,7 +11,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{Scratch, chromium, find_tool};
+use common::{Scratch, chromium, find_tool, pdf_pages};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -466,25 +466,7 @@ fn chromium_loads_shows_and_prints_the_report() {
     }
     // Every page rendered to pixels shows something, and most pages carry a figure or a table
     // (darker on average than a page of a few lines of text).
-    let prefix = out.join("page");
-    let o = Command::new(pdftoppm)
-        .args(["-r", "20", "-png"])
-        .arg(&pdf)
-        .arg(&prefix)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let mut rendered: Vec<PathBuf> = std::fs::read_dir(&*out)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| {
-            p.file_name()
-                .unwrap()
-                .to_string_lossy()
-                .starts_with("page-")
-        })
-        .collect();
-    rendered.sort();
+    let rendered = pdf_pages(&pdftoppm, &pdf, (&out, "page"), (20, "-png"));
     assert_eq!(rendered.len(), pages, "one PNG per PDF page");
     let mut dense = 0;
     for p in &rendered {

@@ -29,7 +29,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::{
-    chromium, chromium_bin, find_tool, root, run_into, scratch, stderr, subsim, vessel_variant,
+    chromium, chromium_bin, find_tool, pdf_pages, root, run_into, scratch, stderr, subsim,
+    vessel_variant,
 };
 
 /// The headings and table headers the page holds (from report.html, figures left out).
@@ -346,25 +347,12 @@ fn print(page: &Path, out: &Path, name: &str, tools: &(PathBuf, PathBuf)) -> Pri
                 .collect()
         })
         .collect();
-    let prefix = out.join(format!("{name}-page"));
-    let o = Command::new(&tools.1)
-        .args(["-r", "30", "-gray"])
-        .arg(&pdf)
-        .arg(&prefix)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let mut images: Vec<PathBuf> = std::fs::read_dir(out)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| {
-            p.file_name()
-                .unwrap()
-                .to_string_lossy()
-                .starts_with(&format!("{name}-page"))
-        })
-        .collect();
-    images.sort();
+    let images = pdf_pages(
+        &tools.1,
+        &pdf,
+        (out, &format!("{name}-page")),
+        (30, "-gray"),
+    );
     pages.truncate(images.len());
     assert_eq!(pages.len(), images.len(), "a text per page");
     let fills = images

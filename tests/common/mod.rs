@@ -213,3 +213,32 @@ pub fn body_rows(table: &str) -> Vec<Vec<(String, String)>> {
         })
         .collect()
 }
+
+/// Renders every page of `pdf` to an image with `pdftoppm` (`format`: `-png`, `-gray`, ...; at
+/// `dpi`) as `<dir>/<stem>-<n>.<ext>`, and returns the images in page order.
+pub fn pdf_pages(
+    pdftoppm: &std::path::Path,
+    pdf: &std::path::Path,
+    (dir, stem): (&std::path::Path, &str),
+    (dpi, format): (u32, &str),
+) -> Vec<PathBuf> {
+    let o = Command::new(pdftoppm)
+        .args(["-r", &dpi.to_string(), format])
+        .arg(pdf)
+        .arg(dir.join(stem))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut images: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with(&format!("{stem}-"))
+        })
+        .collect();
+    images.sort();
+    images
+}
