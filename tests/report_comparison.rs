@@ -13,9 +13,8 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{
-    Scratch, chromium, chromium_bin, results, root, run_into, scratch, stderr, svg_figures,
-};
+use common::probe::probe;
+use common::{Scratch, chromium_bin, results, root, run_into, scratch, stderr, svg_figures};
 use serde_json::Value;
 use subsim::report::record::num;
 
@@ -237,16 +236,6 @@ fn the_turning_circle_is_drawn_over_the_reference_track_with_the_distance_betwee
     assert!(!html.contains("no track overlay"));
 }
 
-/// The page probe of tests/report_figures.rs (text boxes against plotted segments), read from
-/// that file so that both tests measure the same way.
-fn overlap_probe() -> &'static str {
-    const FIGURES_TEST: &str = include_str!("report_figures.rs");
-    let open = "const PROBE: &str = r#\"";
-    let start = FIGURES_TEST.find(open).expect("the probe") + open.len();
-    let end = start + FIGURES_TEST[start..].find("\"#;").expect("the probe's end");
-    &FIGURES_TEST[start..end]
-}
-
 #[test]
 fn no_text_box_of_the_comparison_figures_overlaps_a_plotted_line() {
     if chromium_bin().is_none() {
@@ -258,47 +247,23 @@ fn no_text_box_of_the_comparison_figures_overlaps_a_plotted_line() {
     let start = html.find("<section id=\"comparisons\"").unwrap();
     let end = start + html[start..].find("</section>").unwrap() + "</section>".len();
     let page_head = &html[..html.find("<body").unwrap()];
-    let probe = page.with_file_name("probe.html");
-    std::fs::write(
-        &probe,
-        format!(
-            "{page_head}<body>{}\n{}\n</body></html>",
-            &html[start..end],
-            overlap_probe()
-        ),
-    )
-    .unwrap();
-    let o = chromium(&probe, &["--window-size=1280,2000", "--dump-dom"], &out);
-    let dom = String::from_utf8_lossy(&o.stdout);
-    let (body, _) = between(&dom, 0, "<pre id=\"figure-overlaps\">", "</pre>")
-        .unwrap_or_else(|| panic!("the probe did not run: {}", stderr(&o)));
+    let section = format!("{page_head}<body>{}\n</body></html>", &html[start..end]);
+    let p = probe(&section, &page, &out);
+    let body = &p.body;
     println!("{body}");
-    let mut lines = body.lines();
-    let head: Vec<usize> = lines
-        .next()
-        .unwrap()
-        .split_whitespace()
-        .filter_map(|w| w.parse().ok())
-        .collect();
     let figures = html[start..end].matches("<figure>").count();
-    assert_eq!(head[0], figures, "every comparison figure measured: {body}");
+    assert_eq!(
+        p.figures, figures,
+        "every comparison figure measured: {body}"
+    );
     assert!(
         figures >= 2 + 4 * 2 + 2,
         "two tracks, four channels with errors, one more: {body}"
     );
-    assert!(head[1] >= 5 * figures, "{body}");
-    // The probe lists each figure it measured ("measured | title | texts | lines"), then the
-    // overlaps it found.
-    let (measured, overlaps): (Vec<&str>, Vec<&str>) = lines
-        .filter(|l| !l.trim().is_empty())
-        .partition(|l| l.starts_with("measured | "));
-    assert_eq!(measured.len(), figures, "{body}");
-    assert!(
-        measured
-            .iter()
-            .any(|l| l.contains("track against the reference")),
-        "{body}"
-    );
+    assert!(p.texts >= 5 * figures, "{body}");
+    assert_eq!(p.measured.len(), figures, "{body}");
+    assert_eq!(p.measured("track against the reference").len(), 2, "{body}");
+    let overlaps = &p.overlaps;
     assert!(
         overlaps.is_empty(),
         "text over a plotted line:\n{}",
