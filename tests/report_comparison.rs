@@ -14,7 +14,7 @@ mod common;
 use std::path::PathBuf;
 
 use common::probe::probe;
-use common::{Scratch, chromium_bin, results, root, run_into, scratch, stderr, svg_figures};
+use common::{Scratch, case, chromium_bin, results, root, run_into, scratch, stderr, svg_figures};
 use serde_json::Value;
 use subsim::report::record::num;
 
@@ -63,12 +63,7 @@ fn candidate_name(c: &Value) -> String {
 fn the_localisation_ranking_lists_every_candidate_by_the_share_it_explains() {
     let (out, _, html) = run("cmp-ranking");
     let r = results(&out);
-    let case = r["cases"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|c| c["id"] == "turning-circle")
-        .expect("the localised case");
+    let case = case(&r, "turning-circle");
     let mut candidates = case["localisation"]["candidates"]
         .as_array()
         .unwrap()
@@ -206,12 +201,7 @@ fn the_turning_circle_is_drawn_over_the_reference_track_with_the_distance_betwee
     );
     // The largest distance lies between the larger of the x0 and y0 errors and their hypotenuse.
     let r = results(&out);
-    let case = r["cases"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|c| c["id"] == "turning-circle")
-        .unwrap();
+    let case = case(&r, "turning-circle");
     let err = |name: &str| {
         case["comparison"]["channels"]
             .as_array()
