@@ -115,30 +115,28 @@ fn write_section(page: &mut Page<'_>, section: &Section, cases: &Cases) -> Resul
         ctx.insert("part", name);
         page.piece("section.html", &ctx)
     };
-    let table =
-        |page: &mut Page<'_>,
-         part: &mut dyn FnMut(&mut Page<'_>, &str) -> Result<(), ReportError>| {
-            part(page, "cases_head")?;
-            if section.streamed.table {
-                let dir = &section.streamed.dir;
-                page.rows_of_section(cases, section, "case_rows.html", |c| {
-                    ManoeuvreDigest::lists(c, section.shown.contains(&c.id))
-                        .then(|| section.table_row(c, dir))
-                })?;
-            } else {
-                page.rows("case_rows.html", "rows", &section.cases)?;
-            }
-            part(page, "cases_end")
-        };
+    let dir = &section.streamed.dir;
+    let table = |page: &mut Page<'_>| {
+        if section.streamed.table {
+            page.rows_of_section(cases, section, "case_rows.html", |c| {
+                ManoeuvreDigest::lists(c, section.shown.contains(&c.id))
+                    .then(|| section.table_row(c, dir))
+            })
+        } else {
+            page.rows("case_rows.html", "rows", &section.cases)
+        }
+    };
     part(page, "head")?;
-    if section.case_count <= 6 {
-        table(page, &mut part)?;
+    let small = section.case_count <= 6;
+    if small {
+        part(page, "cases_head")?;
+        table(page)?;
+        part(page, "cases_end")?;
     }
     part(page, "figures")?;
     if section.unplotted_count > 0 {
         part(page, "unplotted_head")?;
         if section.streamed.unplotted {
-            let dir = &section.streamed.dir;
             page.rows_of_section(cases, section, "unplotted_rows.html", |c| {
                 (needs_a_look(c) && !section.plotted.contains(&c.id)).then(|| CaseRow {
                     traces: trace_links(dir, &c.id),
@@ -150,8 +148,10 @@ fn write_section(page: &mut Page<'_>, section: &Section, cases: &Cases) -> Resul
         }
         part(page, "unplotted_end")?;
     }
-    if section.case_count > 6 {
-        table(page, &mut part)?;
+    if !small {
+        part(page, "cases_head")?;
+        table(page)?;
+        part(page, "cases_end")?;
     }
     part(page, "end")
 }
